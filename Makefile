@@ -1,0 +1,29 @@
+# `make run` and `make test` work on a fresh machine with only Python and pip:
+# each creates .venv when missing and installs specdesc with its test extras first.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.specdesc-installed
+
+.PHONY: run test install bench clean-cache
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	@touch $(STAMP)
+
+install: $(STAMP)
+
+# The main job on the embedded default data (a generated mesh until the dataset runner lands).
+run: $(STAMP)
+	$(BIN)/python -m specdesc demo
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -ra $(PYTEST_ARGS)
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_michael.py
+
+clean-cache:
+	rm -rf $${SPECDESC_CACHE:-$$HOME/.cache/specdesc}/spectra

@@ -1,0 +1,9 @@
+# GPS (Rustamov 2007): D2 distributions of the GPS embedding by pairs of concentric shells.
+name: gps
+params:
+  n_eigs: 15
+  n_shells: 4
+  n_bins: 16
+  n_samples: 1024
+  seed: 0
+  mass: voronoi

@@ -1,0 +1,77 @@
+"""Command line: ``python -m specdesc list | describe FILE | demo``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from . import DESCRIPTORS, SpecdescError, describe_many
+from .api import build_descriptor
+
+
+def _parse_value(s: str):
+    try:
+        return json.loads(s)
+    except json.JSONDecodeError:
+        return s
+
+
+def cmd_list(args) -> int:
+    for name in DESCRIPTORS.names():
+        cls = DESCRIPTORS.get(name)
+        params = ", ".join(f"{k}={v!r}" for k, v in cls.defaults().items())
+        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        vec = ", eigenvectors" if cls.needs_vectors else ""
+        print(f"{name:20s} [{cls.operator}{vec}]  {params}")
+        if doc:
+            print(f"{'':20s} {doc}")
+    return 0
+
+
+def cmd_describe(args) -> int:
+    params = dict(kv.split("=", 1) for kv in args.param)
+    d = build_descriptor(args.descriptor, **{k: _parse_value(v) for k, v in params.items()})
+    out = describe_many(args.path, [d], cache=not args.no_cache)
+    np.savetxt(sys.stdout, out[d.name][None, :], fmt="%.10g")
+    return 0
+
+
+def cmd_demo(args) -> int:
+    """Compute and print the five paper descriptors of one generated mesh."""
+    from .mesh.shapes import blob
+
+    mesh = blob(4, seed=args.seed)
+    print(f"mesh: {mesh.name}, {mesh.n_verts} vertices, {mesh.n_faces} faces (generated, seed {args.seed})")
+    out = describe_many(mesh, DESCRIPTORS.names(), cache=False)
+    with np.printoptions(precision=4, suppress=True, linewidth=110, threshold=40, edgeitems=4):
+        for name, x in out.items():
+            print(f"{name} ({x.size} values): {x}")
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="specdesc", description=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("list", help="list every registered descriptor with its parameters").set_defaults(func=cmd_list)
+    p = sub.add_parser("describe", help="print one descriptor of one mesh file")
+    p.add_argument("path")
+    p.add_argument("-d", "--descriptor", default="lesi")
+    p.add_argument("-p", "--param", action="append", default=[], help="descriptor parameter NAME=VALUE (repeatable)")
+    p.add_argument("--no-cache", action="store_true", help="do not read or write the spectrum cache")
+    p.set_defaults(func=cmd_describe)
+    p = sub.add_parser("demo", help="the five paper descriptors of one generated mesh")
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(func=cmd_demo)
+    args = ap.parse_args(argv)
+    try:
+        return args.func(args)
+    except SpecdescError as exc:
+        print(f"specdesc: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,103 @@
+"""GPS: the Global Point Signature embedding and its shell-wise D2 distributions (Rustamov 2007)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.distance import pdist
+
+from ..errors import SpecdescError
+from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+
+
+def gps_embedding(evals: np.ndarray, evecs: np.ndarray) -> np.ndarray:
+    """(n_verts, n) GPS coordinates ``phi_i / sqrt(lambda_i)`` of nonzero eigenpairs."""
+    lam = np.asarray(evals, dtype=np.float64)
+    if not (lam > 0).all():
+        raise SpecdescError("the GPS embedding needs positive eigenvalues")
+    return np.asarray(evecs) / np.sqrt(lam)[None, :]
+
+
+@register_descriptor("gps")
+class GPS(Descriptor):
+    """Shape distributions of the GPS embedding, by pairs of concentric shells.
+
+    Every vertex is mapped to ``GPS(p) = (phi_1(p)/sqrt(l_1), ..., phi_n(p)/sqrt(l_n))`` with
+    B-orthonormal cotangent eigenvectors ``phi_i``. Because the ``phi_i`` are mass-orthogonal to the
+    constants, the embedding is centred at the origin. ``n_shells`` concentric shells of equal
+    width split the range ``[r_min, r_max]`` of the vertices' GPS norms. ``n_samples`` vertices are
+    drawn with probability proportional to their mass (area-uniform points on the surface); for
+    every unordered pair of shells ``(a, b)``, ``a <= b``, the distances between sampled points in
+    ``a`` and in ``b`` are histogrammed into ``n_bins`` bins over ``[0, 2 r_max]``. The histograms
+    are concatenated, ``n_shells (n_shells + 1) / 2 * n_bins`` values, and divided by the total
+    number of sample pairs, so that the vector sums to 1 and also says how the surface splits
+    between the shells.
+
+    The embedding is invariant to rigid motion, to uniform scaling (``phi`` and ``sqrt(l)`` both
+    scale as ``1/s``) and to eigenvector signs; sampling is made independent of the vertex
+    numbering by drawing from the vertices sorted by GPS norm, with a fixed ``seed``.
+
+    Choices made here where Rustamov leaves room: the shells, bins, normalization and sampling
+    above, and the defaults (15 eigenpairs, 4 shells, 16 bins, 1024 samples).
+
+    Parameters
+    ----------
+    n_eigs : int, default 15
+        Nonzero eigenpairs in the embedding.
+    n_shells : int, default 4
+    n_bins : int, default 16
+    n_samples : int, default 1024
+        Vertices sampled (with replacement) for the distance histograms; all pairs among them.
+    seed : int, default 0
+    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
+
+    References
+    ----------
+    Rustamov, R. M. "Laplace-Beltrami eigenfunctions for deformation invariant shape
+    representation." Proc. Eurographics Symposium on Geometry Processing, 225-233 (2007).
+    """
+
+    operator = "cotangent"
+    needs_vectors = True
+    rtol = 1e-4
+
+    def __init__(self, n_eigs: int = 15, n_shells: int = 4, n_bins: int = 16, n_samples: int = 1024,
+                 seed: int = 0, mass: str = "voronoi"):
+        self.n_eigs = n_eigs
+        self.n_shells = n_shells
+        self.n_bins = n_bins
+        self.n_samples = n_samples
+        self.seed = seed
+        self.mass = mass
+
+    def check_params(self) -> None:
+        for p in ("n_eigs", "n_shells", "n_bins"):
+            check_positive_int(self, p)
+        check_positive_int(self, "n_samples", 2)
+        check_positive_int(self, "seed", 0)
+        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
+
+    def operator_params(self):
+        return {"mass": self.mass}
+
+    def n_eigs_required(self) -> int:
+        return int(self.n_eigs)
+
+    def compute(self, spectrum) -> np.ndarray:
+        X = gps_embedding(spectrum.nonzero(self.n_eigs), spectrum.nonzero_vectors(self.n_eigs))
+        r = np.linalg.norm(X, axis=1)
+        order = np.argsort(r, kind="stable")
+        w = np.asarray(spectrum.mass, dtype=np.float64)[order]
+        rng = np.random.default_rng(self.seed)
+        pick = order[rng.choice(len(order), size=int(self.n_samples), replace=True, p=w / w.sum())]
+        P, rp = X[pick], r[pick]
+        r_min, r_max = float(r.min()), float(r.max())
+        ns, nb = int(self.n_shells), int(self.n_bins)
+        width = (r_max - r_min) or 1.0
+        shell = np.clip(((rp - r_min) / width * ns).astype(np.int64), 0, ns - 1)
+        iu, ju = np.triu_indices(len(pick), k=1)
+        d = pdist(P)  # condensed order matches triu_indices(k=1)
+        a, b = np.minimum(shell[iu], shell[ju]), np.maximum(shell[iu], shell[ju])
+        bins = np.minimum((d / (2.0 * r_max) * nb).astype(np.int64), nb - 1)
+        hist = np.bincount((a * ns + b) * nb + bins, minlength=ns * ns * nb).reshape(ns, ns, nb)
+        upper = np.concatenate([hist[i, j] for i in range(ns) for j in range(i, ns)]).astype(np.float64)
+        return upper / len(d)

@@ -1,0 +1,66 @@
+"""LESI: the Laplacian-Eigenmap scale-invariant descriptor (Bashiri et al.)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .base import Descriptor, check_positive_int, register_descriptor
+
+
+def log_normalize(evals: np.ndarray) -> np.ndarray:
+    """``log(l_i) - log(l_1)``: removes a uniform scale factor of the eigenvalues."""
+    lam = np.asarray(evals, dtype=np.float64)
+    if not (lam > 0).all():
+        raise SpecdescError(f"log normalization needs positive eigenvalues; smallest is {lam.min():.3g}")
+    return np.log(lam) - np.log(lam[0])
+
+
+@register_descriptor("lesi")
+class LESI(Descriptor):
+    """Spectrum of the heat-kernel graph Laplacian of the mesh's 1-ring edges.
+
+    The operator is ``L y = lambda D y`` with ``W_ij = exp(-|x_i - x_j|^2 / t)`` on mesh edges,
+    ``t = 2 dmax^2`` (``dmax`` the longest edge), ``D = diag(W 1)``, ``L = D - W``. The descriptor
+    drops one zero eigenvalue per connected component and keeps the next ``n_eigs``.
+
+    Because ``t`` scales with ``dmax^2``, the weights and hence the raw spectrum are exactly
+    invariant to uniform scaling; ``normalize=True`` additionally takes
+    ``log(l_i) - log(l_1)`` (the paper's normalization; its first entry is always 0).
+
+    Parameters
+    ----------
+    n_eigs : int, default 33
+        Nonzero eigenvalues kept (the paper's ``d = 33``).
+    normalize : bool, default True
+        Log-normalize (the paper's LESI); False gives the raw spectrum.
+    t : float, optional
+        Override the heat-kernel width ``t`` (absolute, in squared length units).
+
+    References
+    ----------
+    Bashiri, F. S., Rostami, R., Peissig, P., D'Souza, R. M., Yu, Z. "An Application of Manifold
+    Learning in Global Shape Descriptors." (Method, Sections 3.1-3.3; Algorithm 1.)
+    """
+
+    operator = "graph"
+
+    def __init__(self, n_eigs: int = 33, normalize: bool = True, t: float | None = None):
+        self.n_eigs = n_eigs
+        self.normalize = normalize
+        self.t = t
+
+    def check_params(self) -> None:
+        check_positive_int(self, "n_eigs")
+        if self.t is not None and not float(self.t) > 0:
+            raise SpecdescError(f"LESI: t must be positive, got {self.t!r}")
+
+    def operator_params(self):
+        return {"t": None if self.t is None else float(self.t)}
+
+    def n_eigs_required(self) -> int:
+        return int(self.n_eigs)
+
+    def compute(self, spectrum) -> np.ndarray:
+        lam = spectrum.nonzero(self.n_eigs)
+        return log_normalize(lam) if self.normalize else lam.copy()

@@ -1,0 +1,85 @@
+"""Shape-DNA: the beginning of the Laplace-Beltrami spectrum (Reuter, Wolter, Peinecke 2006)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+
+NORMALIZATIONS = ("none", "first", "area", "volume", "reweight")
+
+
+def normalize_evals(evals: np.ndarray, method: str = "none", *, area: float | None = None,
+                    volume: float | None = None) -> np.ndarray:
+    """Normalize nonzero eigenvalues ``evals`` (l_1, l_2, ...).
+
+    ``none``: unchanged. ``first``: divided by l_1. ``area``: times the surface area (the
+    spectrum of the same shape with unit area). ``volume``: times volume^(2/3) (closed meshes).
+    ``reweight``: l_i / i, LaPy's linear re-weighting.
+    """
+    lam = np.asarray(evals, dtype=np.float64)
+    if method == "none":
+        return lam.copy()
+    if method == "first":
+        if not lam[0] > 0:
+            raise SpecdescError(f"cannot divide by the first eigenvalue {lam[0]:.3g}")
+        return lam / lam[0]
+    if method == "area":
+        return lam * float(area)
+    if method == "volume":
+        if volume is None or not np.isfinite(volume) or volume <= 0:
+            raise SpecdescError("volume normalization needs a closed mesh with positive volume")
+        return lam * float(volume) ** (2.0 / 3.0)
+    if method == "reweight":
+        return lam / np.arange(1, len(lam) + 1)
+    raise SpecdescError(f"unknown normalization {method!r}; choose one of {', '.join(NORMALIZATIONS)}")
+
+
+@register_descriptor("shapedna")
+class ShapeDNA(Descriptor):
+    """The first ``n_eigs`` nonzero eigenvalues of the cotangent Laplace-Beltrami operator.
+
+    Solves ``A x = lambda B x`` with A the cotangent stiffness and B a mass matrix, drops one zero
+    eigenvalue per connected component. Raw eigenvalues scale as ``1/s^2`` under a uniform
+    scaling by ``s``; the normalizations remove that.
+
+    Parameters
+    ----------
+    n_eigs : int, default 33
+        Nonzero eigenvalues kept.
+    normalize : {"none", "first", "area", "volume", "reweight"}, default "none"
+        See :func:`normalize_evals`.
+    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
+        Mass matrix of the cotangent operator (barycentric equals LaPy's ``lump=True``).
+
+    References
+    ----------
+    Reuter, M., Wolter, F.-E., Peinecke, N. "Laplace-Beltrami spectra as 'Shape-DNA' of surfaces
+    and solids." Computer-Aided Design 38(4), 342-366 (2006).
+    """
+
+    operator = "cotangent"
+
+    def __init__(self, n_eigs: int = 33, normalize: str = "none", mass: str = "voronoi"):
+        self.n_eigs = n_eigs
+        self.normalize = normalize
+        self.mass = mass
+
+    def check_params(self) -> None:
+        check_positive_int(self, "n_eigs")
+        check_choice(self, "normalize", NORMALIZATIONS)
+        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
+
+    def operator_params(self):
+        return {"mass": self.mass}
+
+    def n_eigs_required(self) -> int:
+        return int(self.n_eigs)
+
+    def compute(self, spectrum) -> np.ndarray:
+        lam = spectrum.nonzero(self.n_eigs)
+        try:
+            return normalize_evals(lam, self.normalize, area=spectrum.area, volume=spectrum.volume)
+        except SpecdescError as exc:
+            raise SpecdescError(exc.fault, spectrum.source) from None

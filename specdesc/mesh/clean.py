@@ -1,0 +1,188 @@
+"""Mesh cleaning with a report of every step.
+
+The steps, in order:
+
+1. drop faces that repeat a vertex index (``[3, 7, 3]``);
+2. drop duplicate faces (the same vertex set, whatever the order or orientation);
+3. optionally (the cotangent path) drop zero-area faces, whose cotangents are infinite;
+4. remove unreferenced vertices, isolated ones included;
+5. count connected components of the edge graph.
+
+Each step is counted in a :class:`CleanReport`; nothing is silently changed.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .core import Mesh
+
+log = logging.getLogger(__name__)
+
+#: a triangle counts as zero-area when its area is at most this fraction of the mean triangle area
+ZERO_AREA_RTOL = 1e-12
+
+
+@dataclass(frozen=True)
+class CleanReport:
+    """What :func:`clean_mesh` did to a mesh.
+
+    Attributes
+    ----------
+    source : str or None
+        The mesh's name.
+    n_verts_in, n_faces_in : int
+        Sizes before cleaning.
+    n_verts, n_faces : int
+        Sizes after cleaning.
+    repeated_index_faces, duplicate_faces, zero_area_faces : int
+        Faces dropped by each rule.
+    unreferenced_verts : int
+        Vertices removed because no face uses them (isolated vertices included).
+    n_components : int
+        Connected components of the cleaned mesh's edge graph.
+    vertex_map : (n_verts_in,) int array
+        New index of each input vertex, -1 where removed.
+    """
+
+    source: str | None
+    n_verts_in: int
+    n_faces_in: int
+    n_verts: int
+    n_faces: int
+    repeated_index_faces: int = 0
+    duplicate_faces: int = 0
+    zero_area_faces: int = 0
+    unreferenced_verts: int = 0
+    n_components: int = 1
+    vertex_map: np.ndarray = field(default=None, repr=False, compare=False)
+
+    @property
+    def changed(self) -> bool:
+        return bool(self.repeated_index_faces or self.duplicate_faces or self.zero_area_faces or self.unreferenced_verts)
+
+    def messages(self) -> list[str]:
+        """One line per step that changed something, plus the component count when above one."""
+        out = []
+        if self.repeated_index_faces:
+            out.append(f"dropped {self.repeated_index_faces} faces with a repeated vertex index")
+        if self.duplicate_faces:
+            out.append(f"dropped {self.duplicate_faces} duplicate faces")
+        if self.zero_area_faces:
+            out.append(f"dropped {self.zero_area_faces} zero-area faces")
+        if self.unreferenced_verts:
+            out.append(f"removed {self.unreferenced_verts} unreferenced (isolated) vertices")
+        if self.n_components > 1:
+            out.append(f"{self.n_components} connected components")
+        return out
+
+    def as_dict(self) -> dict:
+        return {
+            "source": self.source,
+            "n_verts_in": self.n_verts_in,
+            "n_faces_in": self.n_faces_in,
+            "n_verts": self.n_verts,
+            "n_faces": self.n_faces,
+            "repeated_index_faces": self.repeated_index_faces,
+            "duplicate_faces": self.duplicate_faces,
+            "zero_area_faces": self.zero_area_faces,
+            "unreferenced_verts": self.unreferenced_verts,
+            "n_components": self.n_components,
+        }
+
+    def __str__(self) -> str:
+        msgs = self.messages()
+        return f"{self.source or 'mesh'}: " + ("; ".join(msgs) if msgs else "clean")
+
+
+def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: float = ZERO_AREA_RTOL) -> tuple[Mesh, CleanReport]:
+    """Clean ``mesh`` and report what was done.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    drop_zero_area : bool, default False
+        Also drop faces whose (triangulated) area is at most ``zero_area_rtol`` times the mean
+        triangle area. The cotangent operators need it; the graph operator does not.
+    zero_area_rtol : float, default 1e-12
+
+    Returns
+    -------
+    (Mesh, CleanReport)
+        The cleaned mesh (the input object itself when nothing changed) and the report.
+
+    Raises
+    ------
+    SpecdescError
+        When no face survives cleaning.
+    """
+    n_v0, n_f0 = mesh.n_verts, mesh.n_faces
+    src = mesh.name
+    d, o = mesh.face_data, mesh.face_offsets
+    sizes = mesh.face_sizes
+    face_id = np.repeat(np.arange(n_f0), sizes)
+
+    # 1. repeated indices inside a face: sort each face's indices, look for equal neighbours
+    order = np.lexsort((d, face_id))
+    sd = d[order]
+    same = (sd[1:] == sd[:-1]) & (face_id[order][1:] == face_id[order][:-1])
+    bad = np.zeros(n_f0, dtype=bool)
+    bad[face_id[order][1:][same]] = True
+    n_rep = int(bad.sum())
+    keep = ~bad
+
+    # 2. duplicate faces: identical sorted index tuples (per face size)
+    n_dup = 0
+    for k in np.unique(sizes[keep]):
+        sel = np.flatnonzero(keep & (sizes == k))
+        rows = np.sort(d[(o[sel][:, None] + np.arange(k)[None, :])], axis=1)
+        _, first = np.unique(rows, axis=0, return_index=True)
+        dup = np.ones(len(sel), dtype=bool)
+        dup[first] = False
+        n_dup += int(dup.sum())
+        keep[sel[dup]] = False
+
+    # 3. zero-area faces (area of the face's fan triangulation)
+    n_zero = 0
+    if drop_zero_area:
+        tri_area = mesh.triangle_areas()
+        face_area = np.bincount(np.repeat(np.arange(n_f0), sizes - 2), weights=tri_area, minlength=n_f0)
+        ref = face_area[keep].mean() if keep.any() else 0.0
+        zero = keep & (face_area <= zero_area_rtol * ref)
+        n_zero = int(zero.sum())
+        keep &= ~zero
+
+    if not keep.any():
+        raise SpecdescError("no valid face left after cleaning (all faces are degenerate)", src)
+    out = mesh if keep.all() else mesh.select_faces(keep)
+
+    # 4. unreferenced vertices
+    used = out.referenced()
+    n_unref = int((~used).sum())
+    if n_unref:
+        out, vmap = out.submesh_vertices(used)
+    else:
+        vmap = np.arange(n_v0)
+
+    # 5. components
+    n_comp, _ = out.components()
+    rep = CleanReport(
+        source=src,
+        n_verts_in=n_v0,
+        n_faces_in=n_f0,
+        n_verts=out.n_verts,
+        n_faces=out.n_faces,
+        repeated_index_faces=n_rep,
+        duplicate_faces=n_dup,
+        zero_area_faces=n_zero,
+        unreferenced_verts=n_unref,
+        n_components=n_comp,
+        vertex_map=vmap,
+    )
+    if rep.changed:
+        log.info("%s", rep)
+    return out, rep

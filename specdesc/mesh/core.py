@@ -1,0 +1,312 @@
+"""The immutable :class:`Mesh`: vertices plus triangle or polygon faces."""
+
+from __future__ import annotations
+
+import hashlib
+from functools import cached_property
+from typing import Sequence
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from ..errors import SpecdescError
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+class Mesh:
+    """A surface mesh with triangle or polygon faces. Immutable: operations return a new Mesh.
+
+    Faces are stored as one flat index array plus offsets (CSR), so quads and mixed polygons keep
+    their boundary edges; :attr:`triangles` gives a fan triangulation for the cotangent operators.
+
+    Parameters
+    ----------
+    verts : (n_verts, 3) array_like of float
+        Vertex positions; converted to float64.
+    faces : (n_faces, k) array_like of int, or sequence of sequences of int
+        Faces as vertex indices, all of one size ``k >= 3`` or polygons of mixed sizes.
+    name : str, optional
+        Where the mesh came from (a file path, usually); used in error messages.
+
+    Raises
+    ------
+    SpecdescError
+        On a wrong shape, NaN/inf coordinates, no faces, a face with fewer than 3 vertices or an
+        index out of range; the message names ``name`` and the fault.
+    """
+
+    def __init__(self, verts: np.ndarray, faces, *, name: str | None = None):
+        self.name = name
+        src = name or "mesh"
+        try:
+            v = np.array(verts, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise SpecdescError(f"vertices are not numeric: {exc}", src) from None
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise SpecdescError(f"verts should have shape (n_verts, 3), shape is {v.shape}", src)
+        if v.shape[0] == 0:
+            raise SpecdescError("mesh has no vertices", src)
+        bad = ~np.isfinite(v).all(axis=1)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise SpecdescError(
+                f"{int(bad.sum())} vertices have NaN or infinite coordinates (first: vertex {i} = {v[i].tolist()})",
+                src,
+            )
+        data, offsets = _faces_to_csr(faces, src)
+        if data.size and (data.min() < 0 or data.max() >= v.shape[0]):
+            j = int(np.flatnonzero((data < 0) | (data >= v.shape[0]))[0])
+            f = int(np.searchsorted(offsets, j, side="right") - 1)
+            raise SpecdescError(
+                f"face {f} has vertex index {int(data[j])} out of range [0, {v.shape[0] - 1}]", src
+            )
+        self._verts = _readonly(v)
+        self._face_data = _readonly(data)
+        self._face_offsets = _readonly(offsets)
+
+    # --- construction helpers -------------------------------------------------------------------
+    @classmethod
+    def _from_csr(cls, verts: np.ndarray, data: np.ndarray, offsets: np.ndarray, name: str | None) -> "Mesh":
+        """Internal constructor for already-validated arrays (no copies, no checks)."""
+        m = cls.__new__(cls)
+        m.name = name
+        m._verts = _readonly(np.ascontiguousarray(verts, dtype=np.float64))
+        m._face_data = _readonly(np.ascontiguousarray(data, dtype=np.int64))
+        m._face_offsets = _readonly(np.ascontiguousarray(offsets, dtype=np.int64))
+        return m
+
+    def with_verts(self, verts: np.ndarray) -> "Mesh":
+        """A new Mesh with the same faces and new vertex positions (validated)."""
+        v = np.array(verts, dtype=np.float64)
+        if v.shape != self._verts.shape:
+            raise SpecdescError(f"new verts have shape {v.shape}, expected {self._verts.shape}", self.name)
+        if not np.isfinite(v).all():
+            raise SpecdescError("new vertex positions contain NaN or infinite values", self.name)
+        return Mesh._from_csr(v, self._face_data, self._face_offsets, self.name)
+
+    def renamed(self, name: str | None) -> "Mesh":
+        return Mesh._from_csr(self._verts, self._face_data, self._face_offsets, name)
+
+    def select_faces(self, keep: np.ndarray) -> "Mesh":
+        """A new Mesh holding only the faces where the boolean mask ``keep`` is True."""
+        keep = np.asarray(keep, dtype=bool)
+        sizes = self.face_sizes
+        new_sizes = sizes[keep]
+        offsets = np.zeros(len(new_sizes) + 1, dtype=np.int64)
+        np.cumsum(new_sizes, out=offsets[1:])
+        data = self._face_data[np.repeat(keep, sizes)]
+        return Mesh._from_csr(self._verts, data, offsets, self.name)
+
+    def submesh_vertices(self, keep: np.ndarray) -> tuple["Mesh", np.ndarray]:
+        """Keep only the vertices in mask ``keep`` (faces must not use removed ones).
+
+        Returns the new Mesh and the map old index -> new index (-1 for removed vertices).
+        """
+        keep = np.asarray(keep, dtype=bool)
+        remap = np.full(self.n_verts, -1, dtype=np.int64)
+        remap[keep] = np.arange(int(keep.sum()))
+        data = remap[self._face_data]
+        if (data < 0).any():
+            raise SpecdescError("cannot remove vertices that faces still use", self.name)
+        return Mesh._from_csr(self._verts[keep], data, self._face_offsets, self.name), remap
+
+    # --- data -----------------------------------------------------------------------------------
+    @property
+    def verts(self) -> np.ndarray:
+        """(n_verts, 3) float64, read-only."""
+        return self._verts
+
+    @property
+    def n_verts(self) -> int:
+        return int(self._verts.shape[0])
+
+    @property
+    def n_faces(self) -> int:
+        return int(len(self._face_offsets) - 1)
+
+    @cached_property
+    def face_sizes(self) -> np.ndarray:
+        """(n_faces,) number of vertices of each face."""
+        return _readonly(np.diff(self._face_offsets))
+
+    @property
+    def is_triangular(self) -> bool:
+        return bool(self.n_faces == 0 or (self.face_sizes == 3).all())
+
+    @property
+    def faces(self):
+        """(n_faces, k) int64 when every face has k vertices, else a tuple of per-face index arrays."""
+        sizes = self.face_sizes
+        if self.n_faces and (sizes == sizes[0]).all():
+            return self._face_data.reshape(-1, int(sizes[0]))
+        return tuple(np.split(self._face_data, self._face_offsets[1:-1]))
+
+    @property
+    def face_data(self) -> np.ndarray:
+        """Flat vertex indices of all faces (CSR data); see :attr:`face_offsets`."""
+        return self._face_data
+
+    @property
+    def face_offsets(self) -> np.ndarray:
+        """(n_faces + 1,) offsets of each face in :attr:`face_data`."""
+        return self._face_offsets
+
+    @cached_property
+    def triangles(self) -> np.ndarray:
+        """(n_tris, 3) int64 fan triangulation of every face (triangles unchanged)."""
+        if self.is_triangular:
+            return _readonly(self._face_data.reshape(-1, 3).copy())
+        sizes = self.face_sizes
+        starts = self._face_offsets[:-1]
+        n_tri = sizes - 2
+        face_of_tri = np.repeat(np.arange(self.n_faces), n_tri)
+        # position of each triangle inside its face's fan: 0 .. size-3
+        local = np.arange(int(n_tri.sum())) - np.repeat(np.cumsum(n_tri) - n_tri, n_tri)
+        s = starts[face_of_tri]
+        tris = np.stack(
+            [self._face_data[s], self._face_data[s + local + 1], self._face_data[s + local + 2]], axis=1
+        )
+        return _readonly(tris)
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """(n_edges, 2) unique undirected edges (i < j) of the face boundaries (polygon sides only)."""
+        d = self._face_data
+        if d.size == 0:
+            return _readonly(np.zeros((0, 2), dtype=np.int64))
+        nxt = np.arange(1, d.size + 1)
+        ends = self._face_offsets[1:] - 1
+        nxt[ends] = self._face_offsets[:-1]  # close each polygon
+        a, b = d, d[nxt]
+        e = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
+        e = e[e[:, 0] != e[:, 1]]
+        e = np.unique(e, axis=0)
+        return _readonly(e)
+
+    def adjacency(self) -> sp.csr_matrix:
+        """(n_verts, n_verts) symmetric 0/1 vertex adjacency of :attr:`edges`."""
+        e = self.edges
+        n = self.n_verts
+        ones = np.ones(len(e), dtype=np.int8)
+        a = sp.coo_matrix((ones, (e[:, 0], e[:, 1])), shape=(n, n))
+        return (a + a.T).tocsr()
+
+    def components(self) -> tuple[int, np.ndarray]:
+        """(n_components, label per vertex) of the edge graph; an isolated vertex is its own component."""
+        n, labels = connected_components(self.adjacency(), directed=False)
+        return int(n), labels
+
+    def referenced(self) -> np.ndarray:
+        """(n_verts,) bool, True for vertices used by at least one face."""
+        used = np.zeros(self.n_verts, dtype=bool)
+        used[self._face_data] = True
+        return used
+
+    # --- geometry -------------------------------------------------------------------------------
+    def triangle_areas(self) -> np.ndarray:
+        """(n_tris,) area of each triangle of :attr:`triangles`."""
+        v, t = self._verts, self.triangles
+        cr = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
+        return 0.5 * np.linalg.norm(cr, axis=1)
+
+    @property
+    def area(self) -> float:
+        """Total surface area (of the fan triangulation)."""
+        return float(self.triangle_areas().sum())
+
+    @property
+    def bbox_diagonal(self) -> float:
+        return float(np.linalg.norm(self._verts.max(axis=0) - self._verts.min(axis=0)))
+
+    def is_closed(self) -> bool:
+        """True when every edge of the triangulation is shared by exactly two faces (no boundary)."""
+        t = self.triangles
+        if len(t) == 0:
+            return False
+        e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+        e.sort(axis=1)
+        _, counts = np.unique(e, axis=0, return_counts=True)
+        return bool((counts == 2).all())
+
+    def volume(self) -> float:
+        """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed."""
+        if not self.is_closed():
+            return float("nan")
+        v, t = self._verts, self.triangles
+        c = v.mean(axis=0)  # shift for accuracy; the signed volume of a closed mesh does not depend on it
+        a, b, d = v[t[:, 0]] - c, v[t[:, 1]] - c, v[t[:, 2]] - c
+        return float(abs(np.einsum("ij,ij->i", a, np.cross(b, d)).sum() / 6.0))
+
+    # --- identity -------------------------------------------------------------------------------
+    def fingerprint(self) -> str:
+        """SHA-256 of the vertex and face arrays; equal meshes have equal fingerprints."""
+        h = hashlib.sha256()
+        h.update(np.asarray(self._verts.shape, dtype=np.int64).tobytes())
+        h.update(self._verts.tobytes())
+        h.update(self._face_offsets.tobytes())
+        h.update(self._face_data.tobytes())
+        return h.hexdigest()
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Mesh):
+            return NotImplemented
+        return (
+            np.array_equal(self._verts, other._verts)
+            and np.array_equal(self._face_offsets, other._face_offsets)
+            and np.array_equal(self._face_data, other._face_data)
+        )
+
+    __hash__ = None  # mutable-looking container semantics: compare, do not hash; use fingerprint()
+
+    def __getstate__(self):
+        return {"name": self.name, "v": self._verts, "d": self._face_data, "o": self._face_offsets}
+
+    def __setstate__(self, state):
+        self.name = state["name"]
+        self._verts = _readonly(np.array(state["v"]))
+        self._face_data = _readonly(np.array(state["d"]))
+        self._face_offsets = _readonly(np.array(state["o"]))
+
+    def __repr__(self) -> str:
+        kind = "triangles" if self.is_triangular else "polygons"
+        nm = f", name={self.name!r}" if self.name else ""
+        return f"Mesh(n_verts={self.n_verts}, n_faces={self.n_faces} {kind}{nm})"
+
+
+def _faces_to_csr(faces, src: str) -> tuple[np.ndarray, np.ndarray]:
+    """Faces (2-D array or ragged sequence) -> (flat int64 indices, int64 offsets)."""
+    if isinstance(faces, np.ndarray) and faces.dtype != object:
+        f = faces
+        if f.ndim != 2:
+            raise SpecdescError(f"faces should have shape (n_faces, k), shape is {f.shape}", src)
+        if not np.issubdtype(f.dtype, np.integer):
+            if f.size and not np.all(np.mod(f, 1) == 0):
+                raise SpecdescError("face indices must be integers", src)
+        f = f.astype(np.int64)
+        if f.shape[0] == 0:
+            raise SpecdescError("mesh has no faces", src)
+        if f.shape[1] < 3:
+            raise SpecdescError(f"faces need at least 3 vertices, got {f.shape[1]}", src)
+        return f.reshape(-1).copy(), np.arange(0, f.size + 1, f.shape[1], dtype=np.int64)
+    polys: Sequence = list(faces)
+    if len(polys) == 0:
+        raise SpecdescError("mesh has no faces", src)
+    sizes = np.fromiter((len(p) for p in polys), dtype=np.int64, count=len(polys))
+    if (sizes < 3).any():
+        i = int(np.flatnonzero(sizes < 3)[0])
+        raise SpecdescError(f"face {i} has {int(sizes[i])} vertices; faces need at least 3", src)
+    try:
+        data = np.concatenate([np.asarray(p) for p in polys])
+    except (TypeError, ValueError) as exc:
+        raise SpecdescError(f"faces are not index lists: {exc}", src) from None
+    if not np.issubdtype(data.dtype, np.integer):
+        if not np.all(np.mod(data, 1) == 0):
+            raise SpecdescError("face indices must be integers", src)
+    offsets = np.zeros(len(sizes) + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    return data.astype(np.int64), offsets

@@ -1,0 +1,254 @@
+"""Reading and writing meshes, keeping polygon faces: OFF and OBJ (own readers), PLY (plyfile).
+
+plyfile reads PLY (ASCII and binary) robustly with its face lists. meshio was tried and left: its
+OFF reader accepts triangles only, its PLY reader loops forever on a header cut short, and its OBJ
+reader rejects files with fewer texture coordinates than vertices. OFF is the format of TOSCA and SHREC'07,
+so the small OFF reader here keeps quads and mixed polygons, ignores per-vertex and per-face
+colours and comments, and says which line is at fault.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .core import Mesh
+
+SUPPORTED = (".off", ".ply", ".obj")
+
+PathLike = str | os.PathLike
+
+
+def read_mesh(path: PathLike) -> Mesh:
+    """Read a mesh from an OFF, PLY or OBJ file, keeping polygon faces.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The file; its suffix picks the format.
+
+    Returns
+    -------
+    Mesh
+        With ``name`` set to the path.
+
+    Raises
+    ------
+    SpecdescError
+        The file is missing, of an unknown format, malformed (truncated, non-numeric, a face index
+        out of range), has NaN/inf coordinates or no faces. The message names the file.
+    """
+    p = Path(path)
+    src = str(p)
+    if not p.is_file():
+        raise SpecdescError("file not found" if not p.exists() else "not a regular file", src)
+    ext = p.suffix.lower()
+    if ext == ".off":
+        verts, faces = _read_off(p)
+    elif ext == ".ply":
+        verts, faces = _read_ply(p)
+    elif ext == ".obj":
+        verts, faces = _read_obj(p)
+    else:
+        raise SpecdescError(f"unknown mesh format {ext!r}; supported: {', '.join(SUPPORTED)}", src)
+    return Mesh(verts, faces, name=src)
+
+
+def write_mesh(mesh: Mesh, path: PathLike) -> Path:
+    """Write ``mesh`` as OFF (ASCII, polygons kept), PLY or OBJ (through meshio). Returns the path."""
+    p = Path(path)
+    ext = p.suffix.lower()
+    if ext == ".off":
+        _write_off(mesh, p)
+    elif ext == ".ply":
+        _write_ply(mesh, p)
+    elif ext == ".obj":
+        _write_obj(mesh, p)
+    else:
+        raise SpecdescError(f"unknown mesh format {ext!r}; supported: {', '.join(SUPPORTED)}", str(p))
+    return p
+
+
+def _read_off(p: Path) -> tuple[np.ndarray, list]:
+    src = str(p)
+    try:
+        text = p.read_text(encoding="utf-8", errors="strict")
+    except UnicodeDecodeError:
+        raise SpecdescError("not an ASCII OFF file (binary OFF is not supported)", src) from None
+    # (line number, tokens) of every non-empty line, comments removed
+    lines: list[tuple[int, list[str]]] = []
+    for no, raw in enumerate(text.splitlines(), start=1):
+        body = raw.split("#", 1)[0].split()
+        if body:
+            lines.append((no, body))
+    if not lines:
+        raise SpecdescError("empty file", src)
+    no, head = lines[0]
+    kw = head[0].upper()
+    if not kw.endswith("OFF") or set(kw[:-3]) - set("STCN"):
+        raise SpecdescError(f"not an OFF file: line {no} starts with {head[0]!r}, expected 'OFF'", src)
+    rest = head[1:]
+    pos = 1
+    if len(rest) < 2:  # counts on the next line
+        if len(lines) < 2:
+            raise SpecdescError("truncated: no vertex/face counts after the OFF header", src)
+        no, rest = lines[1]
+        pos = 2
+    try:
+        n_verts, n_faces = int(rest[0]), int(rest[1])
+    except (ValueError, IndexError):
+        raise SpecdescError(f"line {no}: expected 'n_verts n_faces n_edges', got {' '.join(rest)!r}", src) from None
+    if n_verts < 0 or n_faces < 0:
+        raise SpecdescError(f"line {no}: negative counts {n_verts} {n_faces}", src)
+    vlines = lines[pos : pos + n_verts]
+    flines = lines[pos + n_verts : pos + n_verts + n_faces]
+    if len(vlines) < n_verts:
+        raise SpecdescError(f"truncated: header declares {n_verts} vertices, file has {len(vlines)}", src)
+    if len(flines) < n_faces:
+        raise SpecdescError(
+            f"truncated: header declares {n_faces} faces, file has {len(flines)} face lines", src
+        )
+    try:
+        verts = np.array([t[:3] for _, t in vlines], dtype=np.float64)
+    except ValueError:
+        for no, t in vlines:
+            if len(t) < 3:
+                raise SpecdescError(f"line {no}: a vertex needs 3 coordinates, got {' '.join(t)!r}", src) from None
+            try:
+                [float(x) for x in t[:3]]
+            except ValueError:
+                raise SpecdescError(f"line {no}: vertex coordinates are not numbers: {' '.join(t)!r}", src) from None
+        raise  # pragma: no cover
+    if verts.ndim != 2 or verts.shape[1] != 3:
+        bad = next(no for no, t in vlines if len(t) < 3)
+        raise SpecdescError(f"line {bad}: a vertex needs 3 coordinates", src)
+    faces: list[list[int]] = []
+    for no, t in flines:
+        try:
+            k = int(t[0])
+            idx = [int(x) for x in t[1 : 1 + k]]
+        except ValueError:
+            raise SpecdescError(f"line {no}: face indices are not integers: {' '.join(t)!r}", src) from None
+        if k < 3 or len(idx) < k:
+            raise SpecdescError(
+                f"line {no}: face declares {k} vertices but lists {len(idx)}"
+                if len(idx) < k
+                else f"line {no}: a face needs at least 3 vertices, got {k}",
+                src,
+            )
+        faces.append(idx)
+    if n_faces == 0:
+        raise SpecdescError("mesh has no faces", src)
+    # uniform faces: hand Mesh a 2-D array (fast path)
+    if all(len(f) == len(faces[0]) for f in faces):
+        return verts, np.asarray(faces, dtype=np.int64)
+    return verts, faces
+
+
+def _read_ply(p: Path) -> tuple[np.ndarray, list]:
+    import plyfile
+
+    src = str(p)
+    try:
+        ply = plyfile.PlyData.read(str(p))
+        v = ply["vertex"].data
+        verts = np.column_stack([v["x"], v["y"], v["z"]]).astype(np.float64)
+    except Exception as exc:  # plyfile's parse errors, missing elements or properties
+        raise SpecdescError(f"cannot read PLY: {type(exc).__name__}: {exc}", src) from None
+    names = [e.name for e in ply.elements]
+    if "face" not in names or ply["face"].count == 0:
+        raise SpecdescError("mesh has no faces", src)
+    fd = ply["face"].data
+    prop = next((n for n in ("vertex_indices", "vertex_index") if n in fd.dtype.names), None)
+    if prop is None:
+        raise SpecdescError(f"PLY faces have no vertex_indices property (have: {', '.join(fd.dtype.names)})", src)
+    return verts, [np.asarray(f, dtype=np.int64) for f in fd[prop]]
+
+
+def _read_obj(p: Path) -> tuple[np.ndarray, list]:
+    """Wavefront OBJ: ``v x y z [w]`` and ``f i[/t][/n] ...`` lines; negative indices count back.
+
+    Texture, normal, group and material lines are ignored (meshio's OBJ reader rejects files whose
+    texture-coordinate count differs from the vertex count, which is most textured OBJs).
+    """
+    src = str(p)
+    try:
+        text = p.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise SpecdescError(f"cannot read OBJ: {exc}", src) from None
+    verts: list[list[str]] = []
+    faces: list[list[int]] = []
+    for no, raw in enumerate(text.splitlines(), start=1):
+        t = raw.split("#", 1)[0].split()
+        if not t:
+            continue
+        if t[0] == "v":
+            if len(t) < 4:
+                raise SpecdescError(f"line {no}: a vertex needs 3 coordinates, got {raw.strip()!r}", src)
+            verts.append(t[1:4])
+        elif t[0] == "f":
+            try:
+                idx = [int(x.split("/", 1)[0]) for x in t[1:]]
+            except ValueError:
+                raise SpecdescError(f"line {no}: face indices are not integers: {raw.strip()!r}", src) from None
+            if len(idx) < 3:
+                raise SpecdescError(f"line {no}: a face needs at least 3 vertices, got {len(idx)}", src)
+            if 0 in idx:
+                raise SpecdescError(f"line {no}: OBJ indices start at 1, found 0", src)
+            n = len(verts)
+            faces.append([i - 1 if i > 0 else n + i for i in idx])
+    try:
+        v = np.array(verts, dtype=np.float64).reshape(-1, 3)
+    except ValueError:
+        raise SpecdescError("vertex coordinates are not numbers", src) from None
+    if not faces:
+        raise SpecdescError("mesh has no faces", src)
+    return v, faces
+
+
+def _face_lists(mesh: Mesh) -> list[np.ndarray]:
+    return np.split(np.asarray(mesh.face_data), mesh.face_offsets[1:-1])
+
+
+def _write_ply(mesh: Mesh, p: Path) -> None:
+    import plyfile
+
+    v = np.empty(mesh.n_verts, dtype=[("x", "f8"), ("y", "f8"), ("z", "f8")])
+    v["x"], v["y"], v["z"] = mesh.verts.T
+    f = np.empty(mesh.n_faces, dtype=[("vertex_indices", "O")])
+    f["vertex_indices"] = [a.astype(np.int32) for a in _face_lists(mesh)]
+    plyfile.PlyData(
+        [plyfile.PlyElement.describe(v, "vertex"),
+         plyfile.PlyElement.describe(f, "face", val_types={"vertex_indices": "i4"}, len_types={"vertex_indices": "u1"})],
+        text=False,
+    ).write(str(p))
+
+
+def _write_obj(mesh: Mesh, p: Path) -> None:
+    out = io.StringIO()
+    np.savetxt(out, mesh.verts, fmt="v %.17g %.17g %.17g")
+    for face in _face_lists(mesh):
+        out.write("f " + " ".join(str(i + 1) for i in face.tolist()) + "\n")
+    p.write_text(out.getvalue())
+
+
+def _write_off(mesh: Mesh, p: Path) -> None:
+    out = io.StringIO()
+    out.write(f"OFF\n{mesh.n_verts} {mesh.n_faces} 0\n")
+    np.savetxt(out, mesh.verts, fmt="%.17g")
+    d, o = mesh.face_data, mesh.face_offsets
+    if mesh.n_faces and (mesh.face_sizes == mesh.face_sizes[0]).all():
+        k = int(mesh.face_sizes[0])
+        f = np.column_stack([np.full(mesh.n_faces, k), d.reshape(-1, k)])
+        np.savetxt(out, f, fmt="%d")
+    else:
+        for i in range(mesh.n_faces):
+            face = d[o[i] : o[i + 1]]
+            out.write(f"{len(face)} " + " ".join(map(str, face.tolist())) + "\n")
+    tmp = p.with_name(p.name + ".tmp")
+    tmp.write_text(out.getvalue())
+    os.replace(tmp, p)

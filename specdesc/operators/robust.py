@@ -1,0 +1,34 @@
+"""The intrinsic-Delaunay ("robust") Laplacian of Sharp & Crane (2020), an optional dependency."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._optional import require
+from . import register_operator
+
+
+@register_operator("robust")
+def robust(mesh, *, mollify_factor: float = 1e-5):
+    """Robust Laplacian and lumped mass for nonmanifold and badly triangulated meshes.
+
+    Sharp, N. and Crane, K. (2020), "A Laplacian for Nonmanifold Triangle Meshes", SGP. Needs the
+    ``robust-laplacian`` package (``pip install robust-laplacian`` or ``specdesc[robust]``).
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Polygons are fan-triangulated.
+    mollify_factor : float, default 1e-5
+        Intrinsic mollification amount, relative to the mean edge length.
+
+    Returns
+    -------
+    A : (n, n) sparse, positive semidefinite
+    B : (n, n) sparse diagonal, lumped mass
+    """
+    rl = require("robust_laplacian", "robust-laplacian")
+    L, M = rl.mesh_laplacian(
+        np.ascontiguousarray(mesh.verts), np.ascontiguousarray(mesh.triangles), mollify_factor=mollify_factor
+    )
+    return L, M

@@ -1,0 +1,328 @@
+"""The eigen-backend: the only code in specdesc that calls an eigensolver.
+
+``eigensolve(A, B, k)`` returns the ``k`` smallest eigenvalues of ``A x = lambda B x`` in ascending
+order (and B-orthonormal eigenvectors when asked), for ``A`` symmetric positive semidefinite and
+``B`` symmetric positive definite.
+
+Method
+------
+* Small problems (``n <= DENSE_MAX``) go to LAPACK (``scipy.linalg.eigh``), exact and fast there.
+* Larger ones use shift-invert Lanczos (ARPACK through ``scipy.sparse.linalg.eigsh``) with the
+  shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below zero relative to the matrices' own
+  scale, over a sparse Cholesky factorization of ``A - sigma B``: cholespy (a wheel bundling
+  CHOLMOD) first, scikit-sparse's CHOLMOD when it imports, SuperLU as the last resort.
+* ARPACK can miss one copy of a repeated eigenvalue. The solve asks for ``k + margin``
+  eigenpairs and keeps ``k``; with ``check=True`` the count is verified by Sylvester's law of
+  inertia (:func:`count_below`) at a spectral gap past ``k`` and the solve is retried with a
+  doubled margin on a mismatch.
+* The ``n_zero`` smallest eigenvalues (one per connected component, counted by the caller from
+  the graph) are set to exactly zero.
+* A fixed start vector makes results repeatable; BLAS and OpenMP run single-threaded during a
+  solve (parallelism belongs across shapes).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+from scipy.sparse.linalg import LinearOperator, eigsh, splu
+
+from .._optional import available
+from ..errors import SpecdescError
+
+log = logging.getLogger(__name__)
+
+#: problems up to this size are solved densely
+DENSE_MAX = 1200
+#: relative shift below zero, times mean(diag A / diag B)
+SIGMA_REL = 1e-8
+FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
+
+
+@dataclass
+class SolveInfo:
+    """How one solve went: method, factorization, shift, operator applications, margin, checks."""
+
+    method: str = ""
+    factorization: str = ""
+    sigma: float = 0.0
+    n_solves: int = 0
+    margin: int = 0
+    retries: int = 0
+    inertia_checked: bool = False
+
+
+def default_margin(k: int) -> int:
+    """Extra eigenpairs requested beyond ``k`` (then discarded) to guard against missed copies."""
+    return max(5, k // 6)
+
+
+def eigensolve(
+    A,
+    B,
+    k: int,
+    *,
+    vectors: bool = False,
+    n_zero: int | None = None,
+    sigma: float | None = None,
+    margin: int | None = None,
+    check: bool = False,
+    factorization: str = "auto",
+    tol: float = 0.0,
+    threads: int | None = 1,
+    max_retries: int = 3,
+    info: SolveInfo | None = None,
+):
+    """The ``k`` smallest eigenpairs of ``A x = lambda B x``.
+
+    Parameters
+    ----------
+    A : (n, n) sparse, symmetric positive semidefinite
+    B : (n, n) sparse, symmetric positive definite
+    k : int
+        How many eigenvalues, the zero modes included; ``1 <= k <= n``.
+    vectors : bool, default False
+        Also return eigenvectors, B-orthonormal.
+    n_zero : int, optional
+        Number of exact zero eigenvalues (connected components). Default: the connected
+        components of A's sparsity graph.
+    sigma : float, optional
+        Shift (negative). Default ``-SIGMA_REL * mean(diag A / diag B)``.
+    margin : int, optional
+        Extra eigenpairs computed and discarded; default :func:`default_margin`.
+    check : bool, default False
+        Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
+        missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
+    factorization : {"auto", "cholespy", "cholmod", "superlu"}
+    tol : float, default 0 (machine precision)
+        ARPACK's relative tolerance.
+    threads : int or None, default 1
+        BLAS/OpenMP threads during the solve (None leaves them as they are).
+    info : SolveInfo, optional
+        Filled in with what the solve did.
+
+    Returns
+    -------
+    evals : (k,) float64, ascending, the first ``n_zero`` exactly 0
+    evecs : (n, k) float64 or None
+    """
+    info = info if info is not None else SolveInfo()
+    A = sp.csc_matrix(A, dtype=np.float64)
+    B = sp.csc_matrix(B, dtype=np.float64)
+    n = A.shape[0]
+    if A.shape != (n, n) or B.shape != (n, n):
+        raise SpecdescError(f"A and B must be square and of one size, got {A.shape} and {B.shape}")
+    if not 1 <= k <= n:
+        raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; at most {n} exist")
+    if factorization not in FACTORIZATIONS:
+        raise SpecdescError(f"unknown factorization {factorization!r}; choose one of {', '.join(FACTORIZATIONS)}")
+    if n_zero is None:
+        n_zero = connected_components(A, directed=False)[0]
+    n_zero = min(int(n_zero), k)
+
+    with _thread_limit(threads):
+        if n <= DENSE_MAX:
+            evals, evecs = _dense(A, B, k, vectors)
+            info.method = "dense"
+        elif k > n - 2:
+            raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; the sparse solver gives at most {n - 2}")
+        else:
+            margin = default_margin(k) if margin is None else int(margin)
+            for attempt in range(max_retries + 1):
+                m = min(k + margin, n - 1)
+                info.margin, info.retries = m - k, attempt
+                evals, evecs = _shift_invert(A, B, m, vectors, sigma, factorization, tol, info)
+                if not check or m == k:
+                    break
+                ok = _inertia_consistent(A, B, evals, k, info)
+                if ok:
+                    break
+                log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d", 2 * margin)
+                margin *= 2
+            else:
+                raise SpecdescError(
+                    f"the eigensolver kept missing eigenvalues after {max_retries} retries (margin {margin})"
+                )
+            evals, evecs = evals[:k], (evecs[:, :k] if vectors else None)
+    evals = np.array(evals, dtype=np.float64)
+    evals[:n_zero] = 0.0
+    neg = evals[n_zero:] < 0
+    if neg.any():
+        worst = float(evals[n_zero:][neg].min())
+        scale = float(abs(evals[-1])) or 1.0
+        if worst < -1e-8 * scale:
+            raise SpecdescError(
+                f"eigenvalue {worst:.3g} is negative beyond round-off: the operator is not positive "
+                f"semidefinite or has more zero modes than the {n_zero} connected components"
+            )
+        evals[n_zero:][neg] = 0.0
+    return evals, evecs
+
+
+def _dense(A, B, k, vectors):
+    a, b = A.toarray(), B.toarray()
+    if vectors:
+        w, v = sla.eigh(a, b, subset_by_index=[0, k - 1])
+        return w, v
+    return sla.eigh(a, b, eigvals_only=True, subset_by_index=[0, k - 1]), None
+
+
+def _start_vector(n: int) -> np.ndarray:
+    return np.random.default_rng(20260101).uniform(0.5, 1.5, n)
+
+
+def _shift_invert(A, B, m, vectors, sigma, factorization, tol, info):
+    n = A.shape[0]
+    if sigma is None:
+        ratio = A.diagonal() / B.diagonal()
+        scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
+        sigma = -SIGMA_REL * (scale if scale > 0 else 1.0)
+    info.sigma = float(sigma)
+    solve, name = factorize((A - sigma * B).tocsc(), factorization)
+    info.factorization = name
+
+    def matvec(x):
+        info.n_solves += 1
+        return solve(x)
+
+    op = LinearOperator((n, n), matvec=matvec, matmat=solve, dtype=np.float64)
+    try:
+        res = eigsh(A, k=m, M=B, sigma=sigma, which="LM", OPinv=op, v0=_start_vector(n), tol=tol,
+                    return_eigenvectors=vectors)
+    except Exception as exc:  # ARPACK non-convergence and friends
+        raise SpecdescError(f"the eigensolver failed: {type(exc).__name__}: {exc}") from None
+    info.method = "shift-invert"
+    if vectors:
+        w, v = res
+        order = np.argsort(w)
+        return w[order], v[:, order]
+    return np.sort(res), None
+
+
+# --- factorizations --------------------------------------------------------------------------------
+def factorize(M: sp.csc_matrix, method: str = "auto"):
+    """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
+
+    ``auto`` tries cholespy, then scikit-sparse's CHOLMOD, then SuperLU. A Cholesky factor is
+    accepted only when a test solve has a small residual. Returns ``(solve, name)``.
+    """
+    order = {"auto": ["cholespy", "cholmod", "superlu"]}.get(method, [method])
+    errors = []
+    for name in order:
+        if name == "cholmod" and not available("sksparse.cholmod"):
+            if method == "cholmod":
+                raise SpecdescError("factorization 'cholmod' needs scikit-sparse: pip install scikit-sparse")
+            continue
+        try:
+            solve = _FACTORIZERS[name](M)
+        except Exception as exc:
+            errors.append(f"{name}: {type(exc).__name__}: {exc}")
+            continue
+        if name != "superlu" and not _residual_ok(M, solve):
+            errors.append(f"{name}: inaccurate factor (matrix not positive definite?)")
+            continue
+        return solve, name
+    raise SpecdescError("could not factorize the shifted operator: " + "; ".join(errors))
+
+
+def _cholespy(M):
+    from cholespy import CholeskySolverD, MatrixType
+
+    n = M.shape[0]
+    M = M.tocsc()
+    M.sort_indices()
+    fac = CholeskySolverD(n, M.indptr.astype(np.int32), M.indices.astype(np.int32),
+                          np.ascontiguousarray(M.data), MatrixType.CSC)
+
+    def solve(b):
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        fac.solve(b, x)
+        return x
+
+    return solve
+
+
+def _cholmod(M):
+    from sksparse.cholmod import cholesky
+
+    fac = cholesky(M.tocsc())
+    return lambda b: fac(np.asarray(b, dtype=np.float64))
+
+
+def _superlu(M):
+    lu = splu(M.tocsc())
+    return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
+
+
+_FACTORIZERS = {"cholespy": _cholespy, "cholmod": _cholmod, "superlu": _superlu}
+
+
+def _residual_ok(M, solve) -> bool:
+    b = _start_vector(M.shape[0])
+    x = solve(b)
+    if not np.isfinite(x).all():
+        return False
+    r = np.linalg.norm(M @ x - b) / np.linalg.norm(b)
+    return bool(r < 1e-6)
+
+
+# --- Sylvester inertia ---------------------------------------------------------------------------
+def count_below(A, B, tau: float) -> int:
+    """Number of eigenvalues of ``A x = lambda B x`` below ``tau`` (Sylvester's law of inertia).
+
+    Counts the negative pivots of an ``LDL^T`` factorization of ``A - tau B``: SuperLU with a
+    symmetric fill-reducing permutation and diagonal pivots only (so ``U = D L^T``), or LAPACK's
+    Bunch-Kaufman ``ldl`` for small matrices. ``tau`` should lie in a spectral gap.
+    """
+    M = (sp.csc_matrix(A) - tau * sp.csc_matrix(B)).tocsc()
+    n = M.shape[0]
+    if n <= DENSE_MAX:
+        _, d, _ = sla.ldl(M.toarray())
+        return int(np.sum(np.linalg.eigvalsh(d) < 0))  # d is block diagonal (1x1 and 2x2)
+    lu = splu(M, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise SpecdescError("inertia count failed: SuperLU pivoted off the diagonal")
+    return int(np.sum(lu.U.diagonal() < 0))
+
+
+def _inertia_consistent(A, B, evals, k, info) -> bool:
+    """Check that exactly ``j`` eigenvalues lie below a gap at index ``j >= k`` of ``evals``."""
+    ev = np.asarray(evals)
+    m = len(ev)
+    if m <= k:
+        return True
+    lo = ev[k - 1 : m - 1]
+    hi = ev[k:m]
+    rel = (hi - lo) / np.maximum(np.abs(hi), 1e-300)
+    j = k + int(np.argmax(rel))  # cut at the widest relative gap after the k-th value
+    tau = 0.5 * (ev[j - 1] + ev[j])
+    below = count_below(A, B, tau)
+    info.inertia_checked = True
+    if below != j:
+        log.info("inertia: %d eigenvalues below %.6g, solver found %d", below, tau, j)
+    return below == j
+
+
+class _thread_limit:
+    def __init__(self, threads):
+        self.threads = threads
+        self._ctx = None
+
+    def __enter__(self):
+        if self.threads is not None:
+            from threadpoolctl import threadpool_limits
+
+            self._ctx = threadpool_limits(limits=self.threads)
+            self._ctx.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self._ctx is not None:
+            self._ctx.__exit__(*exc)
+        return False

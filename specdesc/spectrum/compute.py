@@ -1,0 +1,131 @@
+"""From a mesh to its Spectrum: clean, assemble the operator, solve once, cache."""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..mesh.clean import clean_mesh
+from ..mesh.core import Mesh
+from ..operators import get_operator
+from .backend import eigensolve
+from .cache import SpectrumCache, spectrum_key
+from .record import Spectrum
+
+log = logging.getLogger(__name__)
+
+CacheArg = bool | str | os.PathLike | SpectrumCache | None
+
+
+def resolve_cache(cache: CacheArg) -> SpectrumCache | None:
+    """``True``: the default cache directory; ``False``/``None``: no cache; a path or a SpectrumCache."""
+    if cache is True:
+        return SpectrumCache()
+    if cache is False or cache is None:
+        return None
+    if isinstance(cache, SpectrumCache):
+        return cache
+    return SpectrumCache(cache)
+
+
+def as_mesh(mesh_or_path) -> Mesh:
+    if isinstance(mesh_or_path, Mesh):
+        return mesh_or_path
+    if isinstance(mesh_or_path, (str, os.PathLike)):
+        from ..mesh.io import read_mesh
+
+        return read_mesh(mesh_or_path)
+    raise SpecdescError(f"expected a Mesh or a file path, got {type(mesh_or_path).__name__}")
+
+
+def compute_spectrum(
+    mesh: Mesh,
+    operator: str = "cotangent",
+    *,
+    k: int | None = None,
+    n_nonzero: int | None = None,
+    vectors: bool = False,
+    cache: CacheArg = True,
+    check: bool = False,
+    solver: dict[str, Any] | None = None,
+    **operator_params: Any,
+) -> Spectrum:
+    """Spectrum of ``operator`` on ``mesh`` after cleaning.
+
+    Give either ``k`` (eigenvalues in all, zero modes included) or ``n_nonzero`` (eigenvalues after
+    the zero modes, one per connected component).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    operator : str, default "cotangent"
+        A registered operator: "cotangent", "graph", "robust".
+    k, n_nonzero : int
+    vectors : bool, default False
+        Also compute B-orthonormal eigenvectors.
+    cache : bool, path or SpectrumCache, default True
+        Where cached spectra live (True: ``$SPECDESC_CACHE`` or ``~/.cache/specdesc``).
+    check : bool, default False
+        Verify the eigenvalue count by Sylvester's law of inertia (see the backend).
+    solver : dict, optional
+        Extra keyword arguments for :func:`specdesc.spectrum.backend.eigensolve`.
+    **operator_params
+        The operator's parameters (``mass=`` for cotangent, ``t=`` for graph).
+    """
+    if (k is None) == (n_nonzero is None):
+        raise SpecdescError("give exactly one of k (all eigenvalues) or n_nonzero (after the zero modes)")
+    want = k if k is not None else n_nonzero
+    if not isinstance(want, (int, np.integer)) or want < 1:
+        raise SpecdescError(f"the number of eigenvalues must be a positive integer, got {want!r}")
+    op = get_operator(operator)
+    params = op.resolve(operator_params)
+    store = resolve_cache(cache)
+    key = None
+    if store is not None:
+        key = spectrum_key(mesh.fingerprint(), op.name, params, {"drop_zero_area": op.drop_zero_area})
+        hit = store.load(key, n_nonzero=n_nonzero, k=k, vectors=vectors)
+        if hit is not None:
+            return replace(hit, source=mesh.name)
+    try:
+        spec = _solve(mesh, op, params, k, n_nonzero, vectors, check, solver or {})
+    except SpecdescError as exc:
+        if exc.source is None and mesh.name:
+            raise SpecdescError(exc.fault, mesh.name) from exc
+        raise
+    if store is not None:
+        try:
+            store.store(key, spec)
+        except OSError as exc:
+            log.warning("could not write the spectrum cache at %s: %s", store.root, exc)
+    return spec
+
+
+def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
+    cleaned, report = clean_mesh(mesh, drop_zero_area=op.drop_zero_area)
+    c = report.n_components
+    total = k if k is not None else c + n_nonzero
+    if total > cleaned.n_verts:
+        asked = f"{total} eigenvalues" if k is not None else f"{n_nonzero} nonzero eigenvalues (+{c} zero modes)"
+        raise SpecdescError(
+            f"asked for {asked}, but the mesh has only {cleaned.n_verts} vertices after cleaning", mesh.name
+        )
+    A, B = op(cleaned, **params)
+    evals, evecs = eigensolve(A, B, total, vectors=vectors, n_zero=c, check=check, **solver)
+    return Spectrum(
+        evals=evals,
+        evecs=evecs,
+        mass=np.asarray(B.sum(axis=1)).ravel(),
+        n_components=c,
+        area=cleaned.area,
+        volume=cleaned.volume(),
+        n_verts=cleaned.n_verts,
+        operator=op.name,
+        params=params,
+        source=mesh.name,
+        cleaning=report.as_dict(),
+    )
