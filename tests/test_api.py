@@ -1,0 +1,59 @@
+import numpy as np
+import pytest
+
+import specdesc
+from specdesc import SpecdescError, describe, describe_many
+from specdesc.mesh.shapes import blob
+from specdesc.spectrum import compute as compute_mod
+
+
+def test_descriptors_sharing_an_operator_share_one_solve(monkeypatch):
+    calls = []
+    real = compute_mod.eigensolve
+
+    def wrapped(A, B, k, **kw):
+        calls.append((A.shape[0], k, kw.get("vectors")))
+        return real(A, B, k, **kw)
+
+    monkeypatch.setattr(compute_mod, "eigensolve", wrapped)
+    m = blob(3, seed=71)
+    names = ["shapedna", "shapedna_normalized", "cshapedna", "gps", "lesi"]
+    out = describe_many(m, names, cache=False)
+    assert list(out) == names
+    # one cotangent solve sized for cshapedna (66 + 1) with vectors for gps, one graph solve
+    assert sorted(calls) == sorted([(m.n_verts, 67, True), (m.n_verts, 34, False)])
+    for name in names:  # and each equals the descriptor computed alone
+        np.testing.assert_allclose(out[name], describe(m, name, cache=False), rtol=1e-9, atol=1e-12)
+
+
+def test_different_operator_parameters_do_not_share(monkeypatch):
+    calls = []
+    real = compute_mod.eigensolve
+    monkeypatch.setattr(compute_mod, "eigensolve", lambda A, B, k, **kw: calls.append(k) or real(A, B, k, **kw))
+    describe_many(blob(2, seed=72), {"v": "shapedna", "b": specdesc.build_descriptor("shapedna", mass="barycentric")},
+                  cache=False)
+    assert len(calls) == 2
+
+
+def test_describe_accepts_paths_and_repeated_names(tmp_path):
+    m = blob(2, seed=73)
+    p = specdesc.write_mesh(m, tmp_path / "m.ply")
+    np.testing.assert_allclose(describe(p, "lesi", cache=False), describe(m, "lesi", cache=False), rtol=1e-9)
+    out = describe_many(m, ["lesi", specdesc.build_descriptor("lesi", normalize=False)], cache=False)
+    assert list(out) == ["lesi", "lesi#2"]
+
+
+def test_spectrum_record():
+    m = blob(3, seed=74)
+    s = specdesc.spectrum(m, "graph", k=10, vectors=True, cache=False)
+    assert s.k == 10 and s.n_components == 1 and s.evecs.shape == (m.n_verts, 10)
+    assert s.n_verts == m.n_verts and s.area == pytest.approx(m.area) and s.volume == pytest.approx(m.volume())
+    from specdesc.operators import get_operator
+
+    np.testing.assert_allclose(s.mass, get_operator("graph")(m)[1].diagonal(), rtol=1e-14)  # the degrees
+    with pytest.raises(SpecdescError, match="holds 9 nonzero"):
+        s.nonzero(12)
+    with pytest.raises(SpecdescError, match="exactly one"):
+        specdesc.compute_spectrum(m, "graph", k=3, n_nonzero=3)
+    with pytest.raises(SpecdescError, match="expected a Mesh"):
+        describe(42, "lesi")

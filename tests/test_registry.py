@@ -1,0 +1,105 @@
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import specdesc
+from specdesc import DESCRIPTORS, Descriptor, SpecdescError
+from specdesc.registry import Registry
+
+
+def test_unknown_name_lists_known_names_and_closest():
+    with pytest.raises(SpecdescError) as ei:
+        DESCRIPTORS.get("shapedan")
+    msg = str(ei.value)
+    assert "lesi" in msg and "gps" in msg and "Did you mean 'shapedna'" in msg
+
+
+def test_duplicates_and_bad_names_are_errors():
+    r = Registry("thing")
+    r.add("a", 1)
+    r.add("a", 1)  # the same object again is harmless (module reloads)
+    with pytest.raises(SpecdescError, match="already registered"):
+        r.add("a", 2)
+    with pytest.raises(SpecdescError, match="lowercase"):
+        r.add("Bad", 3)
+    with pytest.raises(SpecdescError, match="already registered"):
+        specdesc.register_descriptor("lesi")(type("Other", (Descriptor,), {}))
+
+
+def test_build_passes_parameters():
+    d = DESCRIPTORS.build("lesi", n_eigs=7, normalize=False)
+    assert d.get_params() == {"n_eigs": 7, "normalize": False, "t": None}
+
+
+class _EP:
+    def __init__(self, name, obj):
+        self.name, self.value, self._obj = name, f"plugin:{name}", obj
+
+    def load(self):
+        return self._obj
+
+
+class TwiceFirst(Descriptor):
+    """First nonzero cotangent eigenvalue, twice.
+
+    Parameters
+    ----------
+    scale : float
+
+    References
+    ----------
+    None; a test plugin.
+    """
+
+    def __init__(self, scale: float = 2.0):
+        self.scale = scale
+
+    def n_eigs_required(self):
+        return 1
+
+    def compute(self, spectrum):
+        return self.scale * spectrum.nonzero(1)
+
+
+def test_entry_point_plugins_load_lazily(monkeypatch):
+    import specdesc.registry as reg
+
+    r = Registry("descriptor", entry_point_group="specdesc.descriptors")
+    r.add("builtin", 0)
+    monkeypatch.setattr(reg, "entry_points", lambda group: [_EP("twice_first", TwiceFirst)])
+    assert r.names() == ["builtin", "twice_first"]
+    assert r.get("twice_first") is TwiceFirst
+    r2 = Registry("descriptor", entry_point_group="specdesc.descriptors")
+    r2.add("twice_first", 1)
+    with pytest.raises(SpecdescError, match="already registered"):
+        r2.names()
+
+
+def test_a_descriptor_added_in_one_file_works_end_to_end():
+    name = "twice_first_test"
+    if name not in DESCRIPTORS:
+        specdesc.register_descriptor(name)(type("TF", (TwiceFirst,), {}))
+    m = specdesc.mesh.shapes.blob(2, seed=61)
+    got = specdesc.describe(m, name, cache=False, scale=3.0)
+    lam = specdesc.spectrum(m, "cotangent", k=2, cache=False).evals[1]
+    np.testing.assert_allclose(got, [3.0 * lam])
+
+
+def test_cli_list_prints_every_descriptor_with_parameters():
+    out = subprocess.run([sys.executable, "-m", "specdesc", "list"], capture_output=True, text=True, check=True).stdout
+    for name in ["lesi", "shapedna", "shapedna_normalized", "cshapedna", "gps"]:
+        assert name in out
+    assert "n_eigs=33" in out and "normalize=True" in out and "n_shells=4" in out
+
+
+def test_cli_describe_and_error(tmp_path):
+    p = specdesc.write_mesh(specdesc.mesh.shapes.blob(2, seed=62), tmp_path / "b.off")
+    r = subprocess.run([sys.executable, "-m", "specdesc", "describe", str(p), "-d", "lesi", "-p", "n_eigs=5",
+                        "--no-cache"], capture_output=True, text=True, check=True)
+    vals = np.array(r.stdout.split(), float)
+    np.testing.assert_allclose(vals, specdesc.describe(p, "lesi", n_eigs=5, cache=False), rtol=1e-9, atol=1e-12)
+    bad = subprocess.run([sys.executable, "-m", "specdesc", "describe", str(tmp_path / "none.off")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "none.off: file not found" in bad.stderr
