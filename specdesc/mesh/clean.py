@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SpecdescError
-from .core import Mesh
+from .core import Mesh, unique_rows
 
 log = logging.getLogger(__name__)
 
@@ -140,7 +140,7 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     for k in np.unique(sizes[keep]):
         sel = np.flatnonzero(keep & (sizes == k))
         rows = np.sort(d[(o[sel][:, None] + np.arange(k)[None, :])], axis=1)
-        _, first = np.unique(rows, axis=0, return_index=True)
+        _, first = unique_rows(rows, n_v0, return_index=True)
         dup = np.ones(len(sel), dtype=bool)
         dup[first] = False
         n_dup += int(dup.sum())

@@ -185,8 +185,7 @@ class Mesh:
         a, b = d, d[nxt]
         e = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
         e = e[e[:, 0] != e[:, 1]]
-        e = np.unique(e, axis=0)
-        return _readonly(e)
+        return _readonly(unique_rows(e, self.n_verts))
 
     def adjacency(self) -> sp.csr_matrix:
         """(n_verts, n_verts) symmetric 0/1 vertex adjacency of :attr:`edges`."""
@@ -230,7 +229,7 @@ class Mesh:
             return False
         e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
         e.sort(axis=1)
-        _, counts = np.unique(e, axis=0, return_counts=True)
+        _, counts = np.unique(e[:, 0] * self.n_verts + e[:, 1], return_counts=True)
         return bool((counts == 2).all())
 
     def volume(self) -> float:
@@ -276,6 +275,22 @@ class Mesh:
         kind = "triangles" if self.is_triangular else "polygons"
         nm = f", name={self.name!r}" if self.name else ""
         return f"Mesh(n_verts={self.n_verts}, n_faces={self.n_faces} {kind}{nm})"
+
+
+def unique_rows(rows: np.ndarray, n: int, return_index: bool = False):
+    """Unique rows of a non-negative int array with entries < ``n``, in lexicographic order.
+
+    Encodes each row as one integer when that fits in int64 (much faster than ``np.unique(axis=0)``).
+    """
+    k = rows.shape[1]
+    if rows.shape[0] and float(n) ** k < 2.0**62:
+        key = np.zeros(rows.shape[0], dtype=np.int64)
+        for j in range(k):
+            key = key * n + rows[:, j]
+        _, idx = np.unique(key, return_index=True)
+        return (rows[idx], idx) if return_index else rows[idx]
+    out = np.unique(rows, axis=0, return_index=return_index)
+    return out
 
 
 def _faces_to_csr(faces, src: str) -> tuple[np.ndarray, np.ndarray]:

@@ -79,6 +79,9 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
         text = p.read_text(encoding="utf-8", errors="strict")
     except UnicodeDecodeError:
         raise SpecdescError("not an ASCII OFF file (binary OFF is not supported)", src) from None
+    fast = _read_off_uniform(text)
+    if fast is not None:
+        return fast
     # (line number, tokens) of every non-empty line, comments removed
     lines: list[tuple[int, list[str]]] = []
     for no, raw in enumerate(text.splitlines(), start=1):
@@ -147,6 +150,45 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
     if all(len(f) == len(faces[0]) for f in faces):
         return verts, np.asarray(faces, dtype=np.int64)
     return verts, faces
+
+
+def _read_off_uniform(text: str):
+    """Fast path for the common OFF layout: no comments, ``x y z`` vertex lines, ``k i1 .. ik`` faces
+    of one size ``k``, nothing else. Returns None for anything else (the line parser handles it)."""
+    if "#" in text:
+        return None
+    tok = text.split()
+    if len(tok) < 4 or tok[0] != "OFF":
+        return None
+    try:
+        n, m = int(tok[1]), int(tok[2])
+        int(tok[3])
+    except ValueError:
+        return None
+    body = tok[4:]
+    if n <= 0 or m <= 0 or len(body) < 3 * n + 4:
+        return None
+    try:
+        k = int(body[3 * n])
+    except ValueError:
+        return None
+    if k < 3 or len(body) != 3 * n + (k + 1) * m:
+        return None
+    lines = text.splitlines()
+    # the token count alone could hide a line with 4 numbers and one with 2; check line lengths
+    rows = [ln for ln in lines[2 : 2 + n + m]] if len(lines) >= 2 + n + m else []
+    if len(rows) != n + m or lines[0].strip() != "OFF" or len(lines[1].split()) != 3:
+        return None
+    if any(len(r.split()) != 3 for r in rows[:n]) or any(len(r.split()) != k + 1 for r in rows[n:]):
+        return None
+    try:
+        verts = np.array(body[: 3 * n], dtype=np.float64).reshape(n, 3)
+        faces = np.array(body[3 * n :], dtype=np.int64).reshape(m, k + 1)
+    except ValueError:
+        return None
+    if (faces[:, 0] != k).any():
+        return None
+    return verts, faces[:, 1:]
 
 
 def _read_ply(p: Path) -> tuple[np.ndarray, list]:
