@@ -81,3 +81,21 @@ def test_degenerate_faces_are_reported_not_propagated():
     with pytest.raises(SpecdescError, match="non-finite") as ei:
         get_operator("cotangent")(m)
     assert "sliver.off" in str(ei.value)
+
+
+def test_optional_dependency_message_names_the_package(monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def fake_import(name, *a, **k):
+        if name.startswith("robust_laplacian"):
+            raise ImportError("no module")
+        return real_import(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", fake_import)
+    import sys
+
+    monkeypatch.delitem(sys.modules, "robust_laplacian", raising=False)
+    with pytest.raises(SpecdescError, match="pip install robust-laplacian"):
+        get_operator("robust")(icosphere(1))
