@@ -116,8 +116,13 @@ def descriptor_labels(descriptors) -> list[tuple[str, Descriptor]]:
     return items
 
 
-def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = True, check: bool = False) -> list[Spectrum]:
-    """The spectrum each descriptor reads, one solve per (operator, parameters) group."""
+def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = True, check: bool = False,
+                   prefetch: list | None = None) -> list[Spectrum]:
+    """The spectrum each descriptor reads, one solve per (operator, parameters) group.
+
+    ``prefetch``: further :class:`SpectrumRequest` objects whose needs are added to the solve of
+    their group (so that the cache then serves descriptors computed later, in other runs).
+    """
     reqs = [d.request() for d in descriptors]
     groups: dict[tuple, list[int]] = {}
     for i, r in enumerate(reqs):
@@ -125,8 +130,11 @@ def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = Tru
     result: list[Spectrum | None] = [None] * len(reqs)
     for (op, params), idx in groups.items():
         n = max(reqs[i].n_nonzero for i in idx)
-        vec = any(reqs[i].vectors for i in idx)
-        spec = compute_spectrum(mesh, op, n_nonzero=n, vectors=vec, cache=cache, check=check, **dict(params))
+        n_vec = max([reqs[i].n_nonzero for i in idx if reqs[i].vectors], default=0)
+        if prefetch:
+            n = max([n] + [r.n_nonzero for r in prefetch if r.group == (op, params)])
+            n_vec = max([n_vec] + [r.n_nonzero for r in prefetch if r.group == (op, params) and r.vectors])
+        spec = compute_spectrum(mesh, op, n_nonzero=n, vectors=n_vec, cache=cache, check=check, **dict(params))
         for i in idx:
             result[i] = spec
     return result  # type: ignore[return-value]

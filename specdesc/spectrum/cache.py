@@ -19,12 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from .record import Spectrum
+from .record import Spectrum, wanted
 
 log = logging.getLogger(__name__)
 
 #: bump when the meaning of a cached spectrum changes (solver, cleaning, operator conventions)
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 
 
 def default_cache_dir() -> Path:
@@ -58,11 +58,12 @@ class SpectrumCache:
     def path(self, key: str) -> Path:
         return self.root / key[:2] / f"{key}.npz"
 
-    def load(self, key: str, n_nonzero: int | None = None, k: int | None = None, vectors: bool = False) -> Spectrum | None:
+    def load(self, key: str, n_nonzero: int | None = None, k: int | None = None,
+             vectors: bool | int = False) -> Spectrum | None:
         """The cached spectrum for ``key`` if it holds enough eigenpairs, else None.
 
-        Asks for ``n_nonzero`` nonzero eigenvalues or ``k`` in all; the result is truncated to what
-        was asked.
+        The request is as for :func:`~specdesc.spectrum.record.wanted`; the result is truncated to
+        what was asked.
         """
         p = self.path(key)
         if not p.exists():
@@ -72,15 +73,14 @@ class SpectrumCache:
                 meta = json.loads(str(z["meta"]))
                 if meta.get("key") != key:
                     raise ValueError("key mismatch")
-                have_vec = bool(meta["has_vectors"])
                 n_comp = int(meta["n_components"])
-                want_k = k if k is not None else n_comp + int(n_nonzero)
-                if want_k > int(meta["k"]) or (vectors and not have_vec):
+                want_k, want_v = wanted(n_comp, k, n_nonzero, vectors)
+                if want_k > int(meta["k"]) or want_v > int(meta["n_vectors"]):
                     return None
                 evals = np.array(z["evals"][:want_k])
-                evecs = np.array(z["evecs"][:, :want_k]) if vectors else None
+                evecs = np.array(z["evecs"][:, :want_v]) if want_v else None
                 mass = np.array(z["mass"])
-            if evals.shape != (want_k,) or (evecs is not None and evecs.shape != (len(mass), want_k)):
+            if evals.shape != (want_k,) or (evecs is not None and evecs.shape != (len(mass), want_v)):
                 raise ValueError("array shapes do not match the metadata")
         except Exception as exc:  # corrupt or foreign file: recompute
             log.warning("ignoring unreadable spectrum cache entry %s: %s", p, exc)
@@ -100,15 +100,14 @@ class SpectrumCache:
         )
 
     def store(self, key: str, spec: Spectrum) -> None:
-        """Write ``spec`` unless a cached entry already holds at least as much."""
+        """Write ``spec`` unless the cached entry already holds at least as much."""
         p = self.path(key)
-        old = self.load(key, k=spec.k, vectors=spec.evecs is not None)
-        if old is not None:
+        if self.load(key, k=spec.k, vectors=spec.n_vectors - spec.n_components if spec.n_vectors else False) is not None:
             return
         meta = {
             "key": key,
             "k": spec.k,
-            "has_vectors": spec.evecs is not None,
+            "n_vectors": spec.n_vectors,
             "n_components": spec.n_components,
             "area": spec.area,
             "volume": spec.volume,

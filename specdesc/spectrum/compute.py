@@ -15,7 +15,7 @@ from ..mesh.core import Mesh
 from ..operators import get_operator
 from .backend import eigensolve
 from .cache import SpectrumCache, spectrum_key
-from .record import Spectrum
+from .record import Spectrum, wanted
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +49,7 @@ def compute_spectrum(
     *,
     k: int | None = None,
     n_nonzero: int | None = None,
-    vectors: bool = False,
+    vectors: bool | int = False,
     cache: CacheArg = True,
     check: bool = False,
     solver: dict[str, Any] | None = None,
@@ -66,8 +66,9 @@ def compute_spectrum(
     operator : str, default "cotangent"
         A registered operator: "cotangent", "graph", "robust".
     k, n_nonzero : int
-    vectors : bool, default False
-        Also compute B-orthonormal eigenvectors.
+    vectors : bool or int, default False
+        Also compute B-orthonormal eigenvectors: True for every eigenvalue, or an int for that
+        many after the zero modes (the zero modes' vectors come along).
     cache : bool, path or SpectrumCache, default True
         Where cached spectra live (True: ``$SPECDESC_CACHE`` or ``~/.cache/specdesc``).
     check : bool, default False
@@ -108,14 +109,16 @@ def compute_spectrum(
 def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     cleaned, report = clean_mesh(mesh, drop_zero_area=op.drop_zero_area)
     c = report.n_components
-    total = k if k is not None else c + n_nonzero
+    total, n_vec = wanted(c, k, n_nonzero, vectors)
     if total > cleaned.n_verts:
         asked = f"{total} eigenvalues" if k is not None else f"{n_nonzero} nonzero eigenvalues (+{c} zero modes)"
         raise SpecdescError(
             f"asked for {asked}, but the mesh has only {cleaned.n_verts} vertices after cleaning", mesh.name
         )
     A, B = op(cleaned, **params)
-    evals, evecs = eigensolve(A, B, total, vectors=vectors, n_zero=c, check=check, **solver)
+    evals, evecs = eigensolve(A, B, total, vectors=n_vec > 0, n_zero=c, check=check, **solver)
+    if evecs is not None and evecs.shape[1] > n_vec:
+        evecs = np.ascontiguousarray(evecs[:, :n_vec])
     return Spectrum(
         evals=evals,
         evecs=evecs,

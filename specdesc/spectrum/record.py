@@ -18,8 +18,8 @@ class Spectrum:
     ----------
     evals : (k,) float64
         Ascending; the first ``n_components`` are exactly 0 (one zero mode per component).
-    evecs : (n_verts, k) float64 or None
-        B-orthonormal eigenvectors, when asked for.
+    evecs : (n_verts, kv) float64 or None
+        B-orthonormal eigenvectors of the first ``kv <= k`` eigenvalues, when asked for.
     mass : (n_verts,) float64
         Row sums of the mass matrix B (its diagonal for a lumped mass; the degrees for the graph).
     n_components : int
@@ -71,25 +71,37 @@ class Spectrum:
             )
         return ev[:n]
 
+    @property
+    def n_vectors(self) -> int:
+        """Eigenvectors held, zero modes included (0 when none)."""
+        return 0 if self.evecs is None else int(self.evecs.shape[1])
+
     def nonzero_vectors(self, n: int) -> np.ndarray:
         """(n_verts, n) eigenvectors of the first ``n`` nonzero eigenvalues."""
         if self.evecs is None:
             raise SpecdescError("spectrum was computed without eigenvectors (vectors=True)", self.source)
-        self.nonzero(n)
+        if self.n_components + n > self.n_vectors:
+            raise SpecdescError(
+                f"spectrum holds {self.n_vectors - self.n_components} nonzero eigenvectors, {n} asked", self.source
+            )
         return self.evecs[:, self.n_components : self.n_components + n]
 
-    def truncated(self, k: int, vectors: bool) -> "Spectrum":
-        """The same spectrum with only its first ``k`` eigenpairs (eigenvectors dropped unless asked)."""
-        from dataclasses import replace
-
-        ev = None
-        if vectors:
-            if self.evecs is None:
-                raise SpecdescError("spectrum was computed without eigenvectors", self.source)
-            ev = self.evecs[:, :k]
-        return replace(self, evals=self.evals[:k], evecs=ev)
-
     def __repr__(self) -> str:
-        vec = "with" if self.evecs is not None else "without"
-        return (f"Spectrum({self.operator}, k={self.k}, n_components={self.n_components}, "
-                f"n_verts={self.n_verts}, {vec} vectors, source={self.source!r})")
+        return (f"Spectrum({self.operator}, k={self.k}, n_vectors={self.n_vectors}, "
+                f"n_components={self.n_components}, n_verts={self.n_verts}, source={self.source!r})")
+
+
+def wanted(n_components: int, k: int | None, n_nonzero: int | None, vectors: bool | int) -> tuple[int, int]:
+    """(eigenvalues, eigenvectors) to hold, zero modes included, for a request.
+
+    ``k`` counts all eigenvalues, ``n_nonzero`` those after the ``n_components`` zero modes;
+    ``vectors`` is False (none), True (one per eigenvalue) or a count of nonzero eigenvectors.
+    """
+    want_k = int(k) if k is not None else n_components + int(n_nonzero)
+    if vectors is True:
+        want_v = want_k
+    elif vectors is False or vectors is None or int(vectors) == 0:
+        want_v = 0
+    else:
+        want_v = min(want_k, n_components + int(vectors))
+    return want_k, want_v

@@ -82,3 +82,17 @@ def test_interrupted_write_leaves_no_entry(tmp_path, monkeypatch):
 def test_default_cache_dir_follows_env(monkeypatch, tmp_path):
     monkeypatch.setenv("SPECDESC_CACHE", str(tmp_path))
     assert specdesc.SpectrumCache().root == tmp_path / "spectra"
+
+
+def test_partial_eigenvectors_are_stored_and_served(tmp_path, counting):
+    m = blob(3, seed=15)
+    cache = SpectrumCache(tmp_path)
+    s = compute_spectrum(m, "cotangent", n_nonzero=30, vectors=5, cache=cache)
+    assert s.k == 31 and s.n_vectors == 6 and s.nonzero_vectors(5).shape == (m.n_verts, 5)
+    with pytest.raises(specdesc.SpecdescError, match="holds 5 nonzero eigenvectors"):
+        s.nonzero_vectors(6)
+    hit = compute_spectrum(m, "cotangent", n_nonzero=12, vectors=3, cache=cache)
+    assert len(counting) == 1 and hit.n_vectors == 4
+    np.testing.assert_array_equal(hit.evecs, s.evecs[:, :4])
+    compute_spectrum(m, "cotangent", n_nonzero=12, vectors=8, cache=cache)
+    assert len(counting) == 2
