@@ -15,9 +15,9 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# The main job on the embedded default data (a generated mesh until the dataset runner lands).
+# The main job: LESI retrieval on the embedded synthetic dataset (python run.py).
 run: $(STAMP)
-	$(BIN)/python -m specdesc demo
+	$(BIN)/python run.py
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -ra $(PYTEST_ARGS)

@@ -117,11 +117,13 @@ def descriptor_labels(descriptors) -> list[tuple[str, Descriptor]]:
 
 
 def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = True, check: bool = False,
-                   prefetch: list | None = None) -> list[Spectrum]:
+                   prefetch: list | None = None, errors: str = "raise") -> list[Spectrum]:
     """The spectrum each descriptor reads, one solve per (operator, parameters) group.
 
     ``prefetch``: further :class:`SpectrumRequest` objects whose needs are added to the solve of
     their group (so that the cache then serves descriptors computed later, in other runs).
+    ``errors="return"`` puts the exception of a failed group's solve in place of its spectrum
+    instead of raising it, so that one operator failing does not stop the others.
     """
     reqs = [d.request() for d in descriptors]
     groups: dict[tuple, list[int]] = {}
@@ -134,7 +136,12 @@ def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = Tru
         if prefetch:
             n = max([n] + [r.n_nonzero for r in prefetch if r.group == (op, params)])
             n_vec = max([n_vec] + [r.n_nonzero for r in prefetch if r.group == (op, params) and r.vectors])
-        spec = compute_spectrum(mesh, op, n_nonzero=n, vectors=n_vec, cache=cache, check=check, **dict(params))
+        try:
+            spec = compute_spectrum(mesh, op, n_nonzero=n, vectors=n_vec, cache=cache, check=check, **dict(params))
+        except Exception as exc:
+            if errors != "return":
+                raise
+            spec = exc
         for i in idx:
             result[i] = spec
     return result  # type: ignore[return-value]

@@ -1,5 +1,11 @@
-"""Datasets. For now: locating and unpacking the benchmark archives."""
+"""Datasets: a registry of loaders yielding (name, label, path) records, meshes loaded on demand."""
 
 from .archive import benchmark_dir, data_root
+from .base import DATASETS, Dataset, ShapeRecord, build_dataset, register_dataset
+from . import benchmarks, folder, synthetic  # noqa: F401  (registration)
+from .benchmarks import SHREC07, TOSCA, McGill
+from .folder import FolderDataset
+from .synthetic import Synthetic
 
-__all__ = ["benchmark_dir", "data_root"]
+__all__ = ["DATASETS", "Dataset", "FolderDataset", "McGill", "SHREC07", "ShapeRecord", "Synthetic", "TOSCA",
+           "benchmark_dir", "build_dataset", "data_root", "register_dataset"]

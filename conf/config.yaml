@@ -1,0 +1,17 @@
+# python run.py [descriptor=NAME] [dataset=NAME] [task=retrieval|classification] [compute=...]
+defaults:
+  - descriptor: lesi
+  - dataset: synthetic
+  - task: retrieval
+  - compute: default
+  - paths: default
+  - _self_
+
+hydra:
+  run:
+    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${descriptor.name}_${dataset.name}
+  sweep:
+    dir: ${paths.output}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}_${task.name}_${descriptor.name}_${dataset.name}
+  job:
+    chdir: false

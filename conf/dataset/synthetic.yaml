@@ -1,0 +1,6 @@
+# The embedded default: generated tubes, 6 classes x 8 near-isometric variants (seconds to make).
+name: synthetic
+params:
+  n_classes: 6
+  per_class: 8
+  seed: 0

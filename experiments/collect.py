@@ -1,0 +1,89 @@
+"""Gather the runs of a multirun (or any folder of runs) into one table, Markdown and CSV.
+
+    python -m experiments.collect outputs/multirun/2026-12-13/10-00-00 [--out DIR]
+
+Reads every ``metrics.json`` (and ``error.json`` of failed jobs) below the folder and writes
+``results.md`` and ``results.csv`` there (or in ``--out``), one row per run, and prints the Markdown.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from pathlib import Path
+
+RETRIEVAL = ["NN", "FT", "ST", "E", "DCG"]
+CLASSIFICATION = ["accuracy_mean", "accuracy_std"]
+
+
+def gather(root: Path) -> list[dict]:
+    rows = []
+    for p in sorted(root.rglob("metrics.json")) + sorted(root.rglob("error.json")):
+        m = json.loads(p.read_text())
+        m["run_dir"] = str(p.parent.relative_to(root)) if p.parent != root else "."
+        rows.append(m)
+    return rows
+
+
+def _fmt(v, key):
+    if v is None or v == "":
+        return ""
+    if key in ("accuracy_mean", "accuracy_std"):
+        return f"{100 * v:.2f}%"
+    if key == "p":
+        return f"{v:.3g}"
+    if key == "wall_time_s":
+        return f"{v:.1f}"
+    if isinstance(v, float):
+        return f"{v:.4f}"
+    return str(v)
+
+
+def table(rows: list[dict]) -> tuple[list[str], list[list[str]]]:
+    has_r = any("NN" in r for r in rows)
+    has_c = any("accuracy_mean" in r for r in rows)
+    cols = ["task", "dataset", "descriptor"] + (RETRIEVAL if has_r else []) + (CLASSIFICATION if has_c else [])
+    if any("ttest" in r for r in rows):
+        cols += ["t-test vs", "p"]
+    cols += ["n_shapes", "n_failed", "wall_time_s", "error"]
+    body = []
+    for r in sorted(rows, key=lambda r: (r.get("task", ""), r.get("dataset", ""), r.get("descriptor", ""))):
+        tt = r.get("ttest") or {}
+        vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", "")}
+        body.append([_fmt(vals.get(c, ""), c) for c in cols])
+    return cols, body
+
+
+def markdown(cols, body) -> str:
+    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in body]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("root", help="a multirun folder (or any folder holding run folders)")
+    ap.add_argument("--out", help="where to write results.md and results.csv (default: root)")
+    args = ap.parse_args(argv)
+    root = Path(args.root)
+    rows = gather(root)
+    if not rows:
+        print(f"no metrics.json below {root}", file=sys.stderr)
+        return 1
+    cols, body = table(rows)
+    out = Path(args.out) if args.out else root
+    out.mkdir(parents=True, exist_ok=True)
+    md = markdown(cols, body)
+    (out / "results.md").write_text(md)
+    with open(out / "results.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        w.writerows(body)
+    print(md, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

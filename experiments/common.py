@@ -1,0 +1,76 @@
+"""Shared steps of the tasks: build datasets and descriptors from a config, compute, write outputs."""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from specdesc import build_descriptor
+from specdesc.compute import FeatureSet, compute_features
+from specdesc.datasets import build_dataset
+from specdesc.spectrum import SpectrumCache
+
+log = logging.getLogger(__name__)
+
+
+def plain(node) -> Any:
+    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+
+
+def dataset_from_cfg(cfg: DictConfig):
+    params = plain(cfg.dataset.get("params", {})) or {}
+    return build_dataset(cfg.dataset.name, **params)
+
+
+def descriptor_from_cfg(dcfg) -> Any:
+    return build_descriptor(dcfg.name, **(plain(dcfg.get("params", {})) or {}))
+
+
+def cache_from_cfg(cfg: DictConfig):
+    if not cfg.compute.cache:
+        return False
+    root = cfg.paths.get("cache")
+    return SpectrumCache(Path(root) / "spectra") if root else True
+
+
+def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[str, FeatureSet]:
+    """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset."""
+    ds = dataset if dataset is not None else dataset_from_cfg(cfg)
+    c = cfg.compute
+    return compute_features(
+        ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),
+        progress=c.progress, prefetch=list(c.get("prefetch") or []) or None, backend=c.backend,
+    )
+
+
+def write_features(fs: FeatureSet, outdir: Path, stem: str = "features") -> None:
+    fs.save(outdir / f"{stem}.npz")
+    if fs.failures:
+        path = outdir / ("failures.csv" if stem == "features" else f"failures_{stem}.csv")
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=["name", "descriptor", "stage", "error"])
+            w.writeheader()
+            for f in fs.failures:
+                w.writerow(f.as_row())
+
+
+def write_json(obj: dict, path: Path) -> None:
+    path.write_text(json.dumps(obj, indent=2, default=_json_default) + "\n")
+
+
+def _json_default(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return repr(x)
+
+
+def title(descriptor: str, dataset: str, extra: str = "") -> str:
+    return f"{descriptor} on {dataset}" + (f" ({extra})" if extra else "")

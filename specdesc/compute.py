@@ -1,0 +1,218 @@
+"""Descriptors for a whole dataset: shapes in parallel, spectra shared and cached, failures isolated.
+
+:func:`compute_features` maps every shape of a dataset to every requested descriptor. Work is
+spread over processes with joblib (``n_jobs``); within a shape, descriptors that read the same
+operator share one eigen-solve, and spectra come from the on-disk cache when present. A shape that
+fails (unreadable file, failed solve, descriptor error) is recorded with the stage and the error
+and left out of that descriptor's matrix; the run goes on.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import numpy as np
+
+from .api import descriptor_labels, solve_requests
+from .descriptors.base import Descriptor
+from .errors import SpecdescError
+
+log = logging.getLogger(__name__)
+
+BACKENDS = ("joblib", "serial")
+
+
+@dataclass(frozen=True)
+class Failure:
+    """One shape that could not be described: which shape, which descriptor, at which stage, why."""
+
+    name: str
+    descriptor: str
+    stage: str  # "load", "spectrum" or "descriptor"
+    error: str
+
+    def as_row(self) -> dict[str, str]:
+        return {"name": self.name, "descriptor": self.descriptor, "stage": self.stage, "error": self.error}
+
+
+@dataclass
+class FeatureSet:
+    """The descriptor matrix of one descriptor over a dataset.
+
+    Attributes
+    ----------
+    descriptor : str
+        Its label (the registry name unless given otherwise).
+    params : dict
+        The descriptor's parameters.
+    X : (n_ok, d) float64
+        One row per shape that succeeded, in dataset order.
+    names, labels : (n_ok,) arrays
+    failures : list of Failure
+    """
+
+    descriptor: str
+    params: dict[str, Any]
+    X: np.ndarray
+    names: np.ndarray
+    labels: np.ndarray
+    failures: list[Failure] = field(default_factory=list)
+
+    @property
+    def n_shapes(self) -> int:
+        return int(len(self.names))
+
+    @property
+    def n_failed(self) -> int:
+        return len(self.failures)
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        np.savez_compressed(path, X=self.X, names=self.names, labels=self.labels,
+                            descriptor=np.array(self.descriptor),
+                            params=np.array(json.dumps(self.params, default=repr)))
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "FeatureSet":
+        with np.load(path, allow_pickle=False) as z:
+            return cls(str(z["descriptor"]), json.loads(str(z["params"])), z["X"], z["names"], z["labels"])
+
+
+def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cache=True, check=False,
+                   prefetch=None) -> tuple[str, dict[str, Any]]:
+    """Every descriptor of one dataset record: label -> array, or label -> Failure."""
+    out: dict[str, Any] = {}
+    try:
+        mesh = dataset.load(record)
+    except Exception as exc:
+        f = _failure(record.name, "*", "load", exc)
+        return record.name, {label: f for label, _ in items}
+    descs = [d for _, d in items]
+    spectra = solve_requests(mesh, descs, cache=cache, check=check, prefetch=prefetch, errors="return")
+    for (label, d), spec in zip(items, spectra):
+        if isinstance(spec, BaseException):
+            out[label] = _failure(record.name, label, "spectrum", spec)
+            continue
+        try:
+            x = d(spec)
+            if not np.isfinite(x).all():
+                raise SpecdescError("descriptor has non-finite values", record.name)
+            out[label] = x
+        except Exception as exc:
+            out[label] = _failure(record.name, label, "descriptor", exc)
+    return record.name, out
+
+
+def _failure(name: str, descriptor: str, stage: str, exc: BaseException) -> Failure:
+    if isinstance(exc, SpecdescError):
+        msg = str(exc)
+    else:  # an unexpected error: keep where it came from
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f" at {Path(tb[-1].filename).name}:{tb[-1].lineno}" if tb else ""
+        msg = f"{type(exc).__name__}: {exc}{where}"
+    log.warning("%s failed (%s, %s): %s", name, descriptor, stage, msg)
+    return Failure(name, descriptor, stage, msg)
+
+
+def compute_features(
+    dataset,
+    descriptors: Iterable[str | Descriptor] | Mapping[str, str | Descriptor],
+    *,
+    n_jobs: int = 1,
+    cache=True,
+    check: bool = False,
+    progress: bool | None = None,
+    prefetch: Iterable[str | Descriptor] | None = None,
+    backend: str = "joblib",
+) -> dict[str, FeatureSet]:
+    """Descriptor matrices of a dataset, one FeatureSet per descriptor.
+
+    Parameters
+    ----------
+    dataset : Dataset
+    descriptors : names, instances, or a mapping label -> name/instance
+    n_jobs : int, default 1
+        Worker processes (joblib/loky); -1 for one per core. Each solve is single-threaded.
+    cache : bool or path, default True
+        The spectrum cache (see :func:`specdesc.spectrum`).
+    check : bool, default False
+        Verify every eigenvalue count by Sylvester's law of inertia.
+    progress : bool, optional
+        Show a progress bar; default: when there are more than 20 shapes.
+    prefetch : descriptor names or instances, optional
+        Descriptors whose spectrum needs are added to every solve of the same operator, so that
+        later runs of those descriptors (a Hydra multirun, say) find their spectra cached.
+    backend : {"joblib", "serial"}
+
+    Returns
+    -------
+    dict label -> FeatureSet, in the order given.
+    """
+    items = descriptor_labels(descriptors)
+    pre = [d.request() for _, d in descriptor_labels(list(prefetch))] if prefetch else None
+    for _, d in items:
+        d.request()  # fail on bad parameters before any work
+    records = dataset.records()
+    if backend not in BACKENDS:
+        raise SpecdescError(f"unknown compute backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    show = progress if progress is not None else len(records) > 20
+    t0 = time.perf_counter()
+    results: dict[str, dict[str, Any]] = {}
+    bar = _progress(len(records), show, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
+    if backend == "serial" or n_jobs == 1 or len(records) <= 1:
+        for r in records:
+            name, out = describe_shape(dataset, r, items, cache=cache, check=check, prefetch=pre)
+            results[name] = out
+            bar.update(1)
+    else:
+        from joblib import Parallel, delayed
+
+        par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
+        jobs = (delayed(describe_shape)(dataset, r, items, cache=cache, check=check, prefetch=pre) for r in records)
+        for name, out in par(jobs):
+            results[name] = out
+            bar.update(1)
+    bar.close()
+    log.info("described %d shapes in %.1f s", len(records), time.perf_counter() - t0)
+    return {label: _collect(label, d, records, results) for label, d in items}
+
+
+def _collect(label: str, d: Descriptor, records, results) -> FeatureSet:
+    rows, names, labels, fails = [], [], [], []
+    for r in records:
+        v = results[r.name][label]
+        if isinstance(v, Failure):
+            fails.append(v if v.descriptor != "*" else Failure(v.name, label, v.stage, v.error))
+        else:
+            rows.append(v)
+            names.append(r.name)
+            labels.append(r.label)
+    if rows and len({len(x) for x in rows}) > 1:
+        raise SpecdescError(f"descriptor {label} returned vectors of different lengths")
+    X = np.vstack(rows) if rows else np.zeros((0, 0))
+    return FeatureSet(label, d.get_params(), X, np.array(names), np.array(labels), fails)
+
+
+class _NoBar:
+    def update(self, n):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress(total: int, show: bool, desc: str):
+    if not show:
+        return _NoBar()
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:  # pragma: no cover
+        return _NoBar()
+    return tqdm(total=total, desc=desc, unit="shape", dynamic_ncols=True)

@@ -1,0 +1,113 @@
+"""Dataset records and the dataset registry.
+
+A dataset yields :class:`ShapeRecord` objects ``(name, label, path)`` and loads one mesh at a time
+on demand (:meth:`Dataset.load`); it never holds every mesh in memory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..mesh.core import Mesh
+from ..mesh.io import read_mesh
+from ..registry import Registry
+
+DATASETS = Registry("dataset", entry_point_group="specdesc.datasets")
+
+
+def register_dataset(name: str):
+    def deco(cls):
+        cls.name = name
+        DATASETS.add(name, cls)
+        return cls
+
+    return deco
+
+
+@dataclass(frozen=True)
+class ShapeRecord:
+    """One shape of a dataset: its name, class label and file (None for generated shapes)."""
+
+    name: str
+    label: str
+    path: str | None = None
+    spec: tuple = ()  # how a generated shape is made (generator arguments), else empty
+
+
+class Dataset:
+    """Base class: subclasses build ``self._records`` and may override :meth:`load`."""
+
+    name: ClassVar[str] = ""
+    description: ClassVar[str] = ""
+
+    def __init__(self):
+        self._records: list[ShapeRecord] = []
+
+    def records(self) -> list[ShapeRecord]:
+        return list(self._records)
+
+    def __len__(self) -> int:
+        return len(self._records)
+
+    def __iter__(self):
+        return iter(self._records)
+
+    @property
+    def labels(self) -> np.ndarray:
+        return np.array([r.label for r in self._records])
+
+    @property
+    def classes(self) -> list[str]:
+        """Class names in order of first appearance."""
+        return list(dict.fromkeys(r.label for r in self._records))
+
+    def load(self, record: ShapeRecord) -> Mesh:
+        """The mesh of one record (read from its file)."""
+        if record.path is None:
+            raise SpecdescError(f"record {record.name!r} has no file and {type(self).__name__} cannot generate it")
+        return read_mesh(record.path)
+
+    def subset(self, n_per_class: int | None = None, classes: list[str] | None = None) -> "Dataset":
+        """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default)."""
+        out = _Subset(self)
+        counts: dict[str, int] = {}
+        for r in self._records:
+            if classes is not None and r.label not in classes:
+                continue
+            if n_per_class is not None and counts.get(r.label, 0) >= n_per_class:
+                continue
+            counts[r.label] = counts.get(r.label, 0) + 1
+            out._records.append(r)
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        return {"name": self.name, "n_shapes": len(self), "classes": {c: int(np.sum(self.labels == c)) for c in self.classes}}
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({len(self)} shapes, {len(self.classes)} classes)"
+
+
+class _Subset(Dataset):
+    def __init__(self, parent: Dataset):
+        super().__init__()
+        self.parent = parent
+        self.name = parent.name
+
+    def load(self, record: ShapeRecord) -> Mesh:
+        return self.parent.load(record)
+
+
+def build_dataset(name: str, **params) -> Dataset:
+    cls = DATASETS.get(name)
+    import inspect
+
+    sig = inspect.signature(cls.__init__)
+    bad = set(params) - set(sig.parameters)
+    if bad:
+        raise SpecdescError(f"dataset {name!r} has no parameter {', '.join(sorted(bad))}; "
+                            f"its parameters: {', '.join(p for p in sig.parameters if p != 'self')}")
+    return cls(**params)

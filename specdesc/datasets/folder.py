@@ -1,0 +1,70 @@
+"""Any folder of meshes, labelled by ``labels.csv`` (file,class) or by one subfolder per class."""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+from ..errors import SpecdescError
+from ..mesh.io import SUPPORTED
+from .base import Dataset, ShapeRecord, register_dataset
+
+
+def read_labels_csv(path: Path) -> list[tuple[str, str]]:
+    """(file, class) rows of a labels CSV with header ``file,class``."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows or [c.strip().lower() for c in rows[0][:2]] != ["file", "class"]:
+        raise SpecdescError("labels CSV must start with the header 'file,class'", str(path))
+    out = []
+    for i, row in enumerate(rows[1:], start=2):
+        if not row or not "".join(row).strip():
+            continue
+        if len(row) < 2 or not row[0].strip() or not row[1].strip():
+            raise SpecdescError(f"line {i}: expected 'file,class', got {','.join(row)!r}", str(path))
+        out.append((row[0].strip(), row[1].strip()))
+    return out
+
+
+@register_dataset("folder")
+class FolderDataset(Dataset):
+    """Meshes in a directory.
+
+    Labels come from ``labels.csv`` in ``root`` when it exists (paths relative to ``root``), else
+    from the name of each mesh's parent folder (one subfolder per class, searched recursively).
+
+    Parameters
+    ----------
+    root : path
+    labels : str, default "labels.csv"
+    extensions : tuple of str, default (".off", ".ply", ".obj")
+    """
+
+    description = "any directory of meshes with labels.csv (file,class) or one subfolder per class"
+
+    def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=SUPPORTED):
+        super().__init__()
+        if root is None:
+            raise SpecdescError("dataset 'folder' needs root= (dataset.root=...): the folder of meshes")
+        self.root = Path(root).expanduser()
+        if not self.root.is_dir():
+            raise SpecdescError("dataset folder not found", str(self.root))
+        exts = tuple(e.lower() for e in extensions)
+        lab = self.root / labels
+        if lab.is_file():
+            for f, c in read_labels_csv(lab):
+                p = self.root / f
+                self._records.append(ShapeRecord(Path(f).stem if "/" not in f else f.rsplit(".", 1)[0], c, str(p)))
+        else:
+            files = sorted(p for p in self.root.rglob("*") if p.suffix.lower() in exts and p.is_file())
+            for p in files:
+                if p.parent == self.root:
+                    raise SpecdescError(f"{p.name} is not in a class subfolder and there is no {labels}", str(self.root))
+                self._records.append(ShapeRecord(str(p.relative_to(self.root).with_suffix("")), self.class_of(p), str(p)))
+        if not self._records:
+            raise SpecdescError(f"no meshes ({', '.join(exts)}) found", str(self.root))
+
+    def class_of(self, path: Path) -> str:
+        """The class of a mesh file in the subfolder layout: its top-level folder under root."""
+        return path.relative_to(self.root).parts[0]

@@ -1,0 +1,125 @@
+"""Figures (matplotlib, Agg): PCA scatter, distance matrix, confusion matrix, spectra.
+
+Every function returns a Figure and draws nothing on import; callers save it (``fig.savefig``)
+and close it (:func:`save`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    if matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "cairo") and not _interactive():
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _interactive() -> bool:
+    try:
+        from IPython import get_ipython  # noqa: F401
+
+        return get_ipython() is not None
+    except ImportError:
+        return False
+
+
+def class_colors(classes):
+    plt = _plt()
+    cmap = plt.get_cmap("tab10" if len(classes) <= 10 else "tab20")
+    return {c: cmap(i % cmap.N) for i, c in enumerate(classes)}
+
+
+def pca_scatter(X, labels, *, title: str = "", classes=None):
+    """2-D PCA projection of the rows of ``X``, coloured by class, with a legend."""
+    from sklearn.decomposition import PCA
+
+    plt = _plt()
+    X = np.asarray(X, dtype=np.float64)
+    labels = np.asarray(labels)
+    classes = list(dict.fromkeys(labels)) if classes is None else list(classes)
+    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    if len(X) >= 2 and X.shape[1] >= 2:
+        pca = PCA(n_components=2)
+        Y = pca.fit_transform(X)
+        ev = pca.explained_variance_ratio_
+    else:
+        Y, ev = np.zeros((len(X), 2)), (0.0, 0.0)
+    colors = class_colors(classes)
+    for c in classes:
+        sel = labels == c
+        ax.scatter(Y[sel, 0], Y[sel, 1], s=28, color=colors[c], label=f"{c} ({int(sel.sum())})",
+                   edgecolor="k", linewidth=0.3)
+    ax.set_xlabel(f"PC 1 ({100 * ev[0]:.1f}% of variance)")
+    ax.set_ylabel(f"PC 2 ({100 * ev[1]:.1f}% of variance)")
+    ax.set_title(title)
+    ax.legend(title="class", fontsize=8, title_fontsize=9, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.tight_layout()
+    return fig
+
+
+def distance_matrix(D, labels, *, title: str = "", classes=None):
+    """The pairwise distance matrix, rows and columns ordered by class, with class ticks and a colour bar."""
+    plt = _plt()
+    D = np.asarray(D, dtype=np.float64)
+    labels = np.asarray(labels)
+    classes = list(dict.fromkeys(labels)) if classes is None else list(classes)
+    rank = {c: i for i, c in enumerate(classes)}
+    order = np.argsort([rank[x] for x in labels], kind="stable")
+    fig, ax = plt.subplots(figsize=(6.4, 5.6))
+    im = ax.imshow(D[np.ix_(order, order)], cmap="jet", interpolation="nearest")
+    cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
+    cb.set_label("distance")
+    sl = labels[order]
+    bounds = [0] + [i for i in range(1, len(sl)) if sl[i] != sl[i - 1]] + [len(sl)]
+    mids = [(a + b - 1) / 2 for a, b in zip(bounds[:-1], bounds[1:])]
+    for b in bounds[1:-1]:
+        ax.axhline(b - 0.5, color="w", lw=0.6)
+        ax.axvline(b - 0.5, color="w", lw=0.6)
+    names = [sl[a] for a in bounds[:-1]]
+    ax.set_xticks(mids, names, rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(mids, names, fontsize=8)
+    ax.set_xlabel("shape (grouped by class)")
+    ax.set_ylabel("shape (grouped by class)")
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def confusion(cm, classes, *, title: str = "", normalize: bool = True):
+    """A confusion matrix (rows: true class), as fractions of each row when ``normalize``."""
+    plt = _plt()
+    cm = np.asarray(cm, dtype=np.float64)
+    M = cm / np.maximum(cm.sum(axis=1, keepdims=True), 1) if normalize else cm
+    fig, ax = plt.subplots(figsize=(1.0 + 0.5 * len(classes) + 1.5, 0.5 * len(classes) + 1.8))
+    im = ax.imshow(M, cmap="Greens", vmin=0, vmax=1 if normalize else None)
+    cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
+    cb.set_label("fraction of the true class" if normalize else "count")
+    for i in range(len(classes)):
+        for j in range(len(classes)):
+            if cm[i, j]:
+                ax.text(j, i, f"{M[i, j]:.2f}" if normalize else f"{int(cm[i, j])}", ha="center", va="center",
+                        fontsize=7, color="w" if M[i, j] > 0.6 * (M.max() or 1) else "k")
+    ax.set_xticks(range(len(classes)), classes, rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(range(len(classes)), classes, fontsize=8)
+    ax.set_xlabel("predicted class")
+    ax.set_ylabel("true class")
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def save(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Save ``fig`` to ``path`` and close it."""
+    plt = _plt()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return path
