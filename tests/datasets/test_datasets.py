@@ -1,0 +1,124 @@
+import io
+import tarfile
+
+import numpy as np
+import pytest
+
+import specdesc
+from specdesc import SpecdescError
+from specdesc.datasets import DATASETS, FolderDataset, McGill, Synthetic, benchmark_dir, build_dataset
+from specdesc.mesh.shapes import blob
+
+
+def make_folder(tmp_path, layout="csv"):
+    root = tmp_path / "meshes"
+    root.mkdir()
+    rows = []
+    for c in ("a", "b"):
+        for i in range(3):
+            m = blob(1, seed=hash((c, i)) % 1000)
+            if layout == "csv":
+                specdesc.write_mesh(m, root / f"{c}{i}.off")
+                rows.append(f"{c}{i}.off,{c}")
+            else:
+                (root / c).mkdir(exist_ok=True)
+                specdesc.write_mesh(m, root / c / f"{c}{i}.obj")
+    if layout == "csv":
+        (root / "labels.csv").write_text("file,class\n" + "\n".join(rows) + "\n")
+    return root
+
+
+@pytest.mark.parametrize("layout", ["csv", "subfolders"])
+def test_folder_dataset_layouts(tmp_path, layout):
+    ds = FolderDataset(make_folder(tmp_path, layout))
+    assert len(ds) == 6 and ds.classes == ["a", "b"] and list(ds.labels).count("a") == 3
+    m = ds.load(ds.records()[0])
+    assert isinstance(m, specdesc.Mesh) and m.n_verts == 42
+
+
+def test_folder_errors(tmp_path):
+    with pytest.raises(SpecdescError, match="not found"):
+        FolderDataset(tmp_path / "none")
+    with pytest.raises(SpecdescError, match="no meshes"):
+        FolderDataset(tmp_path)
+    (tmp_path / "labels.csv").write_text("name,label\nx.off,a\n")
+    with pytest.raises(SpecdescError, match="header 'file,class'"):
+        FolderDataset(tmp_path)
+    with pytest.raises(SpecdescError, match="needs root"):
+        build_dataset("folder")
+
+
+def test_mcgill_published_layout(tmp_path):
+    for c in ("ants", "crabs"):
+        d = tmp_path / c / f"{c}Ply"
+        d.mkdir(parents=True)
+        for i in range(2):
+            specdesc.write_mesh(blob(1, seed=i), d / f"{c[0]}{i}.ply")
+        (tmp_path / c / f"{c}Im").mkdir()
+        (tmp_path / c / f"{c}Im" / "x.ply").write_text("not a mesh")  # image folders are ignored
+    ds = McGill(tmp_path)
+    assert len(ds) == 4 and ds.classes == ["ants", "crabs"]
+    assert ds.load(ds.records()[0]).n_verts == 42
+
+
+def test_mcgill_without_root_says_where_to_get_it(tmp_path):
+    with pytest.raises(SpecdescError) as ei:
+        build_dataset("mcgill")
+    assert "dataset.root" in str(ei.value) and "McGill" in str(ei.value)
+    with pytest.raises(SpecdescError, match="Ply"):
+        McGill(tmp_path)
+
+
+def test_synthetic_is_deterministic_varied_and_quick():
+    import time
+
+    t = time.perf_counter()
+    ds = Synthetic()
+    meshes = [ds.load(r) for r in ds]
+    assert time.perf_counter() - t < 10
+    assert len(ds.classes) >= 6 and all(np.sum(ds.labels == c) >= 8 for c in ds.classes)
+    again = [Synthetic().load(r) for r in Synthetic()]
+    assert [m.fingerprint() for m in meshes] == [m.fingerprint() for m in again]
+    assert Synthetic(seed=1).load(Synthetic(seed=1).records()[0]).fingerprint() != meshes[0].fingerprint()
+    n = np.array([m.n_verts for m in meshes])
+    areas = np.array([m.area for m in meshes[:8]])  # one class: scale varies
+    assert n.max() > 2 * n.min() and areas.max() > 2 * areas.min()
+    for c in ds.classes:
+        scales = [dict(r.spec)["scale"] for r in ds if r.label == c]
+        assert max(scales) > 1.5 * min(scales)
+    assert all(m.is_closed() and m.components()[0] == 1 for m in meshes)
+
+
+def test_registry_lists_datasets():
+    assert {"folder", "tosca", "shrec07", "mcgill", "synthetic"} <= set(DATASETS.names())
+    with pytest.raises(SpecdescError, match="no parameter"):
+        build_dataset("synthetic", n_clases=3)
+
+
+def test_archives_unpack_once_into_the_cache(tmp_path, monkeypatch):
+    data = tmp_path / "data"
+    data.mkdir()
+    with tarfile.open(data / "toy.tar.xz", "w:xz") as tf:
+        for name, text in [("toy/labels.csv", "file,class\n"), ("toy/LICENSE.txt", "x")]:
+            b = text.encode()
+            info = tarfile.TarInfo(name)
+            info.size = len(b)
+            tf.addfile(info, io.BytesIO(b))
+    monkeypatch.setenv("SPECDESC_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("SPECDESC_DATA", str(data))
+    d = benchmark_dir("toy")
+    assert d == tmp_path / "cache" / "data" / "toy" and (d / "labels.csv").is_file()
+    (d / "marker").write_text("still here")
+    assert benchmark_dir("toy") == d and (d / "marker").exists()  # not unpacked again
+    assert not [p for p in (tmp_path / "cache" / "data").iterdir() if p.name.startswith(".")]
+    with pytest.raises(SpecdescError, match="neither"):
+        benchmark_dir("other")
+
+
+@pytest.mark.data
+def test_tosca_and_shrec07_records(tosca_dir, shrec_dir):
+    t = build_dataset("tosca", root=str(tosca_dir))
+    assert len(t) == 76 and t.summary()["classes"] == {"cat": 11, "centaur": 6, "david": 7, "dog": 9, "horse": 8,
+                                                       "michael": 20, "victoria": 12, "wolf": 3}
+    s = build_dataset("shrec07", root=str(shrec_dir))
+    assert len(s) == 400 and len(s.classes) == 20 and set(s.summary()["classes"].values()) == {20}

@@ -1,0 +1,61 @@
+import numpy as np
+import pytest
+
+from specdesc import SpecdescError
+from specdesc.evaluation import pairwise_distances, retrieval_metrics
+
+
+def test_hand_computed_example():
+    """labels [0,0,0,1,1,1,1] at 1-D positions [0, .1, .5, .3, .35, .9, 1.0] (worked out by hand)."""
+    x = np.array([0, 0.1, 0.5, 0.3, 0.35, 0.9, 1.0])[:, None]
+    m = retrieval_metrics(pairwise_distances(x), [0, 0, 0, 1, 1, 1, 1])
+    assert m["NN"] == pytest.approx(0.8571, abs=5e-5)
+    assert m["FT"] == pytest.approx(0.4286, abs=5e-5)
+    assert m["ST"] == pytest.approx(0.9286, abs=5e-5)
+    assert m["E"] == pytest.approx(0.5952, abs=5e-5)
+    assert m["DCG"] == pytest.approx(0.7189, abs=5e-5)
+
+
+def test_one_query_by_hand():
+    """[a a b a b] at positions 0..4, every query worked out by hand (ties broken by index).
+
+    Query 0 ranks 1 2 3 4, relevance 1 0 1 0 (r = 2): NN 1, FT 1/2, ST 2/2, E over 4 results
+    (P = 2/4, R = 1) 2/3, DCG (1 + 1/log2 3) / (1 + 1/log2 2); and so on for the others."""
+    x = np.array([0.0, 1.0, 2.0, 3.0, 4.0])[:, None]
+    D = pairwise_distances(x)
+    labels = np.array(["a", "a", "b", "a", "b"])
+    sub = retrieval_metrics(D, labels)
+    q0 = {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0}
+    per = {
+        0: q0,
+        1: {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0},  # 0 and 2 tie: 0 first
+        2: {"NN": 0.0, "FT": 0.0, "ST": 0.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": (1 / np.log2(4)) / 1.0},
+        3: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 / 3, "DCG": (1 / np.log2(3) + 1 / np.log2(4)) / 2.0},
+        4: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": 1.0},
+    }
+    for k in ("NN", "FT", "ST", "E", "DCG"):
+        assert sub[k] == pytest.approx(np.mean([per[q][k] for q in per]), rel=1e-12), k
+
+
+def test_perfect_separation_scores_one():
+    x = np.concatenate([np.zeros(4), 10 + np.arange(4) * 0.01])[:, None]
+    m = retrieval_metrics(pairwise_distances(x), [0] * 4 + [1] * 4)
+    for k in ("NN", "FT", "ST", "DCG"):
+        assert m[k] == pytest.approx(1.0)
+
+
+def test_singletons_are_left_out():
+    x = np.array([0.0, 0.1, 5.0])[:, None]
+    m = retrieval_metrics(pairwise_distances(x), ["a", "a", "b"])
+    assert m["n_queries"] == 2 and m["NN"] == 1.0
+    with pytest.raises(SpecdescError, match="single shape"):
+        retrieval_metrics(pairwise_distances(x), ["a", "b", "c"])
+
+
+def test_distances():
+    X = np.array([[0.0, 0.0], [3.0, 4.0]])
+    assert pairwise_distances(X)[0, 1] == 5.0
+    assert pairwise_distances(X, "l1")[0, 1] == 7.0
+    assert pairwise_distances(np.array([[1.0, 0.0], [0.0, 2.0]]), "cosine")[0, 1] == pytest.approx(1.0)
+    with pytest.raises(SpecdescError, match="unknown distance"):
+        pairwise_distances(X, "hamming")

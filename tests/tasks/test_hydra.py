@@ -1,0 +1,85 @@
+"""The Hydra front end: every config option composes, tasks run end to end on synthetic data."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from experiments.common import dataset_from_cfg, descriptor_from_cfg
+from experiments.runner import run
+from specdesc import SpecdescError
+
+ROOT = Path(__file__).resolve().parents[2]
+CONF = ROOT / "conf"
+GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir())
+OPTIONS = [(g, p.stem) for g in GROUPS for p in sorted((CONF / g).glob("*.yaml"))]
+TINY = ["dataset.params.n_classes=3", "dataset.params.per_class=4", "compute.n_jobs=1", "compute.prefetch=[]"]
+
+
+def cfg_with(overrides):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(config_name="config", overrides=overrides)
+
+
+def test_groups_exist():
+    assert {"descriptor", "dataset", "task", "compute", "paths"} <= set(GROUPS)
+
+
+@pytest.mark.parametrize("group,option", OPTIONS, ids=[f"{g}={o}" for g, o in OPTIONS])
+def test_every_option_composes(group, option, tmp_path):
+    extra = ["dataset.params.root=" + str(tmp_path)] if (group, option) == ("dataset", "folder") else []
+    cfg = cfg_with([f"{group}={option}"] + extra)
+    assert cfg[group] is not None
+    if group == "descriptor":
+        d = descriptor_from_cfg(cfg.descriptor)
+        assert d.name == option
+    if group == "dataset":
+        try:
+            ds = dataset_from_cfg(cfg)
+            assert len(ds) > 0
+        except SpecdescError as exc:  # real data absent, or an empty folder: a clear message
+            assert option in ("tosca", "shrec07", "mcgill", "folder"), exc
+            assert str(exc)
+
+
+def test_retrieval_end_to_end(tmp_path):
+    cfg = cfg_with(TINY)
+    m = run(cfg, tmp_path)
+    for k in ("NN", "FT", "ST", "E", "DCG"):
+        assert 0.0 <= m[k] <= 1.0
+    assert m["n_shapes"] == 12 and m["n_failed"] == 0
+    saved = json.loads((tmp_path / "metrics.json").read_text())
+    assert saved["NN"] == m["NN"] and saved["descriptor"] == "lesi" and saved["dataset"] == "synthetic"
+    for f in ("features.npz", "pca.png", "distances.png", "config.yaml"):
+        assert (tmp_path / f).stat().st_size > 0
+
+
+def test_classification_end_to_end_with_ttest(tmp_path):
+    cfg = cfg_with(TINY + ["task=classification", "task.n_splits=3", "task.n_repeats=2", "descriptor=shapedna_normalized",
+                           "task.compare_to=lesi"])
+    m = run(cfg, tmp_path)
+    assert len(m["fold_accuracies"]) == 6 and 0 <= m["accuracy_mean"] <= 1
+    assert m["ttest"]["against"] == "lesi" and len(m["ttest"]["accuracies_a"]) == 3
+    assert (tmp_path / "confusion.png").exists() and (tmp_path / "features_lesi.npz").exists()
+
+
+def test_multirun_collect_and_failed_job_isolation(tmp_path):
+    """A real `python run.py -m` sweep: two jobs fail (9 synthetic classes; there are 8), the sweep
+    goes on, and experiments.collect tables the rest."""
+    sweep = tmp_path / "sweep"
+    tiny = [o for o in TINY if "n_classes" not in o]
+    cmd = [sys.executable, "run.py", "-m", "descriptor=lesi,shapedna", "dataset.params.n_classes=3,9",
+           *tiny, "task.figures=false", f"hydra.sweep.dir={sweep}", f"paths.output={tmp_path}"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    errors = sorted(sweep.rglob("error.json"))
+    assert len(errors) == 2 and "n_classes must be 1..8" in json.loads(errors[0].read_text())["error"]
+    c = subprocess.run([sys.executable, "-m", "experiments.collect", str(sweep)], cwd=ROOT, capture_output=True,
+                       text=True, check=True)
+    table = (sweep / "results.md").read_text()
+    assert table == c.stdout
+    assert "| retrieval | synthetic | lesi |" in table and "| retrieval | synthetic | shapedna |" in table
+    assert (sweep / "results.csv").read_text().count("\n") == 5  # header + 4 runs (2 failed)

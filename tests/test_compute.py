@@ -1,0 +1,66 @@
+import numpy as np
+import pytest
+
+import specdesc
+from specdesc.compute import FeatureSet, compute_features
+from specdesc.datasets import FolderDataset, Synthetic
+from specdesc.mesh.shapes import blob, icosphere
+
+
+@pytest.fixture
+def folder_with_bad_shapes(tmp_path):
+    rows = []
+    for i in range(4):
+        specdesc.write_mesh(blob(2, seed=i), tmp_path / f"good{i}.off")
+        rows.append((f"good{i}.off", "a" if i < 2 else "b"))
+    (tmp_path / "broken.off").write_text("OFF\n10 4 0\n0 0 0\n")  # truncated
+    specdesc.write_mesh(icosphere(0), tmp_path / "tiny.off")  # 12 vertices: too few for 33 eigenvalues
+    rows += [("broken.off", "a"), ("tiny.off", "b")]
+    (tmp_path / "labels.csv").write_text("file,class\n" + "".join(f"{f},{c}\n" for f, c in rows))
+    return FolderDataset(tmp_path)
+
+
+def test_failures_are_isolated_and_reported(folder_with_bad_shapes):
+    out = compute_features(folder_with_bad_shapes, ["lesi", "shapedna"], cache=False)
+    for label, fs in out.items():
+        assert fs.n_shapes == 4 and list(fs.names) == ["good0", "good1", "good2", "good3"]
+        assert fs.X.shape == (4, 33)
+        stages = {f.name: f.stage for f in fs.failures}
+        assert stages == {"broken": "load", "tiny": "spectrum"}
+        broken = next(f for f in fs.failures if f.name == "broken")
+        assert "truncated" in broken.error and "broken.off" in broken.error and broken.descriptor == label
+        tiny = next(f for f in fs.failures if f.name == "tiny")
+        assert "12 vertices" in tiny.error
+
+
+def test_parallel_equals_serial_and_matches_describe():
+    ds = Synthetic(n_classes=2, per_class=3)
+    a = compute_features(ds, ["lesi", "gps"], n_jobs=1, cache=False)
+    b = compute_features(ds, ["lesi", "gps"], n_jobs=2, cache=False)
+    for k in a:
+        np.testing.assert_array_equal(a[k].X, b[k].X)
+        assert list(a[k].names) == list(b[k].names)
+    r = ds.records()[4]
+    np.testing.assert_allclose(a["lesi"].X[4], specdesc.describe(ds.load(r), "lesi", cache=False), rtol=1e-9)
+
+
+def test_featureset_roundtrip(tmp_path):
+    ds = Synthetic(n_classes=2, per_class=2)
+    fs = compute_features(ds, ["shapedna"], cache=False)["shapedna"]
+    back = FeatureSet.load(fs.save(tmp_path / "f.npz"))
+    np.testing.assert_array_equal(back.X, fs.X)
+    assert list(back.labels) == list(fs.labels) and back.params == fs.params and back.descriptor == "shapedna"
+
+
+def test_prefetch_fills_the_cache_for_later_descriptors(tmp_path, monkeypatch):
+    from specdesc.spectrum import compute as cm
+
+    calls = []
+    real = cm.eigensolve
+    monkeypatch.setattr(cm, "eigensolve", lambda A, B, k, **kw: calls.append(k) or real(A, B, k, **kw))
+    ds = Synthetic(n_classes=1, per_class=2)
+    cache = specdesc.SpectrumCache(tmp_path)
+    compute_features(ds, ["shapedna"], cache=cache, prefetch=["cshapedna", "gps"])
+    assert calls == [67, 67]
+    compute_features(ds, ["cshapedna", "gps", "shapedna_normalized"], cache=cache)
+    assert calls == [67, 67]  # all served from the cache
