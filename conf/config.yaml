@@ -1,10 +1,13 @@
-# python run.py [descriptor=NAME] [dataset=NAME] [task=retrieval|classification] [compute=...]
+# python run.py [descriptor=NAME] [dataset=NAME] [task=retrieval|classification|robustness]
+#               [perturbation=noise|scale|downsample] [compute=...] [experiment=paper]
 defaults:
   - descriptor: lesi
   - dataset: synthetic
   - task: retrieval
+  - perturbation: noise     # used by task=robustness
   - compute: default
   - paths: default
+  - experiment: null          # presets: experiment=paper, experiment=paper_quick
   - _self_
 
 hydra:

@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from specdesc import build_descriptor, plotting
 from specdesc.evaluation import cross_validate, paired_ttest

@@ -10,12 +10,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from specdesc import SpecdescError
 
-from . import classification, retrieval
+from . import classification, paper, retrieval, robustness
 from .common import write_json
 
 log = logging.getLogger(__name__)
 
-TASKS = {"retrieval": retrieval.run, "classification": classification.run}
+TASKS = {"retrieval": retrieval.run, "classification": classification.run, "robustness": robustness.run,
+         "paper": paper.run}
 
 
 def run(cfg: DictConfig, outdir: str | Path | None = None) -> dict:

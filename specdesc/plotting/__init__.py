@@ -123,3 +123,89 @@ def save(fig, path: str | Path, dpi: int = 120) -> Path:
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+def _grid(n: int, ncols: int | None = None, size=(3.6, 3.3)):
+    plt = _plt()
+    ncols = ncols or min(n, 5)
+    nrows = (n + ncols - 1) // ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0] * ncols + 1.6, size[1] * nrows + 0.6), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+    return fig, axes.ravel()[:n]
+
+
+def pca_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None = None):
+    """One 2-D PCA panel per entry ``title -> (X, labels)``, one shared class legend; ``ncols`` per row."""
+    from sklearn.decomposition import PCA
+
+    fig, axes = _grid(len(panels), ncols)
+    all_labels = np.concatenate([np.asarray(l) for _, l in panels.values()]) if panels else np.array([])
+    classes = list(dict.fromkeys(all_labels)) if classes is None else list(classes)
+    colors = class_colors(classes)
+    for ax, (name, (X, labels)) in zip(axes, panels.items()):
+        X, labels = np.asarray(X, dtype=np.float64), np.asarray(labels)
+        if len(X) >= 2 and X.shape[1] >= 2:
+            Y = PCA(n_components=2).fit_transform(X)
+        else:
+            Y = np.zeros((len(X), 2))
+        for c in classes:
+            sel = labels == c
+            ax.scatter(Y[sel, 0], Y[sel, 1], s=14, color=colors[c], edgecolor="k", linewidth=0.2)
+        ax.set_title(name, fontsize=10)
+        ax.set_xlabel("PC 1", fontsize=8)
+        ax.set_ylabel("PC 2", fontsize=8)
+        ax.tick_params(labelsize=7)
+    handles = [_plt().Line2D([], [], marker="o", ls="", color=colors[c], markeredgecolor="k", label=c) for c in classes]
+    fig.legend(handles=handles, title="class", loc="center right", fontsize=8, title_fontsize=9)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 0.88, 0.95))
+    return fig
+
+
+def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None = None):
+    """One class-ordered distance matrix per entry ``title -> (D, labels)``, each with its colour bar."""
+    fig, axes = _grid(len(panels), ncols)
+    for ax, (name, (D, labels)) in zip(axes, panels.items()):
+        D, labels = np.asarray(D, dtype=np.float64), np.asarray(labels)
+        cls = list(dict.fromkeys(labels)) if classes is None else [c for c in classes if c in set(labels)]
+        rank = {c: i for i, c in enumerate(cls)}
+        order = np.argsort([rank[x] for x in labels], kind="stable")
+        im = ax.imshow(D[np.ix_(order, order)], cmap="jet", interpolation="nearest")
+        cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
+        cb.ax.tick_params(labelsize=7)
+        sl = labels[order]
+        bounds = [0] + [i for i in range(1, len(sl)) if sl[i] != sl[i - 1]] + [len(sl)]
+        mids = [(a + b - 1) / 2 for a, b in zip(bounds[:-1], bounds[1:])]
+        ax.set_xticks(mids, [sl[a] for a in bounds[:-1]], rotation=70, fontsize=6)
+        ax.set_yticks(mids, [sl[a] for a in bounds[:-1]], fontsize=6)
+        ax.set_title(name, fontsize=10)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return fig
+
+
+def scale_spectra(rows: dict, *, factor: float, title: str = ""):
+    """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
+    their logarithms, and the normalized spectra ``log l_i - log l_1``.
+
+    ``rows``: name -> (evals_original, evals_scaled), nonzero eigenvalues.
+    """
+    plt = _plt()
+    fig, axes = plt.subplots(len(rows), 3, figsize=(12, 3.2 * len(rows)), squeeze=False)
+    for r, (name, (a, b)) in enumerate(rows.items()):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        i = np.arange(1, len(a) + 1)
+        panels = [(a, b, "eigenvalue", "spectrum"), (np.log(a), np.log(b), "log eigenvalue", "log spectrum"),
+                  (np.log(a) - np.log(a[0]), np.log(b) - np.log(b[0]), "log(l_i) - log(l_1)", "normalized spectrum")]
+        for c, (ya, yb, ylab, what) in enumerate(panels):
+            ax = axes[r, c]
+            ax.plot(i, ya, "o-", color="tab:blue", ms=3, label="original")
+            ax.plot(i, yb, "s--", color="tab:red", ms=3, label=f"scaled by {factor:g}")
+            ax.set_xlabel("index i")
+            ax.set_ylabel(ylab)
+            ax.set_title(f"{name}: {what}", fontsize=10)
+            ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    return fig

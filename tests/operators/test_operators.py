@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-import scipy.sparse as sp
 
 from specdesc import Mesh, SpecdescError
 from specdesc.mesh.shapes import blob, icosphere, torus

@@ -1,0 +1,4 @@
+# @package _global_
+# The whole paper: Tables 1-2 and Figures 2-11 into one report (python run.py experiment=paper).
+defaults:
+  - override /task: paper

@@ -1,0 +1,289 @@
+"""Regenerate the LESI paper's tables and figures into one folder with a ``report.md``.
+
+    python run.py experiment=paper
+
+Table 1 (retrieval) and Table 2 (SVM accuracy with paired t-tests) beside the published values;
+Figure 2 (a shape and its 0.7-scaled copy: spectra, log spectra, normalized spectra for LESI and
+Shape-DNA); Figures 3-4 (2-D PCA of every descriptor per dataset); Figures 5-7 (PCA under noise,
+random scale, 20% downsampling); Figures 8-10 (the distance matrices of the same); Figure 11 (the
+LESI SVM confusion matrix). McGill is used when ``task.mcgill_root`` points at it; otherwise the
+SVM runs on SHREC'07 and the paper's McGill values are shown beside, labelled as a different
+dataset.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+from omegaconf import DictConfig
+
+from specdesc import SpecdescError, build_descriptor, describe, plotting
+from specdesc.datasets import build_dataset
+from specdesc.evaluation import METRIC_NAMES, cross_validate, paired_ttest, pairwise_distances, retrieval_metrics
+from specdesc.perturbations import PerturbedDataset
+
+from .common import cache_from_cfg, compute, plain, write_json
+from .robustness import mesh_cache_from_cfg, setting_tag
+
+log = logging.getLogger(__name__)
+
+NAMES = {"shapedna": "Shape-DNA", "shapedna_normalized": "Shape-DNA (normalized)", "cshapedna": "cShape-DNA",
+         "gps": "GPS", "lesi": "LESI"}
+
+#: Bashiri et al., Table 1 (retrieval), per dataset and descriptor
+PAPER_TABLE1 = {
+    "tosca": {
+        "shapedna": {"NN": 1.0000, "FT": 0.8091, "ST": 0.9391, "E": 0.4486, "DCG": 0.9584},
+        "cshapedna": {"NN": 0.9474, "FT": 0.7748, "ST": 0.8984, "E": 0.4748, "DCG": 0.9241},
+        "gps": {"NN": 0.4868, "FT": 0.4244, "ST": 0.6320, "E": 0.3614, "DCG": 0.6787},
+        "lesi": {"NN": 0.8684, "FT": 0.8456, "ST": 0.9430, "E": 0.4860, "DCG": 0.9244},
+    },
+    "mcgill": {
+        "shapedna": {"NN": 0.7922, "FT": 0.3452, "ST": 0.4977, "E": 0.3411, "DCG": 0.7192},
+        "cshapedna": {"NN": 0.7882, "FT": 0.3943, "ST": 0.5483, "E": 0.3852, "DCG": 0.7470},
+        "gps": {"NN": 0.3843, "FT": 0.2508, "ST": 0.4066, "E": 0.2588, "DCG": 0.6020},
+        "lesi": {"NN": 0.9647, "FT": 0.7046, "ST": 0.8739, "E": 0.6644, "DCG": 0.9251},
+    },
+}
+#: Bashiri et al., Table 2 (linear SVM, McGill, 10-fold CV x 3), accuracy in percent
+PAPER_TABLE2 = {"shapedna": 21.02, "shapedna_normalized": 90.60, "cshapedna": 71.37, "gps": 50.11, "lesi": 95.69}
+
+
+class Report:
+    """A Markdown report assembled section by section, figures saved beside it."""
+
+    def __init__(self, outdir: Path):
+        self.outdir = outdir
+        self.parts: list[str] = []
+
+    def h(self, text: str, level: int = 2):
+        self.parts.append("#" * level + " " + text + "\n")
+
+    def p(self, text: str):
+        self.parts.append(text.strip() + "\n")
+
+    def table(self, cols: list[str], rows: list[list[str]]):
+        s = "| " + " | ".join(cols) + " |\n|" + "|".join("---" for _ in cols) + "|\n"
+        s += "".join("| " + " | ".join(r) + " |\n" for r in rows)
+        self.parts.append(s)
+
+    def figure(self, fig, name: str, caption: str):
+        plotting.save(fig, self.outdir / "figures" / name)
+        self.parts.append(f"![{caption}](figures/{name})\n\n*{caption}*\n")
+
+    def write(self) -> Path:
+        path = self.outdir / "report.md"
+        path.write_text("\n".join(self.parts))
+        return path
+
+
+def _fmt(x, nd=4):
+    return "" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{nd}f}"
+
+
+def _diff(a, b, nd=4):
+    return "" if a is None or b is None else f"{a - b:+.{nd}f}"
+
+
+def _load_dataset(name: str, cfg: DictConfig):
+    params = {}
+    if name in ("tosca", "shrec07"):
+        params["root"] = cfg.paths.get("data")
+    elif name == "mcgill":
+        params["root"] = cfg.task.get("mcgill_root")
+    elif name == "synthetic":
+        params = plain(cfg.task.get("synthetic", {})) or {}
+    return build_dataset(name, **params)
+
+
+def _describe_perturbation(pname: str, settings: list[dict]) -> str:
+    if pname == "noise":
+        return "noise along normals (rows: levels " + ", ".join(f"{100 * s['level']:g}%" for s in settings) + ")"
+    if pname == "scale":
+        return "a random scale factor per shape from {" + ", ".join(f"{f:g}" for f in settings[0]["factors"]) + "}"
+    if pname == "downsample":
+        return f"downsampling to {100 * settings[0]['fraction']:g}% of the vertices"
+    return pname
+
+
+def run(cfg: DictConfig, outdir: Path) -> dict:
+    t0 = time.perf_counter()
+    task = cfg.task
+    names = list(task.descriptors)
+    descs = {n: build_descriptor(n) for n in names}
+    rep = Report(outdir)
+    rep.h("Bashiri et al., *An Application of Manifold Learning in Global Shape Descriptors*: regenerated", 1)
+    rep.p("Every table and figure below was computed by specdesc from the meshes (`python run.py "
+          "experiment=paper`). Published values stand beside ours with the difference (ours minus paper).")
+    results: dict = {"task": "paper", "table1": {}, "table2": {}, "robustness": {}, "notes": []}
+
+    datasets = {}
+    wanted = list(task.datasets) + (["mcgill"] if task.get("mcgill_root") else [])
+    for dname in wanted:
+        try:
+            datasets[dname] = _load_dataset(dname, cfg)
+        except SpecdescError as exc:
+            results["notes"].append(f"{dname} skipped: {exc}")
+            log.warning("%s skipped: %s", dname, exc)
+    if not datasets:
+        raise SpecdescError("no dataset available for the paper report: " + "; ".join(results["notes"]))
+
+    # --- Table 1 and Figures 3-4 -------------------------------------------------------------------
+    feats = {dname: compute(cfg, descs, dataset=ds) for dname, ds in datasets.items()}
+    rep.h("Table 1: retrieval")
+    rows = []
+    for dname, fsets in feats.items():
+        paper_key = dname if dname in PAPER_TABLE1 else ("mcgill" if dname == "shrec07" else None)
+        paper_label = {"tosca": "TOSCA", "mcgill": "McGill", "shrec07": "McGill (paper; a different dataset)"}.get(dname, "")
+        results["table1"][dname] = {}
+        for n in names:
+            fs = fsets[n]
+            m = retrieval_metrics(pairwise_distances(fs.X), fs.labels) if fs.n_shapes >= 2 else {}
+            ours = {k: m.get(k) for k in METRIC_NAMES}
+            ref = PAPER_TABLE1.get(paper_key, {}).get(n) if paper_key else None
+            results["table1"][dname][n] = {**ours, "n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
+                                           "paper": ref, "paper_dataset": paper_label if ref else None}
+            cells = [_fmt(ours[k]) + (f" ({_fmt(ref[k])}, {_diff(ours[k], ref[k])})" if ref else "") for k in METRIC_NAMES]
+            rows.append([dname, NAMES.get(n, n), *cells, f"{fs.n_shapes} ({fs.n_failed} failed)",
+                         paper_label if ref else "not in the paper"])
+    rep.table(["dataset", "descriptor", *[f"{k} (paper, diff)" for k in METRIC_NAMES], "shapes", "paper's dataset"], rows)
+    for i, (dname, fsets) in enumerate(feats.items()):
+        ds = datasets[dname]
+        panels = {NAMES.get(n, n): (fsets[n].X, fsets[n].labels) for n in names if fsets[n].n_shapes >= 2}
+        fig_no = {"tosca": 3, "mcgill": 4, "shrec07": 4}.get(dname, 3 + i)
+        rep.figure(plotting.pca_grid(panels, title=f"2-D PCA of each descriptor on {dname}", classes=ds.classes),
+                   f"fig{fig_no}_pca_{dname}.png",
+                   f"Figure {fig_no}: 2-D PCA projection of each descriptor on {dname} (colour: class).")
+
+    # --- Table 2 and Figure 11 ---------------------------------------------------------------------
+    svm_ds = "mcgill" if "mcgill" in feats else (task.svm_dataset if task.svm_dataset in feats else next(iter(feats)))
+    rep.h("Table 2: linear-SVM classification")
+    fsets = feats[svm_ds]
+    common = sorted(set.intersection(*[set(fsets[n].names) for n in names]))
+    sel = {}
+    for n in names:
+        index = {nm: j for j, nm in enumerate(fsets[n].names)}
+        sel[n] = np.array([index[c] for c in common], dtype=np.int64)
+    y = fsets[names[0]].labels[sel[names[0]]]
+    ref_name = "lesi" if "lesi" in names else names[0]
+    rows, ref_cv = [], None
+    for n in names:
+        X = fsets[n].X[sel[n]]
+        cv = cross_validate(X, y, n_splits=int(task.n_splits), n_repeats=int(task.n_repeats), seed=int(task.seed),
+                            scale=bool(task.scale))
+        tt = None
+        if n != ref_name:
+            tt = paired_ttest(fsets[ref_name].X[sel[ref_name]], X, y, n_splits=int(task.n_splits),
+                              seed=int(task.seed), scale=bool(task.scale))
+        else:
+            ref_cv = cv
+        paper = PAPER_TABLE2.get(n)
+        results["table2"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
+                                "paper_mcgill": paper, f"ttest_vs_{ref_name}": tt}
+        rows.append([NAMES.get(n, n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
+                     f"{paper:.2f}%" if paper is not None else "",
+                     f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else "",
+                     "" if tt is None else f"{tt['p']:.3g}"])
+    label = "McGill" if svm_ds == "mcgill" else f"{svm_ds} (the paper's values are for McGill, a different dataset)"
+    rep.p(f"Dataset: {label}; {len(common)} shapes; {task.n_repeats} x {task.n_splits}-fold stratified "
+          f"cross-validation; linear SVM{' on standardized features' if task.scale else ''}. The p-value is a "
+          f"two-tailed paired t-test of {NAMES.get(ref_name)} against each descriptor on one set of "
+          f"{task.n_splits} folds.")
+    rep.table(["descriptor", "accuracy (ours)", "accuracy (paper, McGill)", "diff (points)",
+               f"p vs {NAMES.get(ref_name)}"], rows)
+    rep.figure(plotting.confusion(ref_cv["confusion"], ref_cv["classes"],
+                                  title=f"{NAMES.get(ref_name)} linear-SVM confusion on {svm_ds}"),
+               "fig11_confusion.png", f"Figure 11: confusion matrix of the linear SVM on {NAMES.get(ref_name)} "
+                                      f"descriptors ({svm_ds}; rows: true class, fractions of the row).")
+
+    # --- Figure 2 ------------------------------------------------------------------------------------
+    rep.h("Figure 2: what a uniform scaling does to each spectrum")
+    f2 = task.figure2
+    try:
+        ds2 = datasets.get(f2.dataset) or _load_dataset(f2.dataset, cfg)
+        rec = next(r for r in ds2 if r.label == f2.label) if f2.get("label") else ds2.records()[0]
+        mesh = ds2.load(rec)
+        factor = float(f2.factor)
+        small = mesh.with_verts(mesh.verts * factor)
+        cache = cache_from_cfg(cfg)
+        rows2 = {}
+        for n, op_name in (("lesi", "LESI (graph Laplacian)"), ("shapedna", "Shape-DNA (cotangent)")):
+            d = build_descriptor(n, normalize=False) if n == "lesi" else build_descriptor(n)
+            rows2[op_name] = (describe(mesh, d, cache=cache), describe(small, d, cache=cache))
+        a, b = rows2["LESI (graph Laplacian)"]
+        c, e = rows2["Shape-DNA (cotangent)"]
+        results["figure2"] = {"shape": rec.name, "factor": factor, "lesi_max_rel_change": float(np.max(np.abs(b - a) / a)),
+                              "shapedna_mean_ratio": float(np.mean(e / c))}
+        rep.figure(plotting.scale_spectra(rows2, factor=factor,
+                                          title=f"{rec.name} ({f2.dataset}) and its copy scaled by {factor:g}"),
+                   "fig2_scale.png",
+                   f"Figure 2: spectra of {rec.name} (blue) and of its copy scaled by {factor:g} (red): raw, "
+                   f"logarithm, and log-normalized, for LESI (top) and Shape-DNA (bottom). LESI's spectrum "
+                   f"changes by at most {results['figure2']['lesi_max_rel_change']:.1e} (relative), because its "
+                   f"heat-kernel width scales with the mesh; Shape-DNA's is multiplied by "
+                   f"{results['figure2']['shapedna_mean_ratio']:.3f} (1/{factor:g}^2 = {1 / factor ** 2:.3f}), "
+                   f"which the log normalization removes.")
+    except (SpecdescError, StopIteration) as exc:
+        results["notes"].append(f"figure 2 skipped: {exc}")
+
+    # --- Robustness: Figures 5-10 --------------------------------------------------------------------
+    rob_name = task.robustness.dataset
+    rep.h(f"Robustness on {rob_name}: Figures 5-10")
+    if rob_name in datasets:
+        base = datasets[rob_name]
+        rob_names = list(task.robustness.descriptors)
+        rob_descs = {n: descs.get(n) or build_descriptor(n) for n in rob_names}
+        clean = compute(cfg, rob_descs, dataset=base) if set(rob_names) - set(names) else feats[rob_name]
+        table_rows = []
+        for n in rob_names:
+            fs = clean[n]
+            m = retrieval_metrics(pairwise_distances(fs.X), fs.labels)
+            table_rows.append([NAMES.get(n, n), "clean", _fmt(m["NN"]), _fmt(m["FT"]), _fmt(m["ST"]), f"{fs.n_shapes}"])
+            results["robustness"].setdefault(n, {})["clean"] = {k: m[k] for k in METRIC_NAMES}
+        for pname, fig_pca, fig_dist in (("noise", 5, 8), ("scale", 6, 9), ("downsample", 7, 10)):
+            p = task.robustness.perturbations[pname]
+            settings = plain(p.settings)
+            pca_panels, dist_panels = {}, {}
+            for setting in settings:
+                tag = setting_tag(pname, setting)
+                pds = PerturbedDataset(base, pname, setting, seed=int(p.seed), cache=mesh_cache_from_cfg(cfg))
+                pf = compute(cfg, rob_descs, dataset=pds)
+                for n in rob_names:
+                    fs = pf[n]
+                    if fs.n_shapes < 2:
+                        continue
+                    D = pairwise_distances(fs.X)
+                    m = retrieval_metrics(D, fs.labels)
+                    results["robustness"][n][tag] = {**{k: m[k] for k in METRIC_NAMES}, "n_shapes": fs.n_shapes,
+                                                     "n_failed": fs.n_failed}
+                    table_rows.append([NAMES.get(n, n), tag, _fmt(m["NN"]), _fmt(m["FT"]), _fmt(m["ST"]),
+                                       f"{fs.n_shapes} ({fs.n_failed} failed)"])
+                    pca_panels[f"{NAMES.get(n, n)}, {tag}"] = (fs.X, fs.labels)
+                    dist_panels[f"{NAMES.get(n, n)}, {tag}"] = (D, fs.labels)
+            what = _describe_perturbation(pname, settings)
+            rep.figure(plotting.pca_grid(pca_panels, title=f"2-D PCA on {rob_name} under {pname}",
+                                         classes=base.classes, ncols=len(rob_names)),
+                       f"fig{fig_pca}_pca_{pname}.png",
+                       f"Figure {fig_pca}: 2-D PCA of each descriptor (columns) on {rob_name} under {what}.")
+            rep.figure(plotting.distance_grid(dist_panels, title=f"Distance matrices on {rob_name} under {pname}",
+                                              classes=base.classes, ncols=len(rob_names)),
+                       f"fig{fig_dist}_distances_{pname}.png",
+                       f"Figure {fig_dist}: Euclidean distance matrices of each descriptor (columns; shapes "
+                       f"grouped by class) on {rob_name} under {what}.")
+        rep.p("Retrieval under each perturbation (the paper shows these as figures only):")
+        rep.table(["descriptor", "perturbation", "NN", "FT", "ST", "shapes"], table_rows)
+    else:
+        results["notes"].append(f"robustness skipped: dataset {rob_name} not available")
+
+    results["wall_time_s"] = round(time.perf_counter() - t0, 1)
+    if results["notes"]:
+        rep.h("Notes")
+        rep.p("\n".join(f"- {n}" for n in results["notes"]))
+    rep.p(f"Computed in {results['wall_time_s']:.0f} s.")
+    rep.write()
+    write_json(results, outdir / "metrics.json")
+    print(f"paper report ({results['wall_time_s']:.0f} s) -> {outdir / 'report.md'}")
+    return results

@@ -1,0 +1,63 @@
+"""Downsampling by quadric edge collapse (pymeshlab), topology preserved and checked."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..mesh.core import Mesh
+from . import register_perturbation
+
+
+@register_perturbation("downsample")
+def downsample(mesh: Mesh, *, fraction: float = 0.2, tolerance: float = 0.05, seed: int = 0) -> Mesh:
+    """Quadric edge collapse to ``fraction`` of the vertices (Bronstein et al. 2011: 20%).
+
+    The face target is ``fraction`` of the faces, which on a closed triangle mesh is the same
+    fraction of vertices (``F = 2V - 4 + 4g``); topology is preserved. The result is checked: the
+    vertex count within ``tolerance`` (relative) of ``fraction * n_verts``, and as many connected
+    components as the input.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    fraction : float, default 0.2
+    tolerance : float, default 0.05
+    seed : int
+        Unused (the collapse is deterministic); accepted like every perturbation's.
+
+    Raises
+    ------
+    SpecdescError
+        When the check fails (the message says by how much).
+    """
+    if not 0 < fraction <= 1:
+        raise SpecdescError(f"downsample fraction must be in (0, 1], got {fraction}")
+    if fraction == 1:
+        return mesh
+    target_v = fraction * mesh.n_verts
+    f_target = max(4, int(round(fraction * len(mesh.triangles))))
+    out = _collapse(mesh, f_target)
+    err = out.n_verts / target_v - 1
+    if abs(err) > tolerance:  # boundaries and genus shift F/V: correct the face target once
+        out = _collapse(mesh, max(4, int(round(f_target / (1 + err)))))
+        err = out.n_verts / target_v - 1
+    if abs(err) > tolerance:
+        raise SpecdescError(f"downsampling reached {out.n_verts} vertices, {100 * err:+.1f}% off the target "
+                            f"{target_v:.0f}", mesh.name)
+    c_in, c_out = mesh.components()[0], out.components()[0]
+    if c_in != c_out:
+        raise SpecdescError(f"downsampling changed the number of components from {c_in} to {c_out}", mesh.name)
+    return out
+
+
+def _collapse(mesh: Mesh, n_faces: int) -> Mesh:
+    import pymeshlab
+
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(mesh.verts, dtype=np.float64),
+                               face_matrix=np.asarray(mesh.triangles, dtype=np.int32)))
+    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), preservetopology=True,
+                                                preserveboundary=True, optimalplacement=True, autoclean=True)
+    m = ms.current_mesh()
+    return Mesh(m.vertex_matrix(), m.face_matrix(), name=mesh.name)
