@@ -46,6 +46,7 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[
     return compute_features(
         ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),
         progress=c.progress, prefetch=list(c.get("prefetch") or []) or None, backend=c.backend,
+        address=c.get("address"),
     )
 
 

@@ -25,7 +25,7 @@ from .errors import SpecdescError
 
 log = logging.getLogger(__name__)
 
-BACKENDS = ("joblib", "serial")
+BACKENDS = ("joblib", "serial", "dask")
 
 
 @dataclass(frozen=True)
@@ -131,6 +131,7 @@ def compute_features(
     progress: bool | None = None,
     prefetch: Iterable[str | Descriptor] | None = None,
     backend: str = "joblib",
+    address: str | None = None,
 ) -> dict[str, FeatureSet]:
     """Descriptor matrices of a dataset, one FeatureSet per descriptor.
 
@@ -149,7 +150,14 @@ def compute_features(
     prefetch : descriptor names or instances, optional
         Descriptors whose spectrum needs are added to every solve of the same operator, so that
         later runs of those descriptors (a Hydra multirun, say) find their spectra cached.
-    backend : {"joblib", "serial"}
+    backend : {"joblib", "serial", "dask"}
+        ``dask`` sends the per-shape work to a Dask cluster: the scheduler at ``address`` when
+        given (an existing cluster: Slurm or PBS through dask-jobqueue, Kubernetes, ...), else a
+        ``LocalCluster`` of ``n_jobs`` single-threaded worker processes, closed afterwards. Results,
+        failure isolation and the on-disk cache are the same as with joblib (the cache directory
+        must be shared by the workers).
+    address : str, optional
+        Dask scheduler address, e.g. ``tcp://10.0.0.5:8786``.
 
     Returns
     -------
@@ -171,6 +179,11 @@ def compute_features(
             name, out = describe_shape(dataset, r, items, cache=cache, check=check, prefetch=pre)
             results[name] = out
             bar.update(1)
+    elif backend == "dask":
+        for name, out in _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, cache=cache,
+                                   check=check, prefetch=pre):
+            results[name] = out
+            bar.update(1)
     else:
         from joblib import Parallel, delayed
 
@@ -182,6 +195,30 @@ def compute_features(
     bar.close()
     log.info("described %d shapes in %.1f s", len(records), time.perf_counter() - t0)
     return {label: _collect(label, d, records, results) for label, d in items}
+
+
+def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
+    """(name, result) of every record, computed on a Dask cluster, in completion order."""
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise SpecdescError("compute backend 'dask' needs dask.distributed: pip install 'dask[distributed]'") from None
+    cluster = None
+    if address:
+        client = Client(address)
+    else:
+        workers = n_jobs if n_jobs and n_jobs > 0 else None
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        ds = client.scatter(dataset, broadcast=True)
+        futures = client.map(describe_shape, [ds] * len(records), records, items=items, pure=False, **kw)
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def _collect(label: str, d: Descriptor, records, results) -> FeatureSet:

@@ -64,3 +64,19 @@ def test_prefetch_fills_the_cache_for_later_descriptors(tmp_path, monkeypatch):
     assert calls == [67, 67]
     compute_features(ds, ["cshapedna", "gps", "shapedna_normalized"], cache=cache)
     assert calls == [67, 67]  # all served from the cache
+
+
+def test_dask_local_cluster_equals_joblib():
+    pytest.importorskip("distributed")
+    ds = Synthetic(n_classes=2, per_class=3)
+    a = compute_features(ds, ["lesi", "shapedna"], n_jobs=2, cache=False)
+    b = compute_features(ds, ["lesi", "shapedna"], n_jobs=2, cache=False, backend="dask")
+    for k in a:
+        np.testing.assert_array_equal(a[k].X, b[k].X)
+        assert list(a[k].names) == list(b[k].names) and b[k].n_failed == 0
+
+
+def test_dask_isolates_failures(folder_with_bad_shapes):
+    pytest.importorskip("distributed")
+    out = compute_features(folder_with_bad_shapes, ["lesi"], n_jobs=2, cache=False, backend="dask")["lesi"]
+    assert out.n_shapes == 4 and {f.name: f.stage for f in out.failures} == {"broken": "load", "tiny": "spectrum"}

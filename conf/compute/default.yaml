@@ -7,3 +7,4 @@ progress: null             # progress bar; null: when a dataset has more than 20
 # Every solve of an operator also covers these descriptors' needs, so that a multirun over them
 # solves each spectrum once (later jobs read it from the cache). [] turns it off.
 prefetch: [lesi, shapedna, shapedna_normalized, cshapedna, gps]
+address: null              # Dask scheduler address (backend: dask only)

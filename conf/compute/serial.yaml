@@ -5,3 +5,4 @@ cache: true
 check: false
 progress: null
 prefetch: [lesi, shapedna, shapedna_normalized, cshapedna, gps]
+address: null

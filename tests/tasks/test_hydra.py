@@ -83,3 +83,15 @@ def test_multirun_collect_and_failed_job_isolation(tmp_path):
     assert table == c.stdout
     assert "| retrieval | synthetic | lesi |" in table and "| retrieval | synthetic | shapedna |" in table
     assert (sweep / "results.csv").read_text().count("\n") == 5  # header + 4 runs (2 failed)
+
+
+def test_joblib_launcher_sweep(tmp_path):
+    pytest.importorskip("hydra_plugins.hydra_joblib_launcher")
+    sweep = tmp_path / "sweep"
+    cmd = [sys.executable, "run.py", "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+           "descriptor=lesi,shapedna_normalized", *TINY, "task.figures=false", f"hydra.sweep.dir={sweep}",
+           f"paths.output={tmp_path}"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    got = sorted(json.loads(p.read_text())["descriptor"] for p in sweep.rglob("metrics.json"))
+    assert got == ["lesi", "shapedna_normalized"]
