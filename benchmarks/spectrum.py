@@ -1,0 +1,195 @@
+"""Spectrum benchmark: specdesc's eigen-backend against LaPy and the factorization floor.
+
+    python benchmarks/spectrum.py [--sizes 2562,10242,40962,163842] [--tosca cat0,michael0]
+                                  [--ops cotangent,graph] [--k 35] [--vectors] [--reps 3] [--json OUT]
+
+For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA meshes when
+``SPECDESC_DATA`` has them) and operator, each run gets the ``k`` smallest eigenvalues (with
+``--vectors``, eigenpairs) of the same generalized problem:
+
+* ``specdesc``: ``specdesc.spectrum(mesh, op, k, cache=False)`` (operator assembly + solve);
+* ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``
+  (assembly + solve; cotangent only; the CHOLMOD row needs scikit-sparse);
+* ``eigsh(sigma=-0.01)``: the graph problem solved the way LaPy solves its own (scipy's eigsh,
+  SuperLU, LaPy's fixed shift), since LaPy has no graph Laplacian;
+* ``floor``: one Cholesky factorization of ``A - sigma B`` plus as many single triangular solves as
+  specdesc's Lanczos run used: what any shift-invert Lanczos must pay.
+
+The cotangent problem uses barycentric lumped mass, LaPy's ``lump=True``, so that all rows solve the
+same problem. Every measurement runs in its own child process (single-threaded BLAS), so that its
+peak memory (``ru_maxrss`` growth) is its own; runs alternate across repetitions; the table shows
+medians, the ratio to specdesc, and the largest relative eigenvalue difference against the
+reference row (LaPy with CHOLMOD where available, else LaPy; eigsh for the graph), so that a
+fast wrong answer shows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+SINGLE_THREAD = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+
+
+def _load(spec: dict):
+    import specdesc
+    from specdesc.mesh.shapes import icosphere
+
+    if spec["mesh"].startswith("sphere"):
+        n = int(spec["mesh"][6:])
+        level = {10 * 4**s + 2: s for s in range(9)}[n]
+        return icosphere(level)
+    from specdesc.datasets import benchmark_dir
+
+    return specdesc.read_mesh(benchmark_dir("tosca_hires") / f"{spec['mesh']}.off")
+
+
+def child(spec: dict) -> dict:
+    """One measurement, in this (fresh) process."""
+    import resource
+
+    import numpy as np
+
+    mesh = _load(spec)
+    op, k, vec, run = spec["op"], spec["k"], spec["vectors"], spec["run"]
+    v, f = np.asarray(mesh.verts), np.asarray(mesh.triangles)
+    params = {"mass": "barycentric"} if op == "cotangent" else {}
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    info = None
+    t = time.perf_counter()
+    if run == "specdesc":
+        from specdesc.spectrum import compute_spectrum
+        from specdesc.spectrum.backend import SolveInfo
+
+        info = SolveInfo()
+        evals = compute_spectrum(mesh, op, k=k, vectors=vec, cache=False, solver={"info": info}, **params).evals
+    elif run.startswith("lapy"):
+        import lapy
+
+        solver = lapy.Solver(lapy.TriaMesh(v, f), lump=True, use_cholmod=run == "lapy+cholmod")
+        evals, _ = solver.eigs(k=k)
+    elif run == "eigsh(sigma=-0.01)":
+        from scipy.sparse.linalg import eigsh
+
+        from specdesc.operators import get_operator
+
+        A, B = get_operator(op)(mesh)
+        out = eigsh(A, k=k, M=B, sigma=-0.01, which="LM", return_eigenvectors=vec)
+        evals = np.sort(out[0] if vec else out)
+    elif run == "floor":
+        from specdesc.operators import get_operator
+        from specdesc.spectrum.backend import SIGMA_REL, factorize
+
+        A, B = get_operator(op)(mesh, **params)
+        t = time.perf_counter()  # the floor excludes assembly
+        sigma = -SIGMA_REL * float(np.mean(A.diagonal() / B.diagonal()))
+        solve, _ = factorize((A - sigma * B).tocsc())
+        x = np.random.default_rng(0).random(A.shape[0])
+        for _ in range(int(spec["n_solves"])):
+            x = solve(x)
+            x /= np.linalg.norm(x)
+        evals = None
+    else:
+        raise SystemExit(f"unknown run {run}")
+    dt = time.perf_counter() - t
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return {"time_s": dt, "peak_rss_mb": rss1 / 1024, "rss_growth_mb": (rss1 - rss0) / 1024,
+            "evals": None if evals is None else [float(e) for e in evals],
+            "n_solves": None if info is None else info.n_solves, "n_verts": mesh.n_verts}
+
+
+def measure(spec: dict) -> dict:
+    env = {**os.environ, **SINGLE_THREAD}
+    r = subprocess.run([sys.executable, __file__, "--child", json.dumps(spec)], capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        return {"error": r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"}
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--sizes", default="2562,10242,40962,163842", help="sphere vertex counts (10*4^s+2)")
+    ap.add_argument("--tosca", default="cat0,michael0", help="TOSCA meshes (skipped without SPECDESC_DATA)")
+    ap.add_argument("--ops", default="cotangent,graph")
+    ap.add_argument("--k", type=int, default=35)
+    ap.add_argument("--vectors", action="store_true", help="eigenpairs instead of eigenvalues")
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--json", help="write all measurements here")
+    args = ap.parse_args(argv)
+    if args.child:
+        print(json.dumps(child(json.loads(args.child))))
+        return 0
+    try:
+        import sksparse.cholmod  # noqa: F401
+
+        have_cholmod = True
+    except ImportError:
+        have_cholmod = False
+    meshes = [f"sphere{int(s)}" for s in args.sizes.split(",") if s]
+    if os.environ.get("SPECDESC_DATA") and args.tosca:
+        meshes += args.tosca.split(",")
+    rows = []
+    print(f"k={args.k} {'eigenpairs' if args.vectors else 'eigenvalues'}, {args.reps} repetitions, medians; "
+          f"LaPy+CHOLMOD {'included' if have_cholmod else 'not available (scikit-sparse not installed)'}\n")
+    header = f"{'mesh':12s} {'n':>7s} {'op':9s} {'run':18s} {'time s':>8s} {'x specdesc':>10s} {'peak MB':>8s} {'max rel diff':>12s}"
+    print(header)
+    for mesh in meshes:
+        for op in args.ops.split(","):
+            runs = ["specdesc"]
+            if op == "cotangent":
+                runs += (["lapy+cholmod"] if have_cholmod else []) + ["lapy"]
+            else:
+                runs += ["eigsh(sigma=-0.01)"]
+            runs += ["floor"]
+            res = {r: [] for r in runs}
+            n_solves = None
+            for _ in range(args.reps):
+                for r in runs:  # alternate
+                    spec = {"mesh": mesh, "op": op, "k": args.k, "vectors": args.vectors, "run": r,
+                            "n_solves": n_solves or 0}
+                    if r == "floor" and not n_solves:
+                        continue
+                    out = measure(spec)
+                    res[r].append(out)
+                    if r == "specdesc" and "n_solves" in out:
+                        n_solves = out["n_solves"]
+            ref_run = "lapy+cholmod" if "lapy+cholmod" in runs else ("lapy" if "lapy" in runs else "eigsh(sigma=-0.01)")
+            ref = next((o["evals"] for o in res[ref_run] if o.get("evals")), None)
+            base = statistics.median([o["time_s"] for o in res["specdesc"] if "time_s" in o] or [float("nan")])
+            for r in runs:
+                ok = [o for o in res[r] if "time_s" in o]
+                if not ok:
+                    err = res[r][0]["error"] if res[r] else "not run"
+                    print(f"{mesh:12s} {'':>7s} {op:9s} {r:18s} failed: {err}")
+                    rows.append({"mesh": mesh, "op": op, "run": r, "error": err})
+                    continue
+                med = statistics.median(o["time_s"] for o in ok)
+                mem = max(o["peak_rss_mb"] for o in ok)
+                ev = ok[0]["evals"]
+                diff = float("nan")
+                if ev and ref:
+                    import numpy as np
+
+                    a, b = np.asarray(ev[1:]), np.asarray(ref[1:])
+                    diff = float(np.max(np.abs(a - b) / np.abs(b)))
+                n = ok[0]["n_verts"]
+                print(f"{mesh:12s} {n:7d} {op:9s} {r:18s} {med:8.3f} {med / base:9.2f}x {mem:8.0f} {diff:12.1e}")
+                rows.append({"mesh": mesh, "n_verts": n, "op": op, "run": r, "median_s": med,
+                             "times_s": [o["time_s"] for o in ok], "ratio_to_specdesc": med / base,
+                             "peak_rss_mb": mem, "max_rel_diff_vs_ref": diff, "reference": ref_run,
+                             "n_solves": ok[0].get("n_solves") or (n_solves if r == "floor" else None)})
+    if args.json:
+        Path(args.json).write_text(json.dumps({"k": args.k, "vectors": args.vectors, "reps": args.reps,
+                                               "rows": rows}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
