@@ -32,7 +32,10 @@ def test_groups_exist():
 def test_every_option_composes(group, option, tmp_path):
     extra = ["dataset.params.root=" + str(tmp_path)] if (group, option) == ("dataset", "folder") else []
     cfg = cfg_with([f"{group}={option}"] + extra)
-    assert cfg[group] is not None
+    if group == "experiment":  # presets write into the global config
+        assert cfg.task.name == "paper"
+    else:
+        assert cfg[group] is not None
     if group == "descriptor":
         d = descriptor_from_cfg(cfg.descriptor)
         assert d.name == option
