@@ -15,6 +15,7 @@ import tarfile
 import tempfile
 from pathlib import Path
 
+from .._cachedir import cache_root
 from ..errors import SpecdescError
 
 ARCHIVE_SUFFIXES = (".tar.xz", ".tar.gz", ".tgz", ".tar")
@@ -27,9 +28,7 @@ def data_root(root: str | os.PathLike | None = None) -> Path | None:
 
 
 def data_cache_dir() -> Path:
-    root = os.environ.get("SPECDESC_CACHE")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "specdesc"
-    return base / "data"
+    return cache_root() / "data"
 
 
 def benchmark_dir(name: str, root: str | os.PathLike | None = None) -> Path:

@@ -5,12 +5,11 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from .._cachedir import atomic_savez, cache_root
 from ..datasets.base import Dataset, ShapeRecord
 from ..mesh.core import Mesh
 from . import perturb, perturbation_defaults, shape_seed
@@ -19,9 +18,7 @@ log = logging.getLogger(__name__)
 
 
 def default_mesh_cache_dir() -> Path:
-    root = os.environ.get("SPECDESC_CACHE")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "specdesc"
-    return base / "meshes"
+    return cache_root() / "meshes"
 
 
 class PerturbedDataset(Dataset):
@@ -76,10 +73,6 @@ class PerturbedDataset(Dataset):
     def _store(self, key: str, mesh: Mesh) -> None:
         p = self._path(key)
         try:
-            p.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=".tmp-", suffix=".npz")
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, verts=mesh.verts, face_data=mesh.face_data, face_offsets=mesh.face_offsets)
-            os.replace(tmp, p)
+            atomic_savez(p, verts=mesh.verts, face_data=mesh.face_data, face_offsets=mesh.face_offsets)
         except OSError as exc:
             log.warning("could not cache a perturbed mesh in %s: %s", p.parent, exc)

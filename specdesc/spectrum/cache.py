@@ -13,12 +13,12 @@ import hashlib
 import json
 import logging
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .._cachedir import atomic_savez, cache_root
 from .record import Spectrum, wanted
 
 log = logging.getLogger(__name__)
@@ -29,9 +29,7 @@ CACHE_VERSION = 2
 
 def default_cache_dir() -> Path:
     """``$SPECDESC_CACHE/spectra`` if set, else ``~/.cache/specdesc/spectra``."""
-    root = os.environ.get("SPECDESC_CACHE")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "specdesc"
-    return base / "spectra"
+    return cache_root() / "spectra"
 
 
 def spectrum_key(mesh_fingerprint: str, operator: str, params: dict[str, Any], extra: dict[str, Any] | None = None) -> str:
@@ -120,18 +118,7 @@ class SpectrumCache:
         arrays = {"evals": spec.evals, "mass": spec.mass, "meta": np.array(json.dumps(meta, default=repr))}
         if spec.evecs is not None:
             arrays["evecs"] = spec.evecs
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=".tmp-", suffix=".npz")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, **arrays)
-            os.replace(tmp, p)
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-            raise
+        atomic_savez(p, **arrays)
 
     def clear(self) -> int:
         """Delete every entry; returns how many were removed."""
