@@ -37,10 +37,10 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     if other and other != label:
         fo = feats[other]
         write_features(fo, outdir, stem=f"features_{other}")
-        common = np.intersect1d(fs.names, fo.names)
-        ia = np.searchsorted(fs.names, common, sorter=np.argsort(fs.names))
-        ia = np.argsort(fs.names)[ia]
-        ib = np.argsort(fo.names)[np.searchsorted(fo.names, common, sorter=np.argsort(fo.names))]
+        pos_b = {n: j for j, n in enumerate(fo.names)}
+        ia = np.array([i for i, n in enumerate(fs.names) if n in pos_b], dtype=np.int64)  # dataset order
+        ib = np.array([pos_b[fs.names[i]] for i in ia], dtype=np.int64)
+        common = fs.names[ia]
         tt = paired_ttest(fs.X[ia], fo.X[ib], fs.labels[ia], n_splits=int(t.n_splits), seed=int(t.seed),
                           scale=bool(t.scale), C=float(t.C))
         metrics["ttest"] = {"against": other, "n_shapes": int(len(common)), **tt}

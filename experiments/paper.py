@@ -162,7 +162,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     svm_ds = "mcgill" if "mcgill" in feats else (task.svm_dataset if task.svm_dataset in feats else next(iter(feats)))
     rep.h("Table 2: linear-SVM classification")
     fsets = feats[svm_ds]
-    common = sorted(set.intersection(*[set(fsets[n].names) for n in names]))
+    shared = set.intersection(*[set(fsets[n].names) for n in names])
+    common = [c for c in fsets[names[0]].names if c in shared]  # dataset order: the folds match task=classification
     sel = {}
     for n in names:
         index = {nm: j for j, nm in enumerate(fsets[n].names)}
