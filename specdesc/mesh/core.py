@@ -260,7 +260,7 @@ class Mesh:
             and np.array_equal(self._face_data, other._face_data)
         )
 
-    __hash__ = None  # mutable-looking container semantics: compare, do not hash; use fingerprint()
+    __hash__ = None  # compared by content; hash the arrays explicitly with fingerprint()
 
     def __getstate__(self):
         return {"name": self.name, "v": self._verts, "d": self._face_data, "o": self._face_offsets}

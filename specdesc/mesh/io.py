@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import io
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -153,39 +154,42 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
 
 
 def _read_off_uniform(text: str):
-    """Fast path for the common OFF layout: no comments, ``x y z`` vertex lines, ``k i1 .. ik`` faces
-    of one size ``k``, nothing else. Returns None for anything else (the line parser handles it)."""
+    """Fast path for the common OFF layout: no comments, ``OFF`` alone on the first line, the counts
+    on the second, ``x y z`` vertex lines, ``k i1 .. ik`` faces of one size ``k``, nothing else.
+
+    numpy's C ``loadtxt`` parses each block and rejects ragged rows, so a file that deviates in any
+    way returns None and goes to the line-by-line parser, which says what is wrong.
+    """
     if "#" in text:
         return None
-    tok = text.split()
-    if len(tok) < 4 or tok[0] != "OFF":
+    parts = text.split("\n", 2)
+    if len(parts) < 3 or parts[0].strip() != "OFF":
         return None
+    counts = parts[1].split()
     try:
-        n, m = int(tok[1]), int(tok[2])
-        int(tok[3])
+        n, m = int(counts[0]), int(counts[1])
+    except (ValueError, IndexError):
+        return None
+    if len(counts) != 3 or n <= 0 or m <= 0:
+        return None
+    rest = parts[2]
+    try:
+        newlines = np.flatnonzero(np.frombuffer(rest.encode("ascii"), dtype=np.uint8) == 10)
+    except UnicodeEncodeError:
+        return None
+    if len(newlines) < n:
+        return None
+    cut = int(newlines[n - 1])
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # loadtxt warns on empty input
+            verts = np.loadtxt(io.StringIO(rest[:cut]), dtype=np.float64, ndmin=2)
+            faces = np.loadtxt(io.StringIO(rest[cut + 1 :]), dtype=np.int64, ndmin=2)
     except ValueError:
         return None
-    body = tok[4:]
-    if n <= 0 or m <= 0 or len(body) < 3 * n + 4:
+    if verts.shape != (n, 3) or faces.shape[0] != m or faces.shape[1] < 4:
         return None
-    try:
-        k = int(body[3 * n])
-    except ValueError:
-        return None
-    if k < 3 or len(body) != 3 * n + (k + 1) * m:
-        return None
-    lines = text.splitlines()
-    # the token count alone could hide a line with 4 numbers and one with 2; check line lengths
-    rows = [ln for ln in lines[2 : 2 + n + m]] if len(lines) >= 2 + n + m else []
-    if len(rows) != n + m or lines[0].strip() != "OFF" or len(lines[1].split()) != 3:
-        return None
-    if any(len(r.split()) != 3 for r in rows[:n]) or any(len(r.split()) != k + 1 for r in rows[n:]):
-        return None
-    try:
-        verts = np.array(body[: 3 * n], dtype=np.float64).reshape(n, 3)
-        faces = np.array(body[3 * n :], dtype=np.int64).reshape(m, k + 1)
-    except ValueError:
-        return None
+    k = faces.shape[1] - 1
     if (faces[:, 0] != k).any():
         return None
     return verts, faces[:, 1:]
