@@ -32,11 +32,24 @@ def descriptor_from_cfg(dcfg) -> Any:
     return build_descriptor(dcfg.name, **(plain(dcfg.get("params", {})) or {}))
 
 
-def cache_from_cfg(cfg: DictConfig):
+def cache_dir_from_cfg(cfg: DictConfig, sub: str):
+    """False when caching is off, ``paths.cache/<sub>`` when a cache root is configured, else True
+    (the library's default location)."""
     if not cfg.compute.cache:
         return False
     root = cfg.paths.get("cache")
-    return SpectrumCache(Path(root) / "spectra") if root else True
+    return Path(root) / sub if root else True
+
+
+def cache_from_cfg(cfg: DictConfig):
+    """The spectrum cache of a config."""
+    where = cache_dir_from_cfg(cfg, "spectra")
+    return SpectrumCache(where) if isinstance(where, Path) else where
+
+
+def mesh_cache_from_cfg(cfg: DictConfig):
+    """Where perturbed meshes are cached."""
+    return cache_dir_from_cfg(cfg, "meshes")
 
 
 def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[str, FeatureSet]:

@@ -25,8 +25,8 @@ from specdesc.datasets import build_dataset
 from specdesc.evaluation import METRIC_NAMES, cross_validate, paired_ttest, pairwise_distances, retrieval_metrics
 from specdesc.perturbations import PerturbedDataset
 
-from .common import cache_from_cfg, compute, plain, write_json
-from .robustness import mesh_cache_from_cfg, setting_tag
+from .common import cache_from_cfg, compute, mesh_cache_from_cfg, plain, write_json
+from .robustness import setting_tag
 
 log = logging.getLogger(__name__)
 

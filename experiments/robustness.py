@@ -12,7 +12,7 @@ from specdesc import plotting
 from specdesc.evaluation import METRIC_NAMES, pairwise_distances, retrieval_metrics
 from specdesc.perturbations import PerturbedDataset
 
-from .common import compute, dataset_from_cfg, descriptor_from_cfg, plain, write_json
+from .common import compute, mesh_cache_from_cfg, dataset_from_cfg, descriptor_from_cfg, plain, write_json
 
 
 def setting_tag(name: str, params: dict) -> str:
@@ -22,13 +22,6 @@ def setting_tag(name: str, params: dict) -> str:
     if name == "downsample":
         return f"downsample {100 * params.get('fraction', 0.2):g}%"
     return f"{name} " + " ".join(f"{k}={v}" for k, v in params.items())
-
-
-def mesh_cache_from_cfg(cfg: DictConfig):
-    """Where perturbed meshes are cached: off with the spectrum cache, else ``paths.cache/meshes``."""
-    if not cfg.compute.cache:
-        return False
-    return (Path(cfg.paths.cache) / "meshes") if cfg.paths.get("cache") else True
 
 
 def perturbed_datasets(cfg: DictConfig, ds):

@@ -35,10 +35,15 @@ class Registry:
         self._plugins_loaded = entry_point_group is None
 
     def register(self, name: str) -> Callable[[Any], Any]:
-        """Decorator registering ``obj`` under ``name``; a duplicate name is an error."""
+        """Decorator registering ``obj`` under ``name``; a duplicate name is an error.
+
+        A registered class gets its registry key as the class attribute ``name``.
+        """
 
         def deco(obj: Any) -> Any:
             self.add(name, obj)
+            if isinstance(obj, type):
+                obj.name = name
             return obj
 
         return deco

@@ -20,12 +20,8 @@ DATASETS = Registry("dataset", entry_point_group="specdesc.datasets")
 
 
 def register_dataset(name: str):
-    def deco(cls):
-        cls.name = name
-        DATASETS.add(name, cls)
-        return cls
-
-    return deco
+    """Class decorator: register a :class:`Dataset` subclass under ``name``."""
+    return DATASETS.register(name)
 
 
 @dataclass(frozen=True)

@@ -27,9 +27,7 @@ def register_descriptor(name: str):
     def deco(cls):
         if not (isinstance(cls, type) and issubclass(cls, Descriptor)):
             raise SpecdescError(f"{cls!r} registered as descriptor {name!r} is not a Descriptor subclass")
-        cls.name = name
-        DESCRIPTORS.add(name, cls)
-        return cls
+        return DESCRIPTORS.register(name)(cls)
 
     return deco
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import inspect
-from typing import Any, Callable
+from typing import Any
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
@@ -20,11 +20,8 @@ PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbatio
 
 
 def register_perturbation(name: str):
-    def deco(func: Callable[..., Mesh]):
-        PERTURBATIONS.add(name, func)
-        return func
-
-    return deco
+    """Decorator: register ``func(mesh, *, seed, **params) -> Mesh`` under ``name``."""
+    return PERTURBATIONS.register(name)
 
 
 def perturbation_defaults(name: str) -> dict[str, Any]:
