@@ -7,18 +7,27 @@ order (and B-orthonormal eigenvectors when asked), for ``A`` symmetric positive 
 Method
 ------
 * Small problems (``n <= DENSE_MAX``) go to LAPACK (``scipy.linalg.eigh``), exact and fast there.
-* Larger ones use shift-invert Lanczos (ARPACK through ``scipy.sparse.linalg.eigsh``) with the
-  shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below zero relative to the matrices' own
-  scale, over a sparse Cholesky factorization of ``A - sigma B``: cholespy (a wheel bundling
-  CHOLMOD) first, scikit-sparse's CHOLMOD when it imports, SuperLU as the last resort.
-* ARPACK can miss one copy of a repeated eigenvalue. The solve asks for ``k + margin``
+* Larger ones use shift-invert with the shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below
+  zero relative to the matrices' own scale, over a sparse Cholesky factorization of
+  ``A - sigma B``: cholespy (a wheel bundling CHOLMOD) first, scikit-sparse's CHOLMOD when it
+  imports, SuperLU as the last resort.
+* ``method="block"`` (the default when ``B`` is diagonal, i.e. a lumped mass): the symmetric
+  operator ``S = B^1/2 (A - sigma B)^-1 B^1/2`` goes to the block Lanczos of
+  :mod:`specdesc.spectrum.lanczos` (blocks of 8 columns, multi-right-hand-side solves,
+  level-3 BLAS orthogonalization). When every connected component's constant vector is an exact
+  null vector of ``A`` (any Laplacian), those vectors are locked out of the basis and Lanczos
+  runs on ``S^2``, which halves the basis (and the orthogonalization) for the same accuracy.
+  If it does not converge, ARPACK takes over.
+* ``method="arpack"`` (and any non-diagonal ``B``): ARPACK through ``scipy.sparse.linalg.eigsh``,
+  the reference the tests compare the block solver with.
+* Either solver can miss one copy of a repeated eigenvalue. The solve asks for ``k + margin``
   eigenpairs and keeps ``k``; with ``check=True`` the count is verified by Sylvester's law of
   inertia (:func:`count_below`) at a spectral gap past ``k`` and the solve is retried with a
   doubled margin on a mismatch.
 * The ``n_zero`` smallest eigenvalues (one per connected component, counted by the caller from
   the graph) are set to exactly zero.
-* A fixed start vector makes results repeatable; BLAS and OpenMP run single-threaded during a
-  solve (parallelism belongs across shapes).
+* A fixed start vector (block) makes results repeatable; BLAS and OpenMP run single-threaded
+  during a solve (parallelism belongs across shapes).
 """
 
 from __future__ import annotations
@@ -34,6 +43,7 @@ from scipy.sparse.linalg import LinearOperator, eigsh, splu
 
 from .._optional import available
 from ..errors import SpecdescError
+from .lanczos import LanczosInfo, block_lanczos
 
 log = logging.getLogger(__name__)
 
@@ -42,16 +52,28 @@ DENSE_MAX = 1200
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
 FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
+METHODS = ("auto", "block", "arpack")
+#: block size of the block Lanczos
+BLOCK = 8
+#: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value
+BLOCK_TOL = 1e-9
 
 
 @dataclass
 class SolveInfo:
-    """How one solve went: method, factorization, shift, operator applications, margin, checks."""
+    """How one solve went: method, factorization, shift, solves, margin, checks.
+
+    ``n_solves`` counts right-hand sides solved with the factor; ``block`` is how many were
+    solved per call (1 for ARPACK), so ``n_solves / block`` factor calls were made.
+    """
 
     method: str = ""
     factorization: str = ""
     sigma: float = 0.0
     n_solves: int = 0
+    block: int = 1
+    power: int = 1
+    locked: int = 0
     margin: int = 0
     retries: int = 0
     inertia_checked: bool = False
@@ -73,6 +95,7 @@ def eigensolve(
     margin: int | None = None,
     check: bool = False,
     factorization: str = "auto",
+    method: str = "auto",
     tol: float = 0.0,
     threads: int | None = 1,
     max_retries: int = 3,
@@ -99,8 +122,11 @@ def eigensolve(
         Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
         missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
     factorization : {"auto", "cholespy", "cholmod", "superlu"}
-    tol : float, default 0 (machine precision)
-        ARPACK's relative tolerance.
+    method : {"auto", "block", "arpack"}
+        Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
+    tol : float, default 0
+        Relative tolerance. ARPACK: 0 is machine precision. Block Lanczos: the residual bound,
+        0 meaning ``BLOCK_TOL``.
     threads : int or None, default 1
         BLAS/OpenMP threads during the solve (None leaves them as they are).
     info : SolveInfo, optional
@@ -121,6 +147,8 @@ def eigensolve(
         raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; at most {n} exist")
     if factorization not in FACTORIZATIONS:
         raise SpecdescError(f"unknown factorization {factorization!r}; choose one of {', '.join(FACTORIZATIONS)}")
+    if method not in METHODS:
+        raise SpecdescError(f"unknown eigensolver method {method!r}; choose one of {', '.join(METHODS)}")
     if n_zero is None:
         n_zero = connected_components(A, directed=False)[0]
     n_zero = min(int(n_zero), k)
@@ -136,7 +164,7 @@ def eigensolve(
             for attempt in range(max_retries + 1):
                 m = min(k + margin, n - 1)
                 info.margin, info.retries = m - k, attempt
-                evals, evecs = _shift_invert(A, B, m, vectors, sigma, factorization, tol, info)
+                evals, evecs = _shift_invert(A, B, m, vectors, sigma, factorization, method, tol, info)
                 if not check or m == k:
                     break
                 ok = _inertia_consistent(A, B, evals, k, info)
@@ -176,15 +204,76 @@ def _start_vector(n: int) -> np.ndarray:
     return np.random.default_rng(20260101).uniform(0.5, 1.5, n)
 
 
-def _shift_invert(A, B, m, vectors, sigma, factorization, tol, info):
+def _shift_invert(A, B, m, vectors, sigma, factorization, method, tol, info):
     n = A.shape[0]
     if sigma is None:
         ratio = A.diagonal() / B.diagonal()
         scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
         sigma = -SIGMA_REL * (scale if scale > 0 else 1.0)
     info.sigma = float(sigma)
+    diagonal_B = (B - sp.diags(B.diagonal())).count_nonzero() == 0
+    if method == "block" and not diagonal_B:
+        raise SpecdescError("method='block' needs a diagonal (lumped) mass matrix B; use method='arpack'")
     solve, name = factorize((A - sigma * B).tocsc(), factorization)
     info.factorization = name
+    if method in ("auto", "block") and diagonal_B:
+        out = _block(A, B, m, vectors, sigma, solve, tol, info)
+        if out is not None:
+            return out
+        log.warning("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
+    return _arpack(A, B, m, vectors, sigma, solve, tol, info)
+
+
+def _null_components(A) -> np.ndarray | None:
+    """Indicator vectors (n, c) of the connected components if each is an exact null vector of A."""
+    c, labels = connected_components(A, directed=False)
+    Z = np.zeros((A.shape[0], c))
+    Z[np.arange(A.shape[0]), labels] = 1.0
+    scale = float(np.abs(A.diagonal()).max()) or 1.0
+    if np.abs(A @ Z).max() > 1e-10 * scale:
+        return None
+    return Z
+
+
+def _block(A, B, m, vectors, sigma, solve, tol, info):
+    """Block Lanczos on S = B^1/2 (A - sigma B)^-1 B^1/2 (or S^2 with the null space locked)."""
+    n = A.shape[0]
+    d = np.sqrt(B.diagonal())
+    Z = _null_components(A)
+    c = 0 if Z is None else Z.shape[1]
+    power = 2 if Z is not None else 1
+    dcol = d[:, None]
+    locked = None
+    if Z is not None:
+        locked = Z * dcol
+        locked /= np.linalg.norm(locked, axis=0)
+    info.method, info.block, info.power, info.locked = "block-lanczos", BLOCK, power, c
+    if c >= m:  # everything asked for is a zero mode
+        return np.zeros(m), (locked[:, :m] / dcol if vectors else None)
+
+    def op(X):
+        for _ in range(power):
+            X = dcol * solve(dcol * X)
+        info.n_solves += power * X.shape[1]
+        return X
+
+    run = LanczosInfo()
+    theta, X = block_lanczos(op, n, m - c, block=BLOCK, tol=tol or BLOCK_TOL, locked=locked, info=run)
+    if not run.converged:
+        return None
+    lam = sigma + 1.0 / theta ** (1.0 / power)
+    order = np.argsort(lam)
+    w = np.concatenate([np.zeros(c), lam[order]])
+    if not vectors:
+        return w, None
+    v = X[:, order] / dcol
+    if c:
+        v = np.hstack([locked / dcol, v])
+    return w, v
+
+
+def _arpack(A, B, m, vectors, sigma, solve, tol, info):
+    n = A.shape[0]
 
     def matvec(x):
         info.n_solves += 1
@@ -196,7 +285,7 @@ def _shift_invert(A, B, m, vectors, sigma, factorization, tol, info):
                     return_eigenvectors=vectors)
     except Exception as exc:  # ARPACK non-convergence and friends
         raise SpecdescError(f"the eigensolver failed: {type(exc).__name__}: {exc}") from None
-    info.method = "shift-invert"
+    info.method, info.block, info.power, info.locked = "arpack", 1, 1, 0
     if vectors:
         w, v = res
         order = np.argsort(w)

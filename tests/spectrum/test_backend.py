@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from specdesc.errors import SpecdescError
 from specdesc.mesh.shapes import blob, icosphere
@@ -39,12 +40,14 @@ def test_sphere_errors_shrink_with_refinement():
     assert errs[0] > 3 * errs[1] > 9 * errs[2]  # second order: about 4x per level
 
 
-def test_no_copy_missing_at_41k_vertices():
-    """k = 36 holds l = 0..5 completely: multiplicities 1, 3, 5, 7, 9, 11."""
+@pytest.mark.parametrize("method", ["block", "arpack"])
+def test_no_copy_missing_at_41k_vertices(method):
+    """k = 36 holds l = 0..5 completely: multiplicities 1, 3, 5, 7, 9, 11 (block size is 8)."""
     A, B = get_operator("cotangent")(icosphere(6))
     info = SolveInfo()
-    w, _ = eigensolve(A, B, 36, n_zero=1, check=True, info=info)
-    assert info.method == "shift-invert" and info.inertia_checked
+    w, _ = eigensolve(A, B, 36, n_zero=1, check=True, method=method, info=info)
+    assert info.method == {"block": "block-lanczos", "arpack": "arpack"}[method]
+    assert info.inertia_checked and info.retries == 0
     groups = np.round(w).astype(int)
     counts = [int(np.sum(groups == l * (l + 1))) for l in range(6)]
     assert counts == [1, 3, 5, 7, 9, 11]
@@ -53,15 +56,16 @@ def test_no_copy_missing_at_41k_vertices():
     assert count_below(A, B, 36.0) == 36
 
 
-def test_sparse_agrees_with_dense_under_3k(monkeypatch):
+@pytest.mark.parametrize("method", ["block", "arpack"])
+def test_sparse_agrees_with_dense_under_3k(method):
     m = blob(4, seed=5)  # 2,562 vertices
     assert m.n_verts < 3000
     for op in ("cotangent", "graph"):
         A, B = get_operator(op)(m)
         exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 39])
         info = SolveInfo()
-        w, v = eigensolve(A, B, 40, n_zero=1, vectors=True, info=info)
-        assert info.method == "shift-invert"
+        w, v = eigensolve(A, B, 40, n_zero=1, vectors=True, method=method, info=info)
+        assert info.method == {"block": "block-lanczos", "arpack": "arpack"}[method]
         np.testing.assert_allclose(w[1:], exact[1:], rtol=1e-9)
         # B-orthonormal eigenvectors satisfying A v = lambda B v
         np.testing.assert_allclose(v.T @ (B @ v), np.eye(40), atol=1e-8)
@@ -112,8 +116,8 @@ def test_check_detects_a_missing_eigenvalue(monkeypatch):
     real = backend._shift_invert
     calls = []
 
-    def lossy(A, B, m, vectors, sigma, factorization, tol, info):
-        w, v = real(A, B, m, vectors, sigma, factorization, tol, info)
+    def lossy(A, B, m, vectors, sigma, factorization, method, tol, info):
+        w, v = real(A, B, m, vectors, sigma, factorization, method, tol, info)
         calls.append(m)
         if len(calls) == 1:  # first attempt loses eigenvalue #5
             return np.delete(w, 5), None
@@ -138,3 +142,83 @@ def test_zero_modes_exact_and_errors():
         eigensolve(A, B, A.shape[0] + 1)
     with pytest.raises(SpecdescError, match="unknown factorization"):
         eigensolve(A, B, 3, factorization="qr")
+    with pytest.raises(SpecdescError, match="unknown eigensolver method"):
+        eigensolve(A, B, 3, method="lobpcg")
+
+
+# --- the block Lanczos against ARPACK and dense ---------------------------------------------------
+def test_block_matches_arpack_to_1e10_on_10k_vertices():
+    """The Shape-DNA and LESI problems at 10k vertices: the two sparse solvers agree to 1e-10."""
+    m = blob(5, seed=11)
+    for op in ("cotangent", "graph"):
+        A, B = get_operator(op)(m)
+        ib, ia = SolveInfo(), SolveInfo()
+        wb, vb = eigensolve(A, B, 35, n_zero=1, vectors=True, method="block", info=ib)
+        wa, _ = eigensolve(A, B, 35, n_zero=1, method="arpack", info=ia)
+        assert ib.method == "block-lanczos" and ib.power == 2 and ib.locked == 1
+        np.testing.assert_allclose(wb[1:], wa[1:], rtol=1e-10)
+        np.testing.assert_allclose(vb.T @ (B @ vb), np.eye(35), atol=1e-8)
+        res = A @ vb - (B @ vb) * wb
+        assert np.abs(res).max() < 1e-7 * np.abs(A @ vb).max()
+
+
+def test_block_locks_one_null_vector_per_component():
+    from specdesc.mesh.shapes import disjoint_union
+
+    m = disjoint_union(blob(4, seed=12), icosphere(4))
+    A, B = get_operator("cotangent")(m)
+    info = SolveInfo()
+    w, v = eigensolve(A, B, 20, vectors=True, method="block", info=info)
+    exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 19])
+    assert info.locked == 2 and w[0] == w[1] == 0.0
+    np.testing.assert_allclose(w[2:], exact[2:], rtol=1e-9)
+    np.testing.assert_allclose(v.T @ (B @ v), np.eye(20), atol=1e-8)
+    # the zero modes are constant on one component and zero on the other
+    assert np.allclose(np.abs(A @ v[:, :2]), 0.0, atol=1e-10)
+
+
+def test_block_without_a_locked_null_space_runs_on_s_not_s_squared():
+    """Nothing to lock: Lanczos runs on S itself (S^2 would square the range near the shift)."""
+    # a positive definite A (a Laplacian plus a multiple of B)
+    A, B = get_operator("cotangent")(blob(4, seed=13))
+    A = (A + 0.5 * B).tocsc()
+    info = SolveInfo()
+    w, _ = eigensolve(A, B, 25, n_zero=0, method="block", info=info)
+    exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 24])
+    assert info.power == 1 and info.locked == 0
+    np.testing.assert_allclose(w, exact, rtol=1e-10)
+    # a PSD A whose null vector is not constant (a Laplacian scaled by a diagonal): no locking,
+    # Lanczos on S itself, which resolves eigenvalues near the shift
+    s_ = np.random.default_rng(0).uniform(0.5, 2.0, A.shape[0])
+    L, _ = get_operator("cotangent")(blob(4, seed=13))
+    A2 = (sp.diags(s_) @ L @ sp.diags(s_)).tocsc()
+    assert backend._null_components(A2) is None
+    info = SolveInfo()
+    w2, _ = eigensolve(A2, B, 25, method="block", info=info)
+    exact2 = sla.eigh(A2.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 24])
+    assert info.power == 1 and info.locked == 0
+    assert w2[0] == 0.0
+    np.testing.assert_allclose(w2[1:], exact2[1:], rtol=1e-9)
+
+
+def test_block_needs_a_diagonal_mass():
+    A, B = get_operator("cotangent")(blob(4, seed=14), mass="full")
+    with pytest.raises(SpecdescError, match="diagonal"):
+        eigensolve(A, B, 10, method="block")
+    info = SolveInfo()
+    w, _ = eigensolve(A, B, 10, info=info)  # auto picks ARPACK
+    assert info.method == "arpack"
+    exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 9])
+    np.testing.assert_allclose(w[1:], exact[1:], rtol=1e-9)
+
+
+def test_block_falls_back_to_arpack_when_it_does_not_converge(monkeypatch, caplog):
+    A, B = get_operator("graph")(blob(4, seed=15))
+    ref, _ = eigensolve(A, B, 12, method="arpack")
+    real = backend.block_lanczos
+    monkeypatch.setattr(backend, "block_lanczos", lambda *a, **kw: real(*a, **{**kw, "max_columns": 16}))
+    info = SolveInfo()
+    with caplog.at_level("WARNING"):
+        w, _ = eigensolve(A, B, 12, info=info)
+    assert info.method == "arpack" and "falling back to ARPACK" in caplog.text
+    np.testing.assert_allclose(w, ref, rtol=1e-12, atol=1e-14)

@@ -1,0 +1,168 @@
+"""Thick-restarted block Lanczos for the largest eigenpairs of a symmetric operator.
+
+This is the workhorse behind :func:`specdesc.spectrum.backend.eigensolve` for lumped (diagonal)
+mass matrices. ARPACK extends its Krylov basis one vector at a time and reorthogonalizes each new
+vector with matrix-vector products against the whole basis, so at 40k+ vertices two thirds of its
+time goes to memory-bound level-2 BLAS rather than to the factorization's triangular solves. Here
+the basis grows by a block of ``b`` columns per step:
+
+* the operator is applied to ``b`` columns at once (one multi-right-hand-side triangular solve is
+  several times cheaper per column than ``b`` single ones);
+* each new block is orthogonalized against the basis with two passes of block classical
+  Gram-Schmidt (matrix-matrix products, "twice is enough") and normalized by Cholesky QR;
+* the projected matrix ``H = V^T S V`` is assembled from the orthogonalization coefficients, its
+  eigenpairs are the Ritz pairs, and the residual norm of Ritz pair ``i`` is
+  ``|R Y[last block, i]|`` (the block Krylov relation ``S V = V H + P R E^T``);
+* when the basis reaches ``max_basis`` columns it is restarted thickly on the leading Ritz vectors.
+
+Known invariant vectors (the exact null space of a Laplacian, one per connected component) are
+locked: the basis is kept orthogonal to them and they never enter ``H``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class LanczosInfo:
+    """What one run did: operator applications (columns), block steps, restarts, basis size."""
+
+    columns: int = 0
+    steps: int = 0
+    restarts: int = 0
+    basis: int = 0
+    converged: bool = False
+
+
+def _project_out(X: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """``X`` minus its components along the orthonormal columns of ``V`` (two passes)."""
+    if V.shape[1]:
+        X = X - V @ (V.T @ X)
+        X = X - V @ (V.T @ X)
+    return X
+
+
+def _orthonormal_block(W: np.ndarray, against: tuple[np.ndarray, ...], rng) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal ``P`` and ``R`` with ``W = P R`` (to rounding), ``P`` orthogonal to ``against``.
+
+    ``W`` must already be orthogonal to ``against``. Cholesky QR twice when ``W`` is well
+    conditioned; otherwise Householder QR, and columns that ``W`` does not span (an invariant
+    subspace was found) are replaced by random directions orthogonal to everything, with ``R``
+    computed as ``P^T W`` so that the Krylov relation stays exact.
+    """
+    try:
+        L1 = np.linalg.cholesky(W.T @ W)
+        d = np.abs(np.diag(L1))
+        if d.min() > 1e-6 * d.max():
+            Q = W @ np.linalg.inv(L1).T
+            L2 = np.linalg.cholesky(Q.T @ Q)
+            Q = Q @ np.linalg.inv(L2).T
+            return Q, L2.T @ L1.T
+    except np.linalg.LinAlgError:
+        pass
+    Q, R = np.linalg.qr(W)
+    d = np.abs(np.diag(R))
+    bad = d <= 1e-10 * max(float(d.max()), np.finfo(float).tiny)
+    if bad.any():
+        Q = np.hstack([Q[:, ~bad], rng.standard_normal((W.shape[0], int(bad.sum())))])
+    for V in against:
+        Q = _project_out(Q, V)
+    Q, _ = np.linalg.qr(Q)
+    return Q, Q.T @ W
+
+
+def block_lanczos(
+    op,
+    n: int,
+    m: int,
+    *,
+    block: int = 8,
+    tol: float = 1e-8,
+    locked: np.ndarray | None = None,
+    max_basis: int | None = None,
+    max_columns: int | None = None,
+    seed: int = 20260101,
+    info: LanczosInfo | None = None,
+):
+    """The ``m`` largest eigenpairs of a symmetric positive semidefinite operator.
+
+    Parameters
+    ----------
+    op : callable
+        ``op(X)`` returns ``S @ X`` for an ``(n, b)`` array ``X``.
+    n, m : int
+        Problem size; number of eigenpairs wanted (besides the locked ones).
+    block : int
+        Block size ``b``: columns added to the basis per step.
+    tol : float
+        A Ritz pair is converged when its residual norm is at most ``tol * theta``. Eigenvalue
+        errors are of the order of the squared residual over the gap, far below ``tol``.
+    locked : (n, c) orthonormal array, optional
+        Exact invariant vectors to keep the basis orthogonal to; they are not returned.
+    max_basis : int, optional
+        Basis size that triggers a thick restart; default ``max(3 m, m + 6 b)``.
+    max_columns : int, optional
+        Give up (``info.converged = False``) after this many operator columns; default
+        ``max(40 m, 2000)``.
+
+    Returns
+    -------
+    theta : (m,) descending Ritz values
+    X : (n, m) orthonormal Ritz vectors
+    """
+    info = info if info is not None else LanczosInfo()
+    rng = np.random.default_rng(seed)
+    Z = locked if locked is not None else np.zeros((n, 0))
+    b = int(max(1, min(block, n - Z.shape[1] - m)))
+    if m < 1 or b < 1:
+        raise ValueError(f"cannot find {m} eigenpairs of a problem of size {n} with {Z.shape[1]} locked")
+    if max_basis is None:
+        max_basis = max(3 * m, m + 6 * b)
+    max_basis = int(min(max_basis, n - Z.shape[1] - b))
+    max_columns = max(40 * m, 2000) if max_columns is None else int(max_columns)
+    keep = min(max_basis - b, m + max(b, m // 2))
+    if keep < m:
+        raise ValueError(f"basis of {max_basis} columns is too small for {m} eigenpairs in blocks of {b}")
+
+    V = np.empty((n, max_basis + b), order="F")
+    H = np.zeros((max_basis + b, max_basis + b))
+    P, _ = np.linalg.qr(_project_out(rng.standard_normal((n, b)), Z))
+    j = 0
+    while True:
+        w = P.shape[1]
+        V[:, j : j + w] = P
+        j += w
+        W = np.asfortranarray(op(P))
+        info.columns += w
+        info.steps += 1
+        W = _project_out(W, Z)
+        Vj = V[:, :j]
+        C = Vj.T @ W
+        W -= Vj @ C
+        C2 = Vj.T @ W
+        W -= Vj @ C2
+        C += C2
+        H[:j, j - w : j] = C
+        H[j - w : j, :j] = C.T
+        theta, Y = np.linalg.eigh(H[:j, :j])
+        theta, Y = theta[::-1], Y[:, ::-1]
+        P, R = _orthonormal_block(W, (Z, Vj), rng)
+        if j >= m:
+            res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
+            if np.all(res <= tol * np.abs(theta[:m])):
+                info.converged, info.basis = True, j
+                return theta[:m], Vj @ Y[:, :m]
+        if info.columns >= max_columns:
+            info.basis = j
+            return theta[:m], Vj @ Y[:, :m]
+        if j + P.shape[1] > max_basis:
+            # thick restart on the leading Ritz vectors: S (V Y_k) = (V Y_k) Theta_k + P R Y_last,k,
+            # so H becomes diagonal and its coupling to P is picked up when S P is projected
+            info.restarts += 1
+            V[:, :keep] = Vj @ Y[:, :keep]
+            H[:] = 0.0
+            H[np.arange(keep), np.arange(keep)] = theta[:keep]
+            j = keep
