@@ -7,13 +7,16 @@ For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA m
 ``SPECDESC_DATA`` has them) and operator, each run gets the ``k`` smallest eigenvalues (with
 ``--vectors``, eigenpairs) of the same generalized problem:
 
-* ``specdesc``: ``specdesc.spectrum(mesh, op, k, cache=False)`` (operator assembly + solve);
+* ``specdesc``: ``specdesc.spectrum(mesh, op, k, cache=False)`` (operator assembly + solve; the
+  block Lanczos, which is the default for lumped mass);
+* ``specdesc-arpack``: the same with ``method="arpack"``, the solver specdesc used before;
 * ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``
   (assembly + solve; cotangent only; the CHOLMOD row needs scikit-sparse);
 * ``eigsh(sigma=-0.01)``: the graph problem solved the way LaPy solves its own (scipy's eigsh,
   SuperLU, LaPy's fixed shift), since LaPy has no graph Laplacian;
-* ``floor``: one Cholesky factorization of ``A - sigma B`` plus as many single triangular solves as
-  specdesc's Lanczos run used: what any shift-invert Lanczos must pay.
+* ``floor``: one Cholesky factorization of ``A - sigma B`` plus the triangular solves specdesc's
+  Lanczos run made, in the same blocks (as many right-hand sides, as many per call): what that
+  run must pay whatever its orthogonalization costs.
 
 The cotangent problem uses barycentric lumped mass, LaPy's ``lump=True``, so that all rows solve the
 same problem. Every measurement runs in its own child process (single-threaded BLAS), so that its
@@ -63,12 +66,13 @@ def child(spec: dict) -> dict:
     rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     info = None
     t = time.perf_counter()
-    if run == "specdesc":
+    if run.startswith("specdesc"):
         from specdesc.spectrum import compute_spectrum
         from specdesc.spectrum.backend import SolveInfo
 
         info = SolveInfo()
-        evals = compute_spectrum(mesh, op, k=k, vectors=vec, cache=False, solver={"info": info}, **params).evals
+        solver = {"info": info, "method": "arpack" if run == "specdesc-arpack" else "auto"}
+        evals = compute_spectrum(mesh, op, k=k, vectors=vec, cache=False, solver=solver, **params).evals
     elif run.startswith("lapy"):
         import lapy
 
@@ -90,10 +94,11 @@ def child(spec: dict) -> dict:
         t = time.perf_counter()  # the floor excludes assembly
         sigma = -SIGMA_REL * float(np.mean(A.diagonal() / B.diagonal()))
         solve, _ = factorize((A - sigma * B).tocsc())
-        x = np.random.default_rng(0).random(A.shape[0])
-        for _ in range(int(spec["n_solves"])):
+        width = int(spec["block"])
+        x = np.random.default_rng(0).random((A.shape[0], width) if width > 1 else A.shape[0])
+        for _ in range(int(spec["n_solves"]) // width):
             x = solve(x)
-            x /= np.linalg.norm(x)
+            x /= np.linalg.norm(x, axis=0)
         evals = None
     else:
         raise SystemExit(f"unknown run {run}")
@@ -101,7 +106,8 @@ def child(spec: dict) -> dict:
     rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return {"time_s": dt, "peak_rss_mb": rss1 / 1024, "rss_growth_mb": (rss1 - rss0) / 1024,
             "evals": None if evals is None else [float(e) for e in evals],
-            "n_solves": None if info is None else info.n_solves, "n_verts": mesh.n_verts}
+            "n_solves": None if info is None else info.n_solves, "block": None if info is None else info.block,
+            "method": None if info is None else info.method, "n_verts": mesh.n_verts}
 
 
 def measure(spec: dict) -> dict:
@@ -142,24 +148,24 @@ def main(argv=None) -> int:
     print(header)
     for mesh in meshes:
         for op in args.ops.split(","):
-            runs = ["specdesc"]
+            runs = ["specdesc", "specdesc-arpack"]
             if op == "cotangent":
                 runs += (["lapy+cholmod"] if have_cholmod else []) + ["lapy"]
             else:
                 runs += ["eigsh(sigma=-0.01)"]
             runs += ["floor"]
             res = {r: [] for r in runs}
-            n_solves = None
+            n_solves, block = None, 1
             for _ in range(args.reps):
                 for r in runs:  # alternate
                     spec = {"mesh": mesh, "op": op, "k": args.k, "vectors": args.vectors, "run": r,
-                            "n_solves": n_solves or 0}
+                            "n_solves": n_solves or 0, "block": block}
                     if r == "floor" and not n_solves:
                         continue
                     out = measure(spec)
                     res[r].append(out)
                     if r == "specdesc" and "n_solves" in out:
-                        n_solves = out["n_solves"]
+                        n_solves, block = out["n_solves"], out["block"]
             ref_run = "lapy+cholmod" if "lapy+cholmod" in runs else ("lapy" if "lapy" in runs else "eigsh(sigma=-0.01)")
             ref = next((o["evals"] for o in res[ref_run] if o.get("evals")), None)
             base = statistics.median([o["time_s"] for o in res["specdesc"] if "time_s" in o] or [float("nan")])
@@ -184,7 +190,9 @@ def main(argv=None) -> int:
                 rows.append({"mesh": mesh, "n_verts": n, "op": op, "run": r, "median_s": med,
                              "times_s": [o["time_s"] for o in ok], "ratio_to_specdesc": med / base,
                              "peak_rss_mb": mem, "max_rel_diff_vs_ref": diff, "reference": ref_run,
-                             "n_solves": ok[0].get("n_solves") or (n_solves if r == "floor" else None)})
+                             "n_solves": ok[0].get("n_solves") or (n_solves if r == "floor" else None),
+                             "block": ok[0].get("block") or (block if r == "floor" else None),
+                             "method": ok[0].get("method")})
     if args.json:
         Path(args.json).write_text(json.dumps({"k": args.k, "vectors": args.vectors, "reps": args.reps,
                                                "rows": rows}, indent=2))

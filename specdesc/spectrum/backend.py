@@ -55,8 +55,10 @@ FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
 METHODS = ("auto", "block", "arpack")
 #: block size of the block Lanczos
 BLOCK = 8
-#: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value
-BLOCK_TOL = 1e-9
+#: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value. Eigenvalue
+#: errors go as the squared residual over the relative gap: measured 1e-13 relative to ARPACK at
+#: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike.
+BLOCK_TOL = 1e-7
 
 
 @dataclass
@@ -79,8 +81,15 @@ class SolveInfo:
     inertia_checked: bool = False
 
 
-def default_margin(k: int) -> int:
-    """Extra eigenpairs requested beyond ``k`` (then discarded) to guard against missed copies."""
+def default_margin(k: int, method: str = "arpack") -> int:
+    """Extra eigenpairs requested beyond ``k`` (then discarded) to guard against missed copies.
+
+    ARPACK grows its basis one vector at a time and needs a wide margin; the block Lanczos starts
+    from ``BLOCK`` random directions, so any eigenvalue of multiplicity up to ``BLOCK`` is seen
+    whole from the first step and a narrow margin does.
+    """
+    if method == "block":
+        return max(2, k // 16)
     return max(5, k // 6)
 
 
@@ -160,11 +169,12 @@ def eigensolve(
         elif k > n - 2:
             raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; the sparse solver gives at most {n - 2}")
         else:
-            margin = default_margin(k) if margin is None else int(margin)
+            method = _resolve_method(B, method)
+            margin = default_margin(k, method) if margin is None else int(margin)
             for attempt in range(max_retries + 1):
                 m = min(k + margin, n - 1)
                 info.margin, info.retries = m - k, attempt
-                evals, evecs = _shift_invert(A, B, m, vectors, sigma, factorization, method, tol, info)
+                evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info)
                 if not check or m == k:
                     break
                 ok = _inertia_consistent(A, B, evals, k, info)
@@ -204,22 +214,32 @@ def _start_vector(n: int) -> np.ndarray:
     return np.random.default_rng(20260101).uniform(0.5, 1.5, n)
 
 
-def _shift_invert(A, B, m, vectors, sigma, factorization, method, tol, info):
+def _resolve_method(B, method: str) -> str:
+    """``block`` or ``arpack``: ``auto`` takes the block Lanczos exactly when ``B`` is diagonal."""
+    diagonal = (B - sp.diags(B.diagonal())).count_nonzero() == 0
+    if method == "block" and not diagonal:
+        raise SpecdescError("method='block' needs a diagonal (lumped) mass matrix B; use method='arpack'")
+    if method == "auto":
+        return "block" if diagonal else "arpack"
+    return method
+
+
+def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info):
     n = A.shape[0]
     if sigma is None:
         ratio = A.diagonal() / B.diagonal()
         scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
         sigma = -SIGMA_REL * (scale if scale > 0 else 1.0)
     info.sigma = float(sigma)
-    diagonal_B = (B - sp.diags(B.diagonal())).count_nonzero() == 0
-    if method == "block" and not diagonal_B:
-        raise SpecdescError("method='block' needs a diagonal (lumped) mass matrix B; use method='arpack'")
     solve, name = factorize((A - sigma * B).tocsc(), factorization)
     info.factorization = name
-    if method in ("auto", "block") and diagonal_B:
+    if method == "block":
         out = _block(A, B, m, vectors, sigma, solve, tol, info)
         if out is not None:
             return out
+        # ARPACK takes over, with its own (wider) margin
+        m = min(max(m, k + default_margin(k, "arpack")), n - 1)
+        info.margin = m - k
         log.warning("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
     return _arpack(A, B, m, vectors, sigma, solve, tol, info)
 

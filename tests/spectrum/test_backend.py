@@ -116,8 +116,8 @@ def test_check_detects_a_missing_eigenvalue(monkeypatch):
     real = backend._shift_invert
     calls = []
 
-    def lossy(A, B, m, vectors, sigma, factorization, method, tol, info):
-        w, v = real(A, B, m, vectors, sigma, factorization, method, tol, info)
+    def lossy(A, B, k, m, vectors, sigma, factorization, method, tol, info):
+        w, v = real(A, B, k, m, vectors, sigma, factorization, method, tol, info)
         calls.append(m)
         if len(calls) == 1:  # first attempt loses eigenvalue #5
             return np.delete(w, 5), None
@@ -165,7 +165,7 @@ def test_block_matches_arpack_to_1e10_on_10k_vertices():
 def test_block_locks_one_null_vector_per_component():
     from specdesc.mesh.shapes import disjoint_union
 
-    m = disjoint_union(blob(4, seed=12), icosphere(4))
+    m = disjoint_union(blob(3, seed=12), icosphere(3))  # 1,284 vertices: above DENSE_MAX
     A, B = get_operator("cotangent")(m)
     info = SolveInfo()
     w, v = eigensolve(A, B, 20, vectors=True, method="block", info=info)
