@@ -20,10 +20,11 @@ Method
   If it does not converge, ARPACK takes over.
 * ``method="arpack"`` (and any non-diagonal ``B``): ARPACK through ``scipy.sparse.linalg.eigsh``,
   the reference the tests compare the block solver with.
-* Either solver can miss one copy of a repeated eigenvalue. The solve asks for ``k + margin``
-  eigenpairs and keeps ``k``; with ``check=True`` the count is verified by Sylvester's law of
-  inertia (:func:`count_below`) at a spectral gap past ``k`` and the solve is retried with a
-  doubled margin on a mismatch.
+* Either solver can miss copies of a repeated eigenvalue: ARPACK now and then one copy, the block
+  Lanczos those beyond its block size (8; an icosphere's largest exact multiplicity is 5). The
+  solve asks for ``k + margin`` eigenpairs and keeps ``k``; with ``check=True`` the count is
+  verified by Sylvester's law of inertia (:func:`count_below`) at a spectral gap past ``k`` and
+  the solve is retried with a doubled margin (and doubled block) on a mismatch.
 * The ``n_zero`` smallest eigenvalues (one per connected component, counted by the caller from
   the graph) are set to exactly zero.
 * A fixed start vector (block) makes results repeatable; BLAS and OpenMP run single-threaded
@@ -174,13 +175,15 @@ def eigensolve(
             for attempt in range(max_retries + 1):
                 m = min(k + margin, n - 1)
                 info.margin, info.retries = m - k, attempt
+                info.block = BLOCK * 2**attempt
                 evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info)
                 if not check or m == k:
                     break
                 ok = _inertia_consistent(A, B, evals, k, info)
                 if ok:
                     break
-                log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d", 2 * margin)
+                log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d%s",
+                            2 * margin, f" and blocks of {BLOCK * 2 ** (attempt + 1)}" if method == "block" else "")
                 margin *= 2
             else:
                 raise SpecdescError(
@@ -244,9 +247,15 @@ def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info):
     return _arpack(A, B, m, vectors, sigma, solve, tol, info)
 
 
-def _null_components(A) -> np.ndarray | None:
-    """Indicator vectors (n, c) of the connected components if each is an exact null vector of A."""
+def _null_components(A, max_components: int = 64) -> np.ndarray | None:
+    """Indicator vectors (n, c) of the connected components if each is an exact null vector of A.
+
+    None when one is not (A is not a Laplacian) or when there are more than ``max_components``
+    components (locking is for the few pieces of a mesh, not for a diagonal matrix).
+    """
     c, labels = connected_components(A, directed=False)
+    if c > max_components:
+        return None
     Z = np.zeros((A.shape[0], c))
     Z[np.arange(A.shape[0]), labels] = 1.0
     scale = float(np.abs(A.diagonal()).max()) or 1.0
@@ -267,7 +276,7 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
     if Z is not None:
         locked = Z * dcol
         locked /= np.linalg.norm(locked, axis=0)
-    info.method, info.block, info.power, info.locked = "block-lanczos", BLOCK, power, c
+    info.method, info.power, info.locked = "block-lanczos", power, c
     if c >= m:  # everything asked for is a zero mode
         return np.zeros(m), (locked[:, :m] / dcol if vectors else None)
 
@@ -278,7 +287,7 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
         return X
 
     run = LanczosInfo()
-    theta, X = block_lanczos(op, n, m - c, block=BLOCK, tol=tol or BLOCK_TOL, locked=locked, info=run)
+    theta, X = block_lanczos(op, n, m - c, block=info.block, tol=tol or BLOCK_TOL, locked=locked, info=run)
     if not run.converged:
         return None
     lam = sigma + 1.0 / theta ** (1.0 / power)

@@ -127,6 +127,7 @@ def test_check_detects_a_missing_eigenvalue(monkeypatch):
     info = SolveInfo()
     w, _ = eigensolve(A, B, 15, check=True, info=info)
     assert len(calls) == 2 and info.retries == 1 and calls[1] > calls[0]
+    assert info.method == "block-lanczos" and info.block == 16  # the retry doubles the block too
     np.testing.assert_allclose(w, ref, rtol=1e-10, atol=1e-12)
     calls.clear()
     # without check the loss goes unnoticed: that is what check=True is for
@@ -222,3 +223,17 @@ def test_block_falls_back_to_arpack_when_it_does_not_converge(monkeypatch, caplo
         w, _ = eigensolve(A, B, 12, info=info)
     assert info.method == "arpack" and "falling back to ARPACK" in caplog.text
     np.testing.assert_allclose(w, ref, rtol=1e-12, atol=1e-14)
+
+
+def test_a_multiplicity_beyond_the_block_size_with_check():
+    """Eigenvalue 1 twelve times, more than the 8 copies a block of 8 sees from the start: the
+    missing copies grow out of rounding (they have the largest Ritz value), and the inertia check
+    confirms the count."""
+    rest = 2.0 + 0.05 * np.arange(2000.0)
+    values = np.concatenate([np.ones(12), rest])
+    A, B = sp.diags(values).tocsc(), sp.identity(values.size, format="csc")
+    info = SolveInfo()
+    w, _ = eigensolve(A, B, 14, n_zero=0, check=True, method="block", info=info)
+    assert info.method == "block-lanczos" and info.inertia_checked
+    assert count_below(A, B, 1.5) == 12
+    np.testing.assert_allclose(w, np.r_[np.ones(12), rest[:2]], rtol=1e-10)

@@ -1,0 +1,96 @@
+"""The block Lanczos on operators whose spectra are known exactly."""
+
+import numpy as np
+import pytest
+
+from specdesc.spectrum.lanczos import LanczosInfo, _orthonormal_block, block_lanczos
+
+
+def diagonal_op(values):
+    values = np.asarray(values, dtype=float)
+
+    def op(X):
+        return values[:, None] * X
+
+    return op
+
+
+def test_largest_eigenvalues_of_a_diagonal_operator():
+    rng = np.random.default_rng(1)
+    values = rng.uniform(0.0, 1.0, 3000)
+    info = LanczosInfo()
+    theta, X = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10, info=info)
+    assert info.converged
+    np.testing.assert_allclose(theta, np.sort(values)[::-1][:20], rtol=1e-12)
+    np.testing.assert_allclose(X.T @ X, np.eye(20), atol=1e-12)
+    # Ritz vectors are eigenvectors: each one is concentrated on the index of its value
+    top = np.argsort(values)[::-1][:20]
+    np.testing.assert_allclose(np.abs(X[top, np.arange(20)]), 1.0, atol=1e-8)
+
+
+def test_a_multiplicity_up_to_the_block_size_is_found_whole():
+    """Eigenvalue 1 eight times, block size 8: the random start block sees all eight copies."""
+    rng = np.random.default_rng(4)
+    values = np.concatenate([np.ones(8), 1.0 / (2.0 + np.arange(3000.0))])
+    rng.shuffle(values)
+    info = LanczosInfo()
+    theta, X = block_lanczos(diagonal_op(values), values.size, 12, block=8, tol=1e-10, info=info)
+    assert info.converged
+    np.testing.assert_allclose(theta, np.sort(values)[::-1][:12], rtol=1e-10)
+    np.testing.assert_allclose(X.T @ X, np.eye(12), atol=1e-10)
+
+
+def test_an_exhausted_krylov_space_is_refilled_with_new_directions():
+    """Three distinct values (multiplicities 2, 3, 1000) and blocks of 4: the third block of the
+    Krylov space is rank deficient (at most 2 + 3 + 4 directions exist), so the step must bring
+    in new random directions, orthogonal to everything, and the Krylov relation must stay exact."""
+    values = np.concatenate([np.full(2, 1.0), np.full(3, 0.5), np.full(1000, 0.25)])
+    info = LanczosInfo()
+    theta, X = block_lanczos(diagonal_op(values), values.size, 5, block=4, tol=1e-10, info=info)
+    assert info.converged
+    np.testing.assert_allclose(theta, [1.0] * 2 + [0.5] * 3, rtol=1e-10)
+    np.testing.assert_allclose(X.T @ X, np.eye(5), atol=1e-10)
+    np.testing.assert_allclose(values[:, None] * X, X * theta, atol=1e-9)
+
+
+def test_locked_vectors_are_never_returned():
+    values = np.linspace(1.0, 0.0, 2000)
+    values[:3] = 10.0  # three dominant directions, given as locked
+    locked = np.eye(2000)[:, :3]
+    theta, X = block_lanczos(diagonal_op(values), 2000, 10, block=5, tol=1e-10, locked=locked)
+    np.testing.assert_allclose(theta, values[3:13], rtol=1e-10)
+    assert np.abs(locked.T @ X).max() < 1e-12
+
+
+def test_thick_restart_gives_the_same_answer():
+    values = 1.0 / (1.0 + np.arange(4000.0))  # shift-invert-like: theta_i = 1 / lambda_i, lambda_i ~ i
+    ref, _ = block_lanczos(diagonal_op(values), 4000, 15, block=4, tol=1e-11)
+    info = LanczosInfo()
+    theta, _ = block_lanczos(diagonal_op(values), 4000, 15, block=4, tol=1e-11, max_basis=40, info=info)
+    assert info.restarts > 0 and info.converged
+    np.testing.assert_allclose(theta, values[:15], rtol=1e-11)
+    np.testing.assert_allclose(theta, ref, rtol=1e-11)
+
+
+def test_gives_up_after_max_columns():
+    values = 1.0 - np.arange(5000) * 1e-6  # no gap: slow convergence
+    info = LanczosInfo()
+    block_lanczos(diagonal_op(values), 5000, 10, block=4, tol=1e-14, max_columns=40, info=info)
+    assert not info.converged and info.columns <= 44
+
+
+def test_orthonormal_block_on_a_rank_deficient_block():
+    rng = np.random.default_rng(3)
+    V, _ = np.linalg.qr(rng.standard_normal((500, 6)))
+    W = rng.standard_normal((500, 2))
+    W = np.hstack([W, W @ [[1.0], [2.0]], np.zeros((500, 1))])  # rank 2 of 4
+    W -= V @ (V.T @ W)
+    P, R = _orthonormal_block(W, (V,), rng)
+    np.testing.assert_allclose(P.T @ P, np.eye(4), atol=1e-12)
+    assert np.abs(V.T @ P).max() < 1e-12
+    np.testing.assert_allclose(P @ R, W, atol=1e-10)
+
+
+def test_rejects_impossible_requests():
+    with pytest.raises(ValueError):
+        block_lanczos(diagonal_op(np.ones(10)), 10, 10, block=4)
