@@ -60,6 +60,11 @@ BLOCK = 8
 #: errors go as the squared residual over the relative gap: measured 1e-13 relative to ARPACK at
 #: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike.
 BLOCK_TOL = 1e-7
+#: second Gram-Schmidt pass only for blocks that the first pass shrank by more than this factor:
+#: keeps the basis orthogonal to ~1e-14 (measured on TOSCA and spheres) for half the passes
+BLOCK_REORTH = 10.0
+#: Lanczos runs on S^BLOCK_POWER when the null space is locked
+BLOCK_POWER = 2
 
 
 @dataclass
@@ -270,7 +275,7 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
     d = np.sqrt(B.diagonal())
     Z = _null_components(A)
     c = 0 if Z is None else Z.shape[1]
-    power = 2 if Z is not None else 1
+    power = BLOCK_POWER if Z is not None else 1
     dcol = d[:, None]
     locked = None
     if Z is not None:
@@ -287,7 +292,8 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
         return X
 
     run = LanczosInfo()
-    theta, X = block_lanczos(op, n, m - c, block=info.block, tol=tol or BLOCK_TOL, locked=locked, info=run)
+    theta, X = block_lanczos(op, n, m - c, block=info.block, tol=tol or BLOCK_TOL, locked=locked,
+                             reorth=BLOCK_REORTH, info=run)
     if not run.converged:
         return None
     lam = sigma + 1.0 / theta ** (1.0 / power)

@@ -33,6 +33,7 @@ class LanczosInfo:
     columns: int = 0
     steps: int = 0
     restarts: int = 0
+    reorth: int = 0
     basis: int = 0
     converged: bool = False
 
@@ -84,6 +85,7 @@ def block_lanczos(
     locked: np.ndarray | None = None,
     max_basis: int | None = None,
     max_columns: int | None = None,
+    reorth: float = 2.0**0.5,
     seed: int = 20260101,
     info: LanczosInfo | None = None,
 ):
@@ -104,6 +106,10 @@ def block_lanczos(
         Exact invariant vectors to keep the basis orthogonal to; they are not returned.
     max_basis : int, optional
         Basis size that triggers a thick restart; default ``max(3 m, m + 6 b)``.
+    reorth : float
+        Second Gram-Schmidt pass for a block when the first pass shrank one of its columns by
+        more than this factor. ``sqrt(2)`` is the classical criterion (Daniel, Gragg, Kaufman and
+        Stewart); a larger factor trades orthogonality (about ``eps * reorth``) for speed.
     max_columns : int, optional
         Give up (``info.converged = False``) after this many operator columns; default
         ``max(40 m, 2000)``.
@@ -115,54 +121,64 @@ def block_lanczos(
     """
     info = info if info is not None else LanczosInfo()
     rng = np.random.default_rng(seed)
-    Z = locked if locked is not None else np.zeros((n, 0))
-    b = int(max(1, min(block, n - Z.shape[1] - m)))
+    c = 0 if locked is None else locked.shape[1]
+    b = int(max(1, min(block, n - c - m)))
     if m < 1 or b < 1:
-        raise ValueError(f"cannot find {m} eigenpairs of a problem of size {n} with {Z.shape[1]} locked")
+        raise ValueError(f"cannot find {m} eigenpairs of a problem of size {n} with {c} locked")
     if max_basis is None:
         max_basis = max(3 * m, m + 6 * b)
-    max_basis = int(min(max_basis, n - Z.shape[1] - b))
+    max_basis = int(min(max_basis, n - c - b))
     max_columns = max(40 * m, 2000) if max_columns is None else int(max_columns)
     keep = min(max_basis - b, m + max(b, m // 2))
     if keep < m:
         raise ValueError(f"basis of {max_basis} columns is too small for {m} eigenpairs in blocks of {b}")
 
-    V = np.empty((n, max_basis + b), order="F")
+    # V = [locked | Krylov basis]: the locked columns ride along in every projection (one GEMM)
+    # but take no part in H, the Ritz pairs or restarts
+    V = np.empty((n, c + max_basis + b), order="F")
+    if c:
+        V[:, :c] = locked
     H = np.zeros((max_basis + b, max_basis + b))
-    P, _ = np.linalg.qr(_project_out(rng.standard_normal((n, b)), Z))
-    j = 0
+    P, _ = np.linalg.qr(_project_out(rng.standard_normal((n, b)), V[:, :c]))
+    j = 0  # Krylov columns
     while True:
         w = P.shape[1]
-        V[:, j : j + w] = P
+        V[:, c + j : c + j + w] = P
         j += w
         W = np.asfortranarray(op(P))
         info.columns += w
         info.steps += 1
-        W = _project_out(W, Z)
-        Vj = V[:, :j]
+        Vj = V[:, : c + j]
         C = Vj.T @ W
+        norm0 = np.linalg.norm(W, axis=0)
         W -= Vj @ C
-        C2 = Vj.T @ W
-        W -= Vj @ C2
-        C += C2
+        # a second pass only where the first cancelled a lot: the loss of orthogonality after one
+        # classical Gram-Schmidt pass is about eps * |W| / |W - V C|
+        if np.any(norm0 > reorth * np.linalg.norm(W, axis=0)):
+            C2 = Vj.T @ W
+            W -= Vj @ C2
+            C += C2
+            info.reorth += 1
+        C = C[c:]
         H[:j, j - w : j] = C
         H[j - w : j, :j] = C.T
         theta, Y = np.linalg.eigh(H[:j, :j])
         theta, Y = theta[::-1], Y[:, ::-1]
-        P, R = _orthonormal_block(W, (Z, Vj), rng)
+        P, R = _orthonormal_block(W, (Vj,), rng)
+        Kj = V[:, c : c + j]
         if j >= m:
             res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
             if np.all(res <= tol * np.abs(theta[:m])):
                 info.converged, info.basis = True, j
-                return theta[:m], Vj @ Y[:, :m]
+                return theta[:m], Kj @ Y[:, :m]
         if info.columns >= max_columns:
             info.basis = j
-            return theta[:m], Vj @ Y[:, :m]
+            return theta[:m], Kj @ Y[:, :m]
         if j + P.shape[1] > max_basis:
             # thick restart on the leading Ritz vectors: S (V Y_k) = (V Y_k) Theta_k + P R Y_last,k,
             # so H becomes diagonal and its coupling to P is picked up when S P is projected
             info.restarts += 1
-            V[:, :keep] = Vj @ Y[:, :keep]
+            V[:, c : c + keep] = Kj @ Y[:, :keep]
             H[:] = 0.0
             H[np.arange(keep), np.arange(keep)] = theta[:keep]
             j = keep
