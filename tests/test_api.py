@@ -20,8 +20,9 @@ def test_descriptors_sharing_an_operator_share_one_solve(monkeypatch):
     names = ["shapedna", "shapedna_normalized", "cshapedna", "gps", "lesi"]
     out = describe_many(m, names, cache=False)
     assert list(out) == names
-    # one cotangent solve sized for cshapedna (66 + 1) with vectors for gps, one graph solve
-    assert sorted(calls) == sorted([(m.n_verts, 67, True), (m.n_verts, 34, False)])
+    # one cotangent solve sized for cshapedna (66 + 1) with gps's 15 vectors (+ the zero mode),
+    # one graph solve without vectors
+    assert sorted(calls) == sorted([(m.n_verts, 67, 16), (m.n_verts, 34, 0)])
     for name in names:  # and each equals the descriptor computed alone
         np.testing.assert_allclose(out[name], describe(m, name, cache=False), rtol=1e-9, atol=1e-12)
 

@@ -15,9 +15,9 @@ Method
   operator ``S = B^1/2 (A - sigma B)^-1 B^1/2`` goes to the block Lanczos of
   :mod:`specdesc.spectrum.lanczos` (blocks of 8 columns, multi-right-hand-side solves,
   level-3 BLAS orthogonalization). When every connected component's constant vector is an exact
-  null vector of ``A`` (any Laplacian), those vectors are locked out of the basis and Lanczos
-  runs on ``S^2``, which halves the basis (and the orthogonalization) for the same accuracy.
-  If it does not converge, ARPACK takes over.
+  null vector of ``A`` (any Laplacian), those vectors are locked out of the basis, so that the
+  huge Ritz values ``1/|sigma|`` of the zero modes never enter the projected matrix. If it does
+  not converge, ARPACK takes over.
 * ``method="arpack"`` (and any non-diagonal ``B``): ARPACK through ``scipy.sparse.linalg.eigsh``,
   the reference the tests compare the block solver with.
 * Either solver can miss copies of a repeated eigenvalue: ARPACK now and then one copy, the block
@@ -60,11 +60,11 @@ BLOCK = 8
 #: errors go as the squared residual over the relative gap: measured 1e-13 relative to ARPACK at
 #: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike.
 BLOCK_TOL = 1e-7
+#: the same when eigenvectors are wanted: their error goes as the residual itself
+BLOCK_TOL_VECTORS = 1e-9
 #: second Gram-Schmidt pass only for blocks that the first pass shrank by more than this factor:
 #: keeps the basis orthogonal to ~1e-14 (measured on TOSCA and spheres) for half the passes
 BLOCK_REORTH = 10.0
-#: Lanczos runs on S^BLOCK_POWER when the null space is locked
-BLOCK_POWER = 2
 
 
 @dataclass
@@ -80,7 +80,6 @@ class SolveInfo:
     sigma: float = 0.0
     n_solves: int = 0
     block: int = 1
-    power: int = 1
     locked: int = 0
     margin: int = 0
     retries: int = 0
@@ -104,7 +103,7 @@ def eigensolve(
     B,
     k: int,
     *,
-    vectors: bool = False,
+    vectors: bool | int = False,
     n_zero: int | None = None,
     sigma: float | None = None,
     margin: int | None = None,
@@ -124,8 +123,9 @@ def eigensolve(
     B : (n, n) sparse, symmetric positive definite
     k : int
         How many eigenvalues, the zero modes included; ``1 <= k <= n``.
-    vectors : bool, default False
-        Also return eigenvectors, B-orthonormal.
+    vectors : bool or int, default False
+        Also return eigenvectors, B-orthonormal: all ``k`` (True) or the leading ``vectors`` ones
+        (an int; the block solver then converges only those to the eigenvector tolerance).
     n_zero : int, optional
         Number of exact zero eigenvalues (connected components). Default: the connected
         components of A's sparsity graph.
@@ -141,7 +141,7 @@ def eigensolve(
         Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
     tol : float, default 0
         Relative tolerance. ARPACK: 0 is machine precision. Block Lanczos: the residual bound,
-        0 meaning ``BLOCK_TOL``.
+        0 meaning ``BLOCK_TOL`` (``BLOCK_TOL_VECTORS`` with ``vectors=True``).
     threads : int or None, default 1
         BLAS/OpenMP threads during the solve (None leaves them as they are).
     info : SolveInfo, optional
@@ -153,6 +153,8 @@ def eigensolve(
     evecs : (n, k) float64 or None
     """
     info = info if info is not None else SolveInfo()
+    n_vec = (k if vectors is True else max(0, min(int(vectors), k))) if vectors is not False else 0
+    vectors = n_vec
     A = sp.csc_matrix(A, dtype=np.float64)
     B = sp.csc_matrix(B, dtype=np.float64)
     n = A.shape[0]
@@ -171,6 +173,7 @@ def eigensolve(
     with _thread_limit(threads):
         if n <= DENSE_MAX:
             evals, evecs = _dense(A, B, k, vectors)
+            evecs = None if evecs is None else evecs[:, :n_vec]
             info.method = "dense"
         elif k > n - 2:
             raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; the sparse solver gives at most {n - 2}")
@@ -194,7 +197,7 @@ def eigensolve(
                 raise SpecdescError(
                     f"the eigensolver kept missing eigenvalues after {max_retries} retries (margin {margin})"
                 )
-            evals, evecs = evals[:k], (evecs[:, :k] if vectors else None)
+            evals, evecs = evals[:k], (evecs[:, :n_vec] if vectors else None)
     evals = np.array(evals, dtype=np.float64)
     evals[:n_zero] = 0.0
     neg = evals[n_zero:] < 0
@@ -239,16 +242,25 @@ def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info):
         scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
         sigma = -SIGMA_REL * (scale if scale > 0 else 1.0)
     info.sigma = float(sigma)
-    solve, name = factorize((A - sigma * B).tocsc(), factorization)
-    info.factorization = name
     if method == "block":
+        # factor the symmetrically scaled D^-1/2 (A - sigma B) D^-1/2 (D = B): its inverse is the
+        # operator S itself, so a solve needs no scaling
+        dinv = sp.diags(1.0 / np.sqrt(B.diagonal()))
+        solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), factorization)
         out = _block(A, B, m, vectors, sigma, solve, tol, info)
         if out is not None:
             return out
-        # ARPACK takes over, with its own (wider) margin
+        # ARPACK takes over, with its own (wider) margin, through the same factor
         m = min(max(m, k + default_margin(k, "arpack")), n - 1)
         info.margin = m - k
         log.warning("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
+        s_solve, dv = solve, dinv.diagonal()
+
+        def solve(x):
+            scale = dv if np.ndim(x) == 1 else dv[:, None]
+            return scale * s_solve(scale * x)
+    else:
+        solve, info.factorization = factorize((A - sigma * B).tocsc(), factorization)
     return _arpack(A, B, m, vectors, sigma, solve, tol, info)
 
 
@@ -270,33 +282,36 @@ def _null_components(A, max_components: int = 64) -> np.ndarray | None:
 
 
 def _block(A, B, m, vectors, sigma, solve, tol, info):
-    """Block Lanczos on S = B^1/2 (A - sigma B)^-1 B^1/2 (or S^2 with the null space locked)."""
+    """Block Lanczos on S = B^1/2 (A - sigma B)^-1 B^1/2, the null space locked when it is known.
+
+    ``solve`` applies S: it is the factor of ``B^-1/2 (A - sigma B) B^-1/2``.
+    """
     n = A.shape[0]
     d = np.sqrt(B.diagonal())
     Z = _null_components(A)
     c = 0 if Z is None else Z.shape[1]
-    power = BLOCK_POWER if Z is not None else 1
     dcol = d[:, None]
     locked = None
     if Z is not None:
         locked = Z * dcol
         locked /= np.linalg.norm(locked, axis=0)
-    info.method, info.power, info.locked = "block-lanczos", power, c
+    info.method, info.locked = "block-lanczos", c
     if c >= m:  # everything asked for is a zero mode
         return np.zeros(m), (locked[:, :m] / dcol if vectors else None)
 
     def op(X):
-        for _ in range(power):
-            X = dcol * solve(dcol * X)
-        info.n_solves += power * X.shape[1]
-        return X
+        info.n_solves += X.shape[1]
+        return solve(X)
 
+    # eigenvalue tolerance for all pairs, the tighter eigenvector one for the leading ``vectors``
+    tols = np.full(m - c, tol or BLOCK_TOL)
+    tols[: max(0, int(vectors) - c)] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
-    theta, X = block_lanczos(op, n, m - c, block=info.block, tol=tol or BLOCK_TOL, locked=locked,
+    theta, X = block_lanczos(op, n, m - c, block=info.block, locked=locked, tol=tols,
                              reorth=BLOCK_REORTH, info=run)
     if not run.converged:
         return None
-    lam = sigma + 1.0 / theta ** (1.0 / power)
+    lam = sigma + 1.0 / theta
     order = np.argsort(lam)
     w = np.concatenate([np.zeros(c), lam[order]])
     if not vectors:
@@ -317,10 +332,10 @@ def _arpack(A, B, m, vectors, sigma, solve, tol, info):
     op = LinearOperator((n, n), matvec=matvec, matmat=solve, dtype=np.float64)
     try:
         res = eigsh(A, k=m, M=B, sigma=sigma, which="LM", OPinv=op, v0=_start_vector(n), tol=tol,
-                    return_eigenvectors=vectors)
+                    return_eigenvectors=bool(vectors))
     except Exception as exc:  # ARPACK non-convergence and friends
         raise SpecdescError(f"the eigensolver failed: {type(exc).__name__}: {exc}") from None
-    info.method, info.block, info.power, info.locked = "arpack", 1, 1, 0
+    info.method, info.block, info.locked = "arpack", 1, 0
     if vectors:
         w, v = res
         order = np.argsort(w)

@@ -116,7 +116,7 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
             f"asked for {asked}, but the mesh has only {cleaned.n_verts} vertices after cleaning", mesh.name
         )
     A, B = op(cleaned, **params)
-    evals, evecs = eigensolve(A, B, total, vectors=n_vec > 0, n_zero=c, check=check, **solver)
+    evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, **solver)
     if evecs is not None and evecs.shape[1] > n_vec:
         evecs = np.ascontiguousarray(evecs[:, :n_vec])
     return Spectrum(

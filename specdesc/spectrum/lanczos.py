@@ -81,7 +81,7 @@ def block_lanczos(
     m: int,
     *,
     block: int = 8,
-    tol: float = 1e-8,
+    tol: float | np.ndarray = 1e-8,
     locked: np.ndarray | None = None,
     max_basis: int | None = None,
     max_columns: int | None = None,
@@ -99,9 +99,10 @@ def block_lanczos(
         Problem size; number of eigenpairs wanted (besides the locked ones).
     block : int
         Block size ``b``: columns added to the basis per step.
-    tol : float
-        A Ritz pair is converged when its residual norm is at most ``tol * theta``. Eigenvalue
-        errors are of the order of the squared residual over the gap, far below ``tol``.
+    tol : float or (m,) array
+        Ritz pair ``i`` is converged when its residual norm is at most ``tol[i] * theta[i]``.
+        Eigenvalue errors are of the order of the squared residual over the gap, far below
+        ``tol``; eigenvector errors of the order of the residual over the gap.
     locked : (n, c) orthonormal array, optional
         Exact invariant vectors to keep the basis orthogonal to; they are not returned.
     max_basis : int, optional
@@ -168,7 +169,7 @@ def block_lanczos(
         Kj = V[:, c : c + j]
         if j >= m:
             res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
-            if np.all(res <= tol * np.abs(theta[:m])):
+            if np.all(res <= tol * np.abs(theta[:m])):  # tol broadcasts: scalar or (m,)
                 info.converged, info.basis = True, j
                 return theta[:m], Kj @ Y[:, :m]
         if info.columns >= max_columns:

@@ -156,7 +156,7 @@ def test_block_matches_arpack_to_1e10_on_10k_vertices():
         ib, ia = SolveInfo(), SolveInfo()
         wb, vb = eigensolve(A, B, 35, n_zero=1, vectors=True, method="block", info=ib)
         wa, _ = eigensolve(A, B, 35, n_zero=1, method="arpack", info=ia)
-        assert ib.method == "block-lanczos" and ib.power == 2 and ib.locked == 1
+        assert ib.method == "block-lanczos" and ib.locked == 1
         np.testing.assert_allclose(wb[1:], wa[1:], rtol=1e-10)
         np.testing.assert_allclose(vb.T @ (B @ vb), np.eye(35), atol=1e-8)
         res = A @ vb - (B @ vb) * wb
@@ -178,18 +178,17 @@ def test_block_locks_one_null_vector_per_component():
     assert np.allclose(np.abs(A @ v[:, :2]), 0.0, atol=1e-10)
 
 
-def test_block_without_a_locked_null_space_runs_on_s_not_s_squared():
-    """Nothing to lock: Lanczos runs on S itself (S^2 would square the range near the shift)."""
+def test_block_without_a_null_space_to_lock():
+    """Nothing to lock: the zero mode (if any) is found by Lanczos itself, as its largest Ritz value."""
     # a positive definite A (a Laplacian plus a multiple of B)
     A, B = get_operator("cotangent")(blob(4, seed=13))
     A = (A + 0.5 * B).tocsc()
     info = SolveInfo()
     w, _ = eigensolve(A, B, 25, n_zero=0, method="block", info=info)
     exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 24])
-    assert info.power == 1 and info.locked == 0
+    assert info.locked == 0
     np.testing.assert_allclose(w, exact, rtol=1e-10)
-    # a PSD A whose null vector is not constant (a Laplacian scaled by a diagonal): no locking,
-    # Lanczos on S itself, which resolves eigenvalues near the shift
+    # a PSD A whose null vector is not constant (a Laplacian scaled by a diagonal): no locking
     s_ = np.random.default_rng(0).uniform(0.5, 2.0, A.shape[0])
     L, _ = get_operator("cotangent")(blob(4, seed=13))
     A2 = (sp.diags(s_) @ L @ sp.diags(s_)).tocsc()
@@ -197,7 +196,7 @@ def test_block_without_a_locked_null_space_runs_on_s_not_s_squared():
     info = SolveInfo()
     w2, _ = eigensolve(A2, B, 25, method="block", info=info)
     exact2 = sla.eigh(A2.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, 24])
-    assert info.power == 1 and info.locked == 0
+    assert info.locked == 0
     assert w2[0] == 0.0
     np.testing.assert_allclose(w2[1:], exact2[1:], rtol=1e-9)
 
@@ -237,3 +236,18 @@ def test_a_multiplicity_beyond_the_block_size_with_check():
     assert info.method == "block-lanczos" and info.inertia_checked
     assert count_below(A, B, 1.5) == 12
     np.testing.assert_allclose(w, np.r_[np.ones(12), rest[:2]], rtol=1e-10)
+
+
+@pytest.mark.parametrize("method", ["block", "arpack"])
+def test_leading_eigenvectors_only(method):
+    """vectors=5 gives the 5 leading eigenvectors, as accurate as with vectors=True."""
+    A, B = get_operator("cotangent")(blob(4, seed=16))
+    w_all, v_all = eigensolve(A, B, 30, vectors=True, method=method)
+    w, v = eigensolve(A, B, 30, vectors=5, method=method)
+    assert v.shape == (A.shape[0], 5) and v_all.shape == (A.shape[0], 30)
+    np.testing.assert_allclose(w[1:], w_all[1:], rtol=1e-10)
+    res = A @ v - (B @ v) * w[:5]
+    assert np.abs(res).max() < 1e-7 * np.abs(A @ v).max()
+    # the same eigenvectors up to sign
+    np.testing.assert_allclose(np.abs(np.sum(v * (B @ v_all[:, :5]), axis=0)), 1.0, atol=1e-6)
+    assert eigensolve(A, B, 30, vectors=0, method=method)[1] is None
