@@ -56,8 +56,10 @@ def main(argv=None) -> int:
                         _, res = describe_shape(ds, r, items, cache=cache)
                         dt = time.perf_counter() - t
                         failed += any(not isinstance(v, np.ndarray) for v in res.values())
-                        per.append((ds.load(r).n_verts, dt))
+                        per.append((r, dt))
                     cold = time.perf_counter() - t0
+                    # vertex counts for the fit, read outside the timed run
+                    per = [(ds.load(r).n_verts, dt) for r, dt in per]
                     n, t = np.array(per, dtype=float).T
                     p, c = np.polyfit(np.log(n), np.log(t), 1)
                     row.update({"scaling_exponent": float(p), "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,

@@ -28,9 +28,14 @@ import numpy as np
 
 @dataclass
 class LanczosInfo:
-    """What one run did: operator applications (columns), block steps, restarts, basis size."""
+    """What one run did: operator applications (columns), block steps, restarts, basis size.
+
+    ``projected`` sums the basis width each block was projected against (the Gram-Schmidt work,
+    in columns of length n, per column of the block).
+    """
 
     columns: int = 0
+    projected: int = 0
     steps: int = 0
     restarts: int = 0
     reorth: int = 0
@@ -146,10 +151,11 @@ def block_lanczos(
         w = P.shape[1]
         V[:, c + j : c + j + w] = P
         j += w
-        W = np.asfortranarray(op(P))
+        W = np.array(op(P), dtype=float)  # a fresh array we may overwrite
         info.columns += w
         info.steps += 1
         Vj = V[:, : c + j]
+        info.projected += c + j
         C = Vj.T @ W
         norm0 = np.linalg.norm(W, axis=0)
         W -= Vj @ C
@@ -163,15 +169,16 @@ def block_lanczos(
         C = C[c:]
         H[:j, j - w : j] = C
         H[j - w : j, :j] = C.T
+        P, R = _orthonormal_block(W, (Vj,), rng)
+        if j < m:  # too few Ritz pairs yet (and a restart needs j > max_basis - b >= m)
+            continue
         theta, Y = np.linalg.eigh(H[:j, :j])
         theta, Y = theta[::-1], Y[:, ::-1]
-        P, R = _orthonormal_block(W, (Vj,), rng)
         Kj = V[:, c : c + j]
-        if j >= m:
-            res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
-            if np.all(res <= tol * np.abs(theta[:m])):  # tol broadcasts: scalar or (m,)
-                info.converged, info.basis = True, j
-                return theta[:m], Kj @ Y[:, :m]
+        res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
+        if np.all(res <= tol * np.abs(theta[:m])):  # tol broadcasts: scalar or (m,)
+            info.converged, info.basis = True, j
+            return theta[:m], Kj @ Y[:, :m]
         if info.columns >= max_columns:
             info.basis = j
             return theta[:m], Kj @ Y[:, :m]
