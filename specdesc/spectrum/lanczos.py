@@ -7,9 +7,10 @@ time goes to memory-bound level-2 BLAS rather than to the factorization's triang
 the basis grows by a block of ``b`` columns per step:
 
 * the operator is applied to ``b`` columns at once (one multi-right-hand-side triangular solve is
-  several times cheaper per column than ``b`` single ones);
-* each new block is orthogonalized against the basis with two passes of block classical
-  Gram-Schmidt (matrix-matrix products, "twice is enough") and normalized by Cholesky QR;
+  2-3x cheaper per column than ``b`` single ones);
+* each new block is orthogonalized against the basis by block classical Gram-Schmidt
+  (matrix-matrix products), with a second pass where the first one cancelled more than
+  ``reorth``-fold ("twice is enough"), and normalized by Cholesky QR;
 * the projected matrix ``H = V^T S V`` is assembled from the orthogonalization coefficients, its
   eigenpairs are the Ritz pairs, and the residual norm of Ritz pair ``i`` is
   ``|R Y[last block, i]|`` (the block Krylov relation ``S V = V H + P R E^T``);
