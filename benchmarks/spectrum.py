@@ -88,11 +88,11 @@ def child(spec: dict) -> dict:
         evals = np.sort(out[0] if vec else out)
     elif run == "floor":
         from specdesc.operators import get_operator
-        from specdesc.spectrum.backend import SIGMA_REL, factorize
+        from specdesc.spectrum.backend import default_sigma, factorize
 
         A, B = get_operator(op)(mesh, **params)
         t = time.perf_counter()  # the floor excludes assembly
-        sigma = -SIGMA_REL * float(np.mean(A.diagonal() / B.diagonal()))
+        sigma = default_sigma(A, B)
         solve, _ = factorize((A - sigma * B).tocsc())
         width = int(spec["block"])
         x = np.random.default_rng(0).random((A.shape[0], width) if width > 1 else A.shape[0])

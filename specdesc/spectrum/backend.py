@@ -27,7 +27,7 @@ Method
   the solve is retried with a doubled margin (and doubled block) on a mismatch.
 * The ``n_zero`` smallest eigenvalues (one per connected component, counted by the caller from
   the graph) are set to exactly zero.
-* A fixed start vector (block) makes results repeatable; BLAS and OpenMP run single-threaded
+* A fixed start (vector or block) makes results repeatable; BLAS and OpenMP run single-threaded
   during a solve (parallelism belongs across shapes).
 """
 
@@ -130,7 +130,7 @@ def eigensolve(
         Number of exact zero eigenvalues (connected components). Default: the connected
         components of A's sparsity graph.
     sigma : float, optional
-        Shift (negative). Default ``-SIGMA_REL * mean(diag A / diag B)``.
+        Shift (negative). Default :func:`default_sigma`, ``-SIGMA_REL * mean(diag A / diag B)``.
     margin : int, optional
         Extra eigenpairs computed and discarded; default :func:`default_margin`.
     check : bool, default False
@@ -153,7 +153,8 @@ def eigensolve(
     evecs : (n, k) float64 or None
     """
     info = info if info is not None else SolveInfo()
-    n_vec = (k if vectors is True else max(0, min(int(vectors), k))) if vectors is not False else 0
+    # True/False: all or none; an int: that many leading eigenvectors
+    n_vec = (k if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), k))
     vectors = n_vec
     A = sp.csc_matrix(A, dtype=np.float64)
     B = sp.csc_matrix(B, dtype=np.float64)
@@ -183,15 +184,15 @@ def eigensolve(
             for attempt in range(max_retries + 1):
                 m = min(k + margin, n - 1)
                 info.margin, info.retries = m - k, attempt
-                info.block = BLOCK * 2**attempt
-                evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info)
+                block = BLOCK * 2**attempt
+                evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol, info)
                 if not check or m == k:
                     break
                 ok = _inertia_consistent(A, B, evals, k, info)
                 if ok:
                     break
                 log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d%s",
-                            2 * margin, f" and blocks of {BLOCK * 2 ** (attempt + 1)}" if method == "block" else "")
+                            2 * margin, f" and blocks of {2 * block}" if method == "block" else "")
                 margin *= 2
             else:
                 raise SpecdescError(
@@ -235,19 +236,22 @@ def _resolve_method(B, method: str) -> str:
     return method
 
 
-def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, tol, info):
+def default_sigma(A, B) -> float:
+    """The shift ``-SIGMA_REL * mean(diag A / diag B)``: just below zero at the matrices' scale."""
+    ratio = A.diagonal() / B.diagonal()
+    scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
+    return -SIGMA_REL * (scale if scale > 0 else 1.0)
+
+
+def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol, info):
     n = A.shape[0]
-    if sigma is None:
-        ratio = A.diagonal() / B.diagonal()
-        scale = float(np.mean(ratio[np.isfinite(ratio)])) if np.isfinite(ratio).any() else 1.0
-        sigma = -SIGMA_REL * (scale if scale > 0 else 1.0)
-    info.sigma = float(sigma)
+    info.sigma = sigma = float(default_sigma(A, B) if sigma is None else sigma)
     if method == "block":
         # factor the symmetrically scaled D^-1/2 (A - sigma B) D^-1/2 (D = B): its inverse is the
         # operator S itself, so a solve needs no scaling
         dinv = sp.diags(1.0 / np.sqrt(B.diagonal()))
         solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), factorization)
-        out = _block(A, B, m, vectors, sigma, solve, tol, info)
+        out = _block(A, B, m, vectors, sigma, solve, block, tol, info)
         if out is not None:
             return out
         # ARPACK takes over, with its own (wider) margin, through the same factor
@@ -281,7 +285,7 @@ def _null_components(A, max_components: int = 64) -> np.ndarray | None:
     return Z
 
 
-def _block(A, B, m, vectors, sigma, solve, tol, info):
+def _block(A, B, m, vectors, sigma, solve, block, tol, info):
     """Block Lanczos on S = B^1/2 (A - sigma B)^-1 B^1/2, the null space locked when it is known.
 
     ``solve`` applies S: it is the factor of ``B^-1/2 (A - sigma B) B^-1/2``.
@@ -295,7 +299,7 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
     if Z is not None:
         locked = Z * dcol
         locked /= np.linalg.norm(locked, axis=0)
-    info.method, info.locked = "block-lanczos", c
+    info.method, info.block, info.locked = "block-lanczos", block, c
     if c >= m:  # everything asked for is a zero mode
         return np.zeros(m), (locked[:, :m] / dcol if vectors else None)
 
@@ -307,7 +311,7 @@ def _block(A, B, m, vectors, sigma, solve, tol, info):
     tols = np.full(m - c, tol or BLOCK_TOL)
     tols[: max(0, int(vectors) - c)] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
-    theta, X = block_lanczos(op, n, m - c, block=info.block, locked=locked, tol=tols,
+    theta, X = block_lanczos(op, n, m - c, block=block, locked=locked, tol=tols,
                              reorth=BLOCK_REORTH, info=run)
     if not run.converged:
         return None

@@ -52,10 +52,10 @@ def _project_out(X: np.ndarray, V: np.ndarray) -> np.ndarray:
     return X
 
 
-def _orthonormal_block(W: np.ndarray, against: tuple[np.ndarray, ...], rng) -> tuple[np.ndarray, np.ndarray]:
-    """Orthonormal ``P`` and ``R`` with ``W = P R`` (to rounding), ``P`` orthogonal to ``against``.
+def _orthonormal_block(W: np.ndarray, V: np.ndarray, rng) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal ``P`` and ``R`` with ``W = P R`` (to rounding), ``P`` orthogonal to ``V``.
 
-    ``W`` must already be orthogonal to ``against``. Cholesky QR twice when ``W`` is well
+    ``W`` must already be orthogonal to the orthonormal columns of ``V``. Cholesky QR twice when ``W`` is well
     conditioned; otherwise Householder QR, and columns that ``W`` does not span (an invariant
     subspace was found) are replaced by random directions orthogonal to everything, with ``R``
     computed as ``P^T W`` so that the Krylov relation stays exact.
@@ -75,8 +75,7 @@ def _orthonormal_block(W: np.ndarray, against: tuple[np.ndarray, ...], rng) -> t
     bad = d <= 1e-10 * max(float(d.max()), np.finfo(float).tiny)
     if bad.any():
         Q = np.hstack([Q[:, ~bad], rng.standard_normal((W.shape[0], int(bad.sum())))])
-    for V in against:
-        Q = _project_out(Q, V)
+    Q = _project_out(Q, V)
     Q, _ = np.linalg.qr(Q)
     return Q, Q.T @ W
 
@@ -170,7 +169,7 @@ def block_lanczos(
         C = C[c:]
         H[:j, j - w : j] = C
         H[j - w : j, :j] = C.T
-        P, R = _orthonormal_block(W, (Vj,), rng)
+        P, R = _orthonormal_block(W, Vj, rng)
         if j < m:  # too few Ritz pairs yet (and a restart needs j > max_basis - b >= m)
             continue
         theta, Y = np.linalg.eigh(H[:j, :j])

@@ -116,8 +116,8 @@ def test_check_detects_a_missing_eigenvalue(monkeypatch):
     real = backend._shift_invert
     calls = []
 
-    def lossy(A, B, k, m, vectors, sigma, factorization, method, tol, info):
-        w, v = real(A, B, k, m, vectors, sigma, factorization, method, tol, info)
+    def lossy(A, B, k, m, vectors, sigma, factorization, method, block, tol, info):
+        w, v = real(A, B, k, m, vectors, sigma, factorization, method, block, tol, info)
         calls.append(m)
         if len(calls) == 1:  # first attempt loses eigenvalue #5
             return np.delete(w, 5), None

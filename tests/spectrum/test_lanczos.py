@@ -85,7 +85,7 @@ def test_orthonormal_block_on_a_rank_deficient_block():
     W = rng.standard_normal((500, 2))
     W = np.hstack([W, W @ [[1.0], [2.0]], np.zeros((500, 1))])  # rank 2 of 4
     W -= V @ (V.T @ W)
-    P, R = _orthonormal_block(W, (V,), rng)
+    P, R = _orthonormal_block(W, V, rng)
     np.testing.assert_allclose(P.T @ P, np.eye(4), atol=1e-12)
     assert np.abs(V.T @ P).max() < 1e-12
     np.testing.assert_allclose(P @ R, W, atol=1e-10)
