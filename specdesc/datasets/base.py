@@ -98,12 +98,5 @@ class _Subset(Dataset):
 
 
 def build_dataset(name: str, **params) -> Dataset:
-    cls = DATASETS.get(name)
-    import inspect
-
-    sig = inspect.signature(cls.__init__)
-    bad = set(params) - set(sig.parameters)
-    if bad:
-        raise SpecdescError(f"dataset {name!r} has no parameter {', '.join(sorted(bad))}; "
-                            f"its parameters: {', '.join(p for p in sig.parameters if p != 'self')}")
-    return cls(**params)
+    """The dataset registered as ``name``, built from keyword parameters (checked by the registry)."""
+    return DATASETS.build(name, **params)

@@ -9,14 +9,13 @@ seed and the shape's name, so that every shape of a dataset gets its own, repeat
 from __future__ import annotations
 
 import hashlib
-import inspect
 from typing import Any
 
-from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from ..registry import Registry
 
-PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations")
+#: ``func(mesh, *, seed, **params) -> Mesh``; the mesh and the seed are inputs, not parameters
+PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"))
 
 
 def register_perturbation(name: str):
@@ -25,18 +24,14 @@ def register_perturbation(name: str):
 
 
 def perturbation_defaults(name: str) -> dict[str, Any]:
-    sig = inspect.signature(PERTURBATIONS.get(name))
-    return {k: p.default for k, p in sig.parameters.items() if p.kind is p.KEYWORD_ONLY and k != "seed"}
+    """The parameters of perturbation ``name`` with their defaults."""
+    return PERTURBATIONS.parameters(name)
 
 
 def perturb(mesh: Mesh, name: str, *, seed: int = 0, **params) -> Mesh:
     """Apply the perturbation ``name`` to ``mesh`` with ``seed`` and parameters."""
-    func = PERTURBATIONS.get(name)
-    bad = set(params) - set(perturbation_defaults(name))
-    if bad:
-        raise SpecdescError(f"perturbation {name!r} has no parameter {', '.join(sorted(bad))}; "
-                            f"its parameters: {', '.join(perturbation_defaults(name))}")
-    return func(mesh, seed=seed, **params)
+    PERTURBATIONS.resolve(name, params)
+    return PERTURBATIONS.get(name)(mesh, seed=seed, **params)
 
 
 def shape_seed(seed: int, name: str) -> int:
