@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 import tempfile
 
-import numpy as np
 import pytest
 
 # An isolated cache for the whole run unless the caller chose one (CI does, inside the checkout).
@@ -54,9 +53,28 @@ def medium_blob():
     return blob(4, seed=2)
 
 
-def random_rotation(seed: int) -> np.ndarray:
-    q, r = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
-    q = q * np.sign(np.diag(r))
-    if np.linalg.det(q) < 0:
-        q[:, 0] = -q[:, 0]
-    return q
+@pytest.fixture
+def scratch_descriptors():
+    """Descriptors a test registers are unregistered afterwards."""
+    from specdesc import DESCRIPTORS
+
+    before = dict(DESCRIPTORS._items)
+    yield DESCRIPTORS
+    DESCRIPTORS._items.clear()
+    DESCRIPTORS._items.update(before)
+
+
+@pytest.fixture
+def solves(monkeypatch):
+    """Records ``(k, vectors)`` of every call into the eigen-backend."""
+    from specdesc.spectrum import compute as compute_mod
+
+    calls = []
+    real = compute_mod.eigensolve
+
+    def wrapped(A, B, k, **kw):
+        calls.append((k, kw.get("vectors")))
+        return real(A, B, k, **kw)
+
+    monkeypatch.setattr(compute_mod, "eigensolve", wrapped)
+    return calls

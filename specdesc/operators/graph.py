@@ -23,7 +23,7 @@ def heat_kernel_weights(verts: np.ndarray, edges: np.ndarray, t: float | None = 
     return np.exp(-d2 / t), float(t)
 
 
-@register_operator("graph")
+@register_operator("graph", area_mass=False)
 def graph(mesh, *, t: float | None = None):
     """Heat-kernel graph Laplacian ``L = D - W`` and degree matrix ``D`` (Bashiri et al.).
 

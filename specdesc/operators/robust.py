@@ -1,10 +1,9 @@
-"""The intrinsic-Delaunay ("robust") Laplacian of Sharp & Crane (2020), an optional dependency."""
+"""The intrinsic-Delaunay ("robust") Laplacian of Sharp & Crane (2020)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .._optional import require
 from . import register_operator
 
 
@@ -12,8 +11,8 @@ from . import register_operator
 def robust(mesh, *, mollify_factor: float = 1e-5):
     """Robust Laplacian and lumped mass for nonmanifold and badly triangulated meshes.
 
-    Sharp, N. and Crane, K. (2020), "A Laplacian for Nonmanifold Triangle Meshes", SGP. Needs the
-    ``robust-laplacian`` package (``pip install robust-laplacian`` or ``specdesc[robust]``).
+    Sharp, N. and Crane, K. (2020), "A Laplacian for Nonmanifold Triangle Meshes", SGP, through the
+    ``robust-laplacian`` package.
 
     Parameters
     ----------
@@ -27,7 +26,8 @@ def robust(mesh, *, mollify_factor: float = 1e-5):
     A : (n, n) sparse, positive semidefinite
     B : (n, n) sparse diagonal, lumped mass
     """
-    rl = require("robust_laplacian", "robust-laplacian")
+    import robust_laplacian as rl
+
     L, M = rl.mesh_laplacian(
         np.ascontiguousarray(mesh.verts), np.ascontiguousarray(mesh.triangles), mollify_factor=mollify_factor
     )

@@ -1,8 +1,11 @@
-"""From a mesh to its Spectrum: clean, assemble the operator, solve once, cache."""
+"""From a mesh to its Spectrum: clean, assemble the operator, solve once, cache.
+
+:func:`compute_spectrum` is the public entry point (``specdesc.compute_spectrum``): a mesh or a
+file, an operator and its parameters, how many eigenpairs.
+"""
 
 from __future__ import annotations
 
-import logging
 import os
 from dataclasses import replace
 from typing import Any
@@ -17,7 +20,6 @@ from .backend import eigensolve
 from .cache import SpectrumCache, spectrum_key
 from .record import Spectrum, wanted
 
-log = logging.getLogger(__name__)
 
 CacheArg = bool | str | os.PathLike | SpectrumCache | None
 
@@ -44,7 +46,7 @@ def as_mesh(mesh_or_path) -> Mesh:
 
 
 def compute_spectrum(
-    mesh: Mesh,
+    mesh: Mesh | str | os.PathLike,
     operator: str = "cotangent",
     *,
     k: int | None = None,
@@ -62,7 +64,8 @@ def compute_spectrum(
 
     Parameters
     ----------
-    mesh : Mesh
+    mesh : Mesh or path
+        A mesh, or a mesh file (OFF, PLY, OBJ).
     operator : str, default "cotangent"
         A registered operator: "cotangent", "graph", "robust".
     k, n_nonzero : int
@@ -76,13 +79,20 @@ def compute_spectrum(
     solver : dict, optional
         Extra keyword arguments for :func:`specdesc.spectrum.backend.eigensolve`.
     **operator_params
-        The operator's parameters (``mass=`` for cotangent, ``t=`` for graph).
+        The operator's parameters (``mass=`` for cotangent, ``t=`` for graph, ``mollify_factor=``
+        for robust); None takes the operator's default.
+
+    Examples
+    --------
+    >>> s = specdesc.compute_spectrum("cat0.off", "cotangent", k=10, vectors=True)   # doctest: +SKIP
+    >>> s.evals, s.evecs, s.mass, s.n_components, s.area                              # doctest: +SKIP
     """
     if (k is None) == (n_nonzero is None):
         raise SpecdescError("give exactly one of k (all eigenvalues) or n_nonzero (after the zero modes)")
     want = k if k is not None else n_nonzero
     if not isinstance(want, (int, np.integer)) or want < 1:
         raise SpecdescError(f"the number of eigenvalues must be a positive integer, got {want!r}")
+    mesh = as_mesh(mesh)
     op = get_operator(operator)
     params = op.resolve(operator_params)
     store = resolve_cache(cache)
@@ -99,10 +109,7 @@ def compute_spectrum(
             raise SpecdescError(exc.fault, mesh.name) from exc
         raise
     if store is not None:
-        try:
-            store.store(key, spec)
-        except OSError as exc:
-            log.warning("could not write the spectrum cache at %s: %s", store.root, exc)
+        store.store(key, spec)
     return spec
 
 

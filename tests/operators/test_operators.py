@@ -83,18 +83,13 @@ def test_degenerate_faces_are_reported_not_propagated():
 
 
 def test_optional_dependency_message_names_the_package(monkeypatch):
-    import builtins
-
-    real_import = builtins.__import__
-
-    def fake_import(name, *a, **k):
-        if name.startswith("robust_laplacian"):
-            raise ImportError("no module")
-        return real_import(name, *a, **k)
-
-    monkeypatch.setattr(builtins, "__import__", fake_import)
+    """An optional package (here dask.distributed, for compute backend 'dask') missing is named, with
+    the pip command; robust-laplacian is a regular dependency now, not optional."""
     import sys
 
-    monkeypatch.delitem(sys.modules, "robust_laplacian", raising=False)
-    with pytest.raises(SpecdescError, match="pip install robust-laplacian"):
-        get_operator("robust")(icosphere(1))
+    from specdesc.compute import compute_features
+    from specdesc.datasets import Synthetic
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # makes `import distributed` fail
+    with pytest.raises(SpecdescError, match=r"pip install dask\[distributed\]"):
+        compute_features(Synthetic(n_classes=1, per_class=2), ["lesi"], n_jobs=2, backend="dask", cache=False)

@@ -4,52 +4,37 @@ import pytest
 import specdesc
 from specdesc.mesh.shapes import blob
 from specdesc.spectrum import SpectrumCache, compute_spectrum
-from specdesc.spectrum import compute as compute_mod
 
 
-@pytest.fixture
-def counting(monkeypatch):
-    """Count calls into the eigen-backend."""
-    calls = []
-    real = compute_mod.eigensolve
-
-    def wrapped(A, B, k, **kw):
-        calls.append((k, kw.get("vectors")))
-        return real(A, B, k, **kw)
-
-    monkeypatch.setattr(compute_mod, "eigensolve", wrapped)
-    return calls
-
-
-def test_cache_hit_serves_smaller_k_and_no_vectors(tmp_path, counting):
+def test_cache_hit_serves_smaller_k_and_no_vectors(tmp_path, solves):
     m = blob(3, seed=11)
     cache = SpectrumCache(tmp_path)
     big = compute_spectrum(m, "cotangent", k=20, vectors=True, cache=cache)
     small = compute_spectrum(m, "cotangent", k=8, cache=cache)
     nz = compute_spectrum(m, "cotangent", n_nonzero=10, vectors=True, cache=cache)
-    assert len(counting) == 1
+    assert len(solves) == 1
     np.testing.assert_array_equal(small.evals, big.evals[:8])
     assert small.evecs is None and nz.evecs.shape == (m.n_verts, 11)
     np.testing.assert_array_equal(nz.evecs, big.evecs[:, :11])
     compute_spectrum(m, "cotangent", k=30, cache=cache)  # larger: recomputed and stored
-    assert len(counting) == 2
+    assert len(solves) == 2
     compute_spectrum(m, "cotangent", k=25, cache=cache)
-    assert len(counting) == 2
+    assert len(solves) == 2
 
 
-def test_cache_key_separates_operators_params_and_meshes(tmp_path, counting):
+def test_cache_key_separates_operators_params_and_meshes(tmp_path, solves):
     m = blob(3, seed=12)
     cache = SpectrumCache(tmp_path)
     compute_spectrum(m, "cotangent", k=6, cache=cache)
     compute_spectrum(m, "cotangent", k=6, cache=cache, mass="barycentric")
     compute_spectrum(m, "graph", k=6, cache=cache)
     compute_spectrum(m.with_verts(m.verts * 1.5), "graph", k=6, cache=cache)
-    assert len(counting) == 4
+    assert len(solves) == 4
     compute_spectrum(m, "cotangent", k=6, cache=cache, mass="voronoi")  # default spelled out: same key
-    assert len(counting) == 4
+    assert len(solves) == 4
 
 
-def test_writes_are_atomic_and_corrupt_entries_ignored(tmp_path, counting):
+def test_writes_are_atomic_and_corrupt_entries_ignored(tmp_path, solves):
     m = blob(3, seed=13)
     cache = SpectrumCache(tmp_path)
     ref = compute_spectrum(m, "graph", k=6, cache=cache)
@@ -58,10 +43,10 @@ def test_writes_are_atomic_and_corrupt_entries_ignored(tmp_path, counting):
     entry = next(f for f in files if f.suffix == ".npz")
     entry.write_bytes(entry.read_bytes()[:100])  # a torn write
     again = compute_spectrum(m, "graph", k=6, cache=cache)
-    assert len(counting) == 2
+    assert len(solves) == 2
     np.testing.assert_array_equal(again.evals, ref.evals)
     compute_spectrum(m, "graph", k=6, cache=cache)
-    assert len(counting) == 2  # the rewritten entry is good
+    assert len(solves) == 2  # the rewritten entry is good
 
 
 def test_interrupted_write_leaves_no_entry(tmp_path, monkeypatch):
@@ -84,7 +69,7 @@ def test_default_cache_dir_follows_env(monkeypatch, tmp_path):
     assert specdesc.SpectrumCache().root == tmp_path / "spectra"
 
 
-def test_partial_eigenvectors_are_stored_and_served(tmp_path, counting):
+def test_partial_eigenvectors_are_stored_and_served(tmp_path, solves):
     m = blob(3, seed=15)
     cache = SpectrumCache(tmp_path)
     s = compute_spectrum(m, "cotangent", n_nonzero=30, vectors=5, cache=cache)
@@ -92,7 +77,7 @@ def test_partial_eigenvectors_are_stored_and_served(tmp_path, counting):
     with pytest.raises(specdesc.SpecdescError, match="holds 5 nonzero eigenvectors"):
         s.nonzero_vectors(6)
     hit = compute_spectrum(m, "cotangent", n_nonzero=12, vectors=3, cache=cache)
-    assert len(counting) == 1 and hit.n_vectors == 4
+    assert len(solves) == 1 and hit.n_vectors == 4
     np.testing.assert_array_equal(hit.evecs, s.evecs[:, :4])
     compute_spectrum(m, "cotangent", n_nonzero=12, vectors=8, cache=cache)
-    assert len(counting) == 2
+    assert len(solves) == 2

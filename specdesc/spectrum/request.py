@@ -1,0 +1,148 @@
+"""Which spectrum to compute: a request, and the grouping of requests into solves.
+
+A :class:`SpectrumRequest` names an operator, its parameters (checked by the operator's own
+signature, defaults filled in), how many nonzero eigenvalues and how many of their eigenvectors
+are wanted. It is a value: descriptors make them, but nothing here knows about descriptors.
+:func:`solve_requests` serves a list of requests on one shape with one eigen-solve per distinct
+(operator, parameters), sized for the largest need of the group.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..operators import get_operator
+from .compute import CacheArg, compute_spectrum
+from .record import Spectrum
+
+log = logging.getLogger(__name__)
+
+
+def _freeze(v: Any) -> Any:
+    """A hashable copy of a parameter value (lists and dicts become tuples)."""
+    if isinstance(v, dict):
+        return tuple(sorted((k, _freeze(x)) for k, x in v.items()))
+    if isinstance(v, (list, tuple)):
+        return tuple(_freeze(x) for x in v)
+    return v
+
+
+@dataclass(frozen=True)
+class SpectrumRequest:
+    """What a consumer (a descriptor) needs from the eigen-backend.
+
+    Build one with :meth:`make`, which checks the operator and its parameters.
+
+    Attributes
+    ----------
+    operator : str
+        A registered operator.
+    params : tuple of (name, value)
+        The operator's parameters, defaults filled in, sorted by name.
+    n_nonzero : int
+        Nonzero eigenvalues wanted (after one zero mode per connected component).
+    n_vectors : int
+        How many of them need eigenvectors (0: none).
+    """
+
+    operator: str
+    params: tuple[tuple[str, Any], ...]
+    n_nonzero: int
+    n_vectors: int = 0
+
+    @classmethod
+    def make(cls, operator: str, params: dict[str, Any] | None = None, *, n_nonzero: int,
+             n_vectors: int = 0) -> "SpectrumRequest":
+        """A checked request: the operator must be registered and accept ``params``."""
+        for what, n, least in (("n_nonzero", n_nonzero, 1), ("n_vectors", n_vectors, 0)):
+            if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < least:
+                raise SpecdescError(f"a spectrum request needs an integer {what} >= {least}, got {n!r}")
+        if n_vectors > n_nonzero:
+            raise SpecdescError(f"a spectrum request cannot want {n_vectors} eigenvectors of {n_nonzero} eigenvalues")
+        resolved = get_operator(operator).resolve(params)
+        return cls(operator, tuple(sorted((k, _freeze(v)) for k, v in resolved.items())), int(n_nonzero),
+                   int(n_vectors))
+
+    @property
+    def operator_params(self) -> dict[str, Any]:
+        return dict(self.params)
+
+    @property
+    def group(self) -> tuple[str, str]:
+        """Requests with the same group are served by one solve."""
+        return self.operator, json.dumps(self.params, default=repr)
+
+    def matches(self, spectrum) -> bool:
+        """Whether ``spectrum`` is of this request's operator and, where it records them, parameters."""
+        if spectrum.operator != self.operator:
+            return False
+        return not spectrum.params or tuple(sorted((k, _freeze(v)) for k, v in spectrum.params.items())) == self.params
+
+    def __str__(self) -> str:
+        ps = ", ".join(f"{k}={v!r}" for k, v in self.params)
+        vec = f", {self.n_vectors} eigenvectors" if self.n_vectors else ""
+        return f"{self.operator}({ps}): {self.n_nonzero} eigenvalues{vec}"
+
+
+def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = True, check: bool = False,
+                   prefetch: list[SpectrumRequest] | None = None, errors: str = "raise") -> list[Spectrum]:
+    """The spectrum serving each request, one solve per (operator, parameters) group.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    requests : list of SpectrumRequest
+    cache, check
+        As for :func:`~specdesc.spectrum.compute.compute_spectrum`.
+    prefetch : list of SpectrumRequest, optional
+        Further needs added to the solve of their group when it runs anyway, so that the cache then
+        serves other consumers later (other jobs of a sweep). Requests of groups that nothing in
+        ``requests`` asks for are not solved. A prefetch never makes a shape fail: when the enlarged
+        solve fails (a mesh too small for the prefetched eigenvalues, say), the group is solved
+        again for ``requests``' own needs alone.
+    errors : {"raise", "return"}
+        ``"return"`` puts the exception of a failed group in place of its spectrum, so that one
+        operator failing does not stop the others.
+
+    Returns
+    -------
+    list of Spectrum (or exceptions), one per request, in order; requests of one group share one.
+    """
+    groups: dict[tuple, list[int]] = {}
+    for i, r in enumerate(requests):
+        groups.setdefault(r.group, []).append(i)
+    result: list[Any] = [None] * len(requests)
+    for key, idx in groups.items():
+        members = [requests[i] for i in idx]
+        own = (max(r.n_nonzero for r in members), max(r.n_vectors for r in members))
+        extra = [r for r in prefetch or [] if r.group == key]
+        grown = (max([own[0]] + [r.n_nonzero for r in extra]), max([own[1]] + [r.n_vectors for r in extra]))
+        try:
+            try:
+                spec = _solve(mesh, members[0], grown, cache, check)
+            except SpecdescError as exc:
+                if grown == own:
+                    raise
+                log.info("%s: the solve enlarged by prefetching failed (%s); solving for the request alone",
+                         mesh.name, exc.fault)
+                spec = _solve(mesh, members[0], own, cache, check)
+        except Exception as exc:
+            if errors != "return":
+                raise
+            spec = exc
+        for i in idx:
+            result[i] = spec
+    return result
+
+
+def _solve(mesh, req: SpectrumRequest, need: tuple[int, int], cache, check) -> Spectrum:
+    n_nonzero, n_vectors = need
+    return compute_spectrum(mesh, req.operator, n_nonzero=n_nonzero, vectors=n_vectors, cache=cache, check=check,
+                            **req.operator_params)
+
