@@ -53,9 +53,9 @@ def main(argv=None) -> int:
         cholmod = False
     v, f = np.asarray(mesh.verts), np.asarray(mesh.triangles)
     runs = {
-        "specdesc lesi (graph, 33 nonzero)": lambda: specdesc.spectrum(mesh, "graph", k=34, cache=False).evals,
-        "specdesc shapedna (cotangent, voronoi, 33 nonzero)": lambda: specdesc.spectrum(mesh, "cotangent", k=34, cache=False).evals,
-        "specdesc shapedna (cotangent, barycentric, 33 nonzero)": lambda: specdesc.spectrum(
+        "specdesc lesi (graph, 33 nonzero)": lambda: specdesc.compute_spectrum(mesh, "graph", k=34, cache=False).evals,
+        "specdesc shapedna (cotangent, voronoi, 33 nonzero)": lambda: specdesc.compute_spectrum(mesh, "cotangent", k=34, cache=False).evals,
+        "specdesc shapedna (cotangent, barycentric, 33 nonzero)": lambda: specdesc.compute_spectrum(
             mesh, "cotangent", k=34, mass="barycentric", cache=False).evals,
         "lapy Solver(lump=True).eigs(34)": lambda: lapy.Solver(lapy.TriaMesh(v, f), lump=True).eigs(k=34)[0],
     }

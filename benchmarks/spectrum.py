@@ -7,7 +7,7 @@ For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA m
 ``SPECDESC_DATA`` has them) and operator, each run gets the ``k`` smallest eigenvalues (with
 ``--vectors``, eigenpairs) of the same generalized problem:
 
-* ``specdesc``: ``specdesc.spectrum(mesh, op, k, cache=False)`` (operator assembly + solve; the
+* ``specdesc``: ``specdesc.compute_spectrum(mesh, op, k=k, cache=False)`` (operator assembly + solve; the
   block Lanczos, which is the default for lumped mass);
 * ``specdesc-arpack``: the same with ``method="arpack"``, the solver specdesc used before;
 * ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``

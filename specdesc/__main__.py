@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 
-from . import DESCRIPTORS, SpecdescError, describe_many
-from .api import build_descriptor
+from . import DESCRIPTORS, OPERATORS, SpecdescError, build_descriptor, describe_many
+from .registry import describe_parameters
 
 
 def _parse_value(s: str):
@@ -25,13 +25,23 @@ def cmd_list(args) -> int:
         params = ", ".join(f"{k}={v!r}" for k, v in cls.defaults().items())
         doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
         vec = ", eigenvectors" if cls.needs_vectors else ""
-        print(f"{name:20s} [{cls.operator}{vec}]  {params}")
+        ops = ", ".join(cls.operators())
+        print(f"{name:20s} [{cls.default_operator}{vec}; operators: {ops}]  {params}")
         if doc:
             print(f"{'':20s} {doc}")
+    print("\noperators (descriptor parameter operator=NAME, operator_params={...}):")
+    for name in OPERATORS.names():
+        op = OPERATORS.get(name)
+        doc = (op.func.__doc__ or "").strip().splitlines()[0]
+        print(f"{name:20s} {describe_parameters(op.defaults()) or '(no parameters)'}")
+        print(f"{'':20s} {doc}")
     return 0
 
 
 def cmd_describe(args) -> int:
+    bad = [kv for kv in args.param if "=" not in kv]
+    if bad:
+        raise SpecdescError(f"-p takes NAME=VALUE (e.g. -p n_eigs=50 or -p operator=robust), got {bad[0]!r}")
     params = dict(kv.split("=", 1) for kv in args.param)
     d = build_descriptor(args.descriptor, **{k: _parse_value(v) for k, v in params.items()})
     out = describe_many(args.path, [d], cache=not args.no_cache)

@@ -1,4 +1,7 @@
-"""The one-call API for notebooks: ``describe``, ``describe_many``, ``spectrum``."""
+"""The one-call API for notebooks: ``describe`` and ``describe_many``.
+
+(Spectra themselves: ``specdesc.compute_spectrum``.)
+"""
 
 from __future__ import annotations
 
@@ -7,52 +10,9 @@ from typing import Any, Iterable, Mapping
 
 import numpy as np
 
-from .descriptors.base import DESCRIPTORS, Descriptor
-from .errors import SpecdescError
-from .spectrum.compute import CacheArg, as_mesh, compute_spectrum
-from .spectrum.record import Spectrum
-
-
-def build_descriptor(descriptor: str | Descriptor, **params: Any) -> Descriptor:
-    """A Descriptor instance from a registry name (plus parameters) or an instance."""
-    if isinstance(descriptor, Descriptor):
-        if params:
-            raise SpecdescError("pass parameters either to the descriptor instance or by name, not both")
-        return descriptor
-    cls = DESCRIPTORS.get(descriptor)
-    bad = set(params) - set(cls.param_names())
-    if bad:
-        raise SpecdescError(
-            f"descriptor {descriptor!r} has no parameter {', '.join(sorted(bad))}; "
-            f"its parameters: {', '.join(f'{k}={v!r}' for k, v in cls.defaults().items())}"
-        )
-    return cls(**params)
-
-
-def spectrum(mesh_or_path, operator: str = "cotangent", k: int = 35, vectors: bool = False, *,
-             cache: CacheArg = True, check: bool = False, **operator_params: Any) -> Spectrum:
-    """The ``k`` smallest eigenpairs (zero modes included) of an operator on a mesh or file.
-
-    Parameters
-    ----------
-    mesh_or_path : Mesh or path
-    operator : {"cotangent", "graph", "robust"}, default "cotangent"
-    k : int, default 35
-        Eigenvalues in all, the zero modes (one per connected component) included.
-    vectors : bool, default False
-    cache : bool, path or SpectrumCache, default True
-    check : bool, default False
-        Verify the count by Sylvester's law of inertia.
-    **operator_params
-        ``mass="voronoi"|"barycentric"|"full"`` for cotangent; ``t=`` for graph.
-
-    Examples
-    --------
-    >>> s = specdesc.spectrum("cat0.off", k=10)     # doctest: +SKIP
-    >>> s.evals, s.n_components                      # doctest: +SKIP
-    """
-    return compute_spectrum(as_mesh(mesh_or_path), operator, k=k, vectors=vectors, cache=cache, check=check,
-                            **operator_params)
+from .descriptors.base import Descriptor, build_descriptor, descriptor_labels
+from .spectrum.compute import CacheArg, as_mesh
+from .spectrum.request import solve_requests
 
 
 def describe(mesh_or_path, descriptor: str | Descriptor = "lesi", *, cache: CacheArg = True,
@@ -64,14 +24,22 @@ def describe(mesh_or_path, descriptor: str | Descriptor = "lesi", *, cache: Cach
     mesh_or_path : Mesh or path
     descriptor : str or Descriptor, default "lesi"
         A registry name (``specdesc.DESCRIPTORS.names()``) or an instance.
-    cache, check
-        As for :func:`spectrum`.
+    cache : bool, path or SpectrumCache, default True
+        The spectrum cache (True: ``$SPECDESC_CACHE`` or ``~/.cache/specdesc``; False: none).
+    check : bool, default False
+        Verify the eigenvalue count by Sylvester's law of inertia.
     **params
-        The descriptor's parameters, e.g. ``n_eigs=20, normalize=False``.
+        The descriptor's parameters, e.g. ``n_eigs=20, normalize=False``, and the operator axis:
+        ``operator="robust"``, ``operator_params={"mass": "barycentric"}``.
 
     Returns
     -------
     (d,) float64 array
+
+    Examples
+    --------
+    >>> specdesc.describe("cat0.off", "shapedna", operator="robust")     # doctest: +SKIP
+    >>> specdesc.describe("cat0.off", "lesi", operator="cotangent")      # doctest: +SKIP
     """
     d = build_descriptor(descriptor, **params)
     return describe_many(mesh_or_path, [d], cache=cache, check=check)[d.name]
@@ -93,55 +61,8 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     -------
     OrderedDict label -> (d,) array, in the order given.
     """
-    mesh = as_mesh(mesh_or_path)
     items = descriptor_labels(descriptors)
-    spectra = solve_requests(mesh, [d for _, d in items], cache=cache, check=check)
-    out: OrderedDict[str, np.ndarray] = OrderedDict()
-    for (label, d), spec in zip(items, spectra):
-        out[label] = d(spec)
-    return out
-
-
-def descriptor_labels(descriptors) -> list[tuple[str, Descriptor]]:
-    """(label, Descriptor) pairs from a list or a mapping of names/instances."""
-    if isinstance(descriptors, Mapping):
-        return [(str(k), build_descriptor(v)) for k, v in descriptors.items()]
-    if isinstance(descriptors, (str, Descriptor)):
-        descriptors = [descriptors]
-    items, seen = [], {}
-    for x in descriptors:
-        d = build_descriptor(x)
-        seen[d.name] = seen.get(d.name, 0) + 1
-        items.append((d.name if seen[d.name] == 1 else f"{d.name}#{seen[d.name]}", d))
-    return items
-
-
-def solve_requests(mesh, descriptors: list[Descriptor], *, cache: CacheArg = True, check: bool = False,
-                   prefetch: list | None = None, errors: str = "raise") -> list[Spectrum]:
-    """The spectrum each descriptor reads, one solve per (operator, parameters) group.
-
-    ``prefetch``: further :class:`SpectrumRequest` objects whose needs are added to the solve of
-    their group (so that the cache then serves descriptors computed later, in other runs).
-    ``errors="return"`` puts the exception of a failed group's solve in place of its spectrum
-    instead of raising it, so that one operator failing does not stop the others.
-    """
-    reqs = [d.request() for d in descriptors]
-    groups: dict[tuple, list[int]] = {}
-    for i, r in enumerate(reqs):
-        groups.setdefault(r.group, []).append(i)
-    result: list[Spectrum | None] = [None] * len(reqs)
-    for (op, params), idx in groups.items():
-        n = max(reqs[i].n_nonzero for i in idx)
-        n_vec = max([reqs[i].n_nonzero for i in idx if reqs[i].vectors], default=0)
-        if prefetch:
-            n = max([n] + [r.n_nonzero for r in prefetch if r.group == (op, params)])
-            n_vec = max([n_vec] + [r.n_nonzero for r in prefetch if r.group == (op, params) and r.vectors])
-        try:
-            spec = compute_spectrum(mesh, op, n_nonzero=n, vectors=n_vec, cache=cache, check=check, **dict(params))
-        except Exception as exc:
-            if errors != "return":
-                raise
-            spec = exc
-        for i in idx:
-            result[i] = spec
-    return result  # type: ignore[return-value]
+    requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
+    mesh = as_mesh(mesh_or_path)
+    spectra = solve_requests(mesh, requests, cache=cache, check=check)
+    return OrderedDict((label, d(spec)) for (label, d), spec in zip(items, spectra))

@@ -19,9 +19,10 @@ from typing import Any, Iterable, Mapping
 
 import numpy as np
 
-from .api import descriptor_labels, solve_requests
-from .descriptors.base import Descriptor
+from ._optional import require
+from .descriptors.base import Descriptor, descriptor_labels
 from .errors import SpecdescError
+from .spectrum.request import SpectrumRequest, solve_requests
 
 log = logging.getLogger(__name__)
 
@@ -79,14 +80,34 @@ class FeatureSet:
                             params=np.array(json.dumps(self.params, default=repr)))
         return path
 
+    def subset(self, names) -> "FeatureSet":
+        """The rows of the shapes ``names`` (all held here), in that order; failures kept."""
+        row = {n: j for j, n in enumerate(self.names)}
+        missing = [n for n in names if n not in row]
+        if missing:
+            raise SpecdescError(f"{self.descriptor} has no row for {', '.join(map(str, missing[:5]))}")
+        idx = np.array([row[n] for n in names], dtype=np.int64)
+        return FeatureSet(self.descriptor, self.params, self.X[idx], self.names[idx], self.labels[idx],
+                          list(self.failures))
+
     @classmethod
     def load(cls, path: str | Path) -> "FeatureSet":
         with np.load(path, allow_pickle=False) as z:
             return cls(str(z["descriptor"]), json.loads(str(z["params"])), z["X"], z["names"], z["labels"])
 
 
+def align(*sets: FeatureSet) -> list[FeatureSet]:
+    """Each feature set restricted to the shapes all of them hold, in the first set's (dataset) order,
+    so that paired comparisons (one set of folds, a t-test) see the same shapes in the same rows."""
+    if not sets:
+        raise SpecdescError("align needs at least one feature set")
+    shared = set(sets[0].names).intersection(*[set(fs.names) for fs in sets[1:]])
+    names = [n for n in sets[0].names if n in shared]
+    return [fs.subset(names) for fs in sets]
+
+
 def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cache=True, check=False,
-                   prefetch=None) -> tuple[str, dict[str, Any]]:
+                   prefetch: list[SpectrumRequest] | None = None) -> tuple[str, dict[str, Any]]:
     """Every descriptor of one dataset record: label -> array, or label -> Failure."""
     out: dict[str, Any] = {}
     try:
@@ -94,8 +115,8 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
     except Exception as exc:
         f = _failure(record.name, "*", "load", exc)
         return record.name, {label: f for label, _ in items}
-    descs = [d for _, d in items]
-    spectra = solve_requests(mesh, descs, cache=cache, check=check, prefetch=prefetch, errors="return")
+    requests = [d.request() for _, d in items]
+    spectra = solve_requests(mesh, requests, cache=cache, check=check, prefetch=prefetch, errors="return")
     for (label, d), spec in zip(items, spectra):
         if isinstance(spec, BaseException):
             out[label] = _failure(record.name, label, "spectrum", spec)
@@ -142,14 +163,16 @@ def compute_features(
     n_jobs : int, default 1
         Worker processes (joblib/loky); -1 for one per core. Each solve is single-threaded.
     cache : bool or path, default True
-        The spectrum cache (see :func:`specdesc.spectrum`).
+        The spectrum cache (see :func:`specdesc.compute_spectrum`).
     check : bool, default False
         Verify every eigenvalue count by Sylvester's law of inertia.
     progress : bool, optional
         Show a progress bar; default: when there are more than 20 shapes.
     prefetch : descriptor names or instances, optional
-        Descriptors whose spectrum needs are added to every solve of the same operator, so that
-        later runs of those descriptors (a Hydra multirun, say) find their spectra cached.
+        Descriptors whose spectrum needs are added to every solve of the same operator and
+        parameters, so that later runs of those descriptors (a Hydra multirun, say) find their
+        spectra cached. A prefetch never makes a shape fail that the descriptors asked for can
+        describe (see :func:`~specdesc.spectrum.solve_requests`).
     backend : {"joblib", "serial", "dask"}
         ``dask`` sends the per-shape work to a Dask cluster: the scheduler at ``address`` when
         given (an existing cluster: Slurm or PBS through dask-jobqueue, Kubernetes, ...), else a
@@ -199,10 +222,8 @@ def compute_features(
 
 def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
     """(name, result) of every record, computed on a Dask cluster, in completion order."""
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise SpecdescError("compute backend 'dask' needs dask.distributed: pip install 'dask[distributed]'") from None
+    dist = require("distributed", "dask[distributed]", "compute backend 'dask'")
+    Client, LocalCluster, as_completed = dist.Client, dist.LocalCluster, dist.as_completed
     cluster = None
     if address:
         client = Client(address)

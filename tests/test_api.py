@@ -31,7 +31,7 @@ def test_different_operator_parameters_do_not_share(monkeypatch):
     calls = []
     real = compute_mod.eigensolve
     monkeypatch.setattr(compute_mod, "eigensolve", lambda A, B, k, **kw: calls.append(k) or real(A, B, k, **kw))
-    describe_many(blob(2, seed=72), {"v": "shapedna", "b": specdesc.build_descriptor("shapedna", mass="barycentric")},
+    describe_many(blob(2, seed=72), {"v": "shapedna", "b": specdesc.build_descriptor("shapedna", operator_params={"mass": "barycentric"})},
                   cache=False)
     assert len(calls) == 2
 
@@ -46,7 +46,7 @@ def test_describe_accepts_paths_and_repeated_names(tmp_path):
 
 def test_spectrum_record():
     m = blob(3, seed=74)
-    s = specdesc.spectrum(m, "graph", k=10, vectors=True, cache=False)
+    s = specdesc.compute_spectrum(m, "graph", k=10, vectors=True, cache=False)
     assert s.k == 10 and s.n_components == 1 and s.evecs.shape == (m.n_verts, 10)
     assert s.n_verts == m.n_verts and s.area == pytest.approx(m.area) and s.volume == pytest.approx(m.volume())
     from specdesc.operators import get_operator

@@ -6,7 +6,7 @@ import pytest
 
 import specdesc
 from specdesc import DESCRIPTORS, Descriptor, SpecdescError
-from specdesc.registry import Registry
+from specdesc.registry import REQUIRED, Registry
 
 
 def test_unknown_name_lists_known_names_and_closest():
@@ -30,7 +30,7 @@ def test_duplicates_and_bad_names_are_errors():
 
 def test_build_passes_parameters():
     d = DESCRIPTORS.build("lesi", n_eigs=7, normalize=False)
-    assert d.get_params() == {"n_eigs": 7, "normalize": False, "t": None}
+    assert d.get_params() == {"n_eigs": 7, "normalize": False, "operator": "graph", "operator_params": None}
 
 
 class _EP:
@@ -53,11 +53,8 @@ class TwiceFirst(Descriptor):
     None; a test plugin.
     """
 
-    def __init__(self, scale: float = 2.0):
-        self.scale = scale
-
-    def n_eigs_required(self):
-        return 1
+    n_eigs: int = 1
+    scale: float = 2.0
 
     def compute(self, spectrum):
         return self.scale * spectrum.nonzero(1)
@@ -77,14 +74,60 @@ def test_entry_point_plugins_load_lazily(monkeypatch):
         r2.names()
 
 
-def test_a_descriptor_added_in_one_file_works_end_to_end():
+def test_a_descriptor_added_in_one_file_works_end_to_end(scratch_descriptors):
     name = "twice_first_test"
-    if name not in DESCRIPTORS:
-        specdesc.register_descriptor(name)(type("TF", (TwiceFirst,), {}))
+    specdesc.register_descriptor(name)(type("TF", (TwiceFirst,), {}))
     m = specdesc.mesh.shapes.blob(2, seed=61)
     got = specdesc.describe(m, name, cache=False, scale=3.0)
-    lam = specdesc.spectrum(m, "cotangent", k=2, cache=False).evals[1]
+    lam = specdesc.compute_spectrum(m, "cotangent", k=2, cache=False).evals[1]
     np.testing.assert_allclose(got, [3.0 * lam])
+    on_graph = specdesc.describe(m, name, cache=False, operator="graph")
+    np.testing.assert_allclose(on_graph, [2.0 * specdesc.compute_spectrum(m, "graph", k=2, cache=False).evals[1]])
+
+
+class HandWritten(Descriptor):
+    """A scikit-learn style constructor written by hand; a subclass of it keeps it."""
+
+    def __init__(self, scale: float = 2.0, n_eigs: int = 1, operator: str = "graph", operator_params=None):
+        super().__init__(n_eigs=n_eigs, operator=operator, operator_params=operator_params)
+        self.scale = scale
+
+    def compute(self, spectrum):
+        return self.scale * spectrum.nonzero(1)
+
+
+class HandWrittenChild(HandWritten):
+    pass
+
+
+def test_a_hand_written_constructor_is_kept_and_inherited():
+    from specdesc.testing import check_descriptor
+
+    for cls in (HandWritten, HandWrittenChild):
+        assert cls.defaults() == {"scale": 2.0, "n_eigs": 1, "operator": "graph", "operator_params": None}
+        assert cls(scale=5.0).scale == 5.0
+        check_descriptor(cls, operators=["graph"])
+
+
+def test_registry_resolve_checks_every_kind_of_plugin_alike():
+    from specdesc.datasets import DATASETS
+    from specdesc.operators import OPERATORS
+    from specdesc.perturbations import PERTURBATIONS
+
+    assert OPERATORS.parameters("cotangent") == {"mass": "voronoi"}  # the mesh is an input
+    assert PERTURBATIONS.parameters("noise") == {"level": 0.01}  # so are the mesh and the seed
+    assert DATASETS.resolve("synthetic", {"per_class": 3})["per_class"] == 3
+    for reg, name in ((OPERATORS, "graph"), (PERTURBATIONS, "noise"), (DATASETS, "synthetic"),
+                      (DESCRIPTORS, "lesi")):
+        with pytest.raises(SpecdescError, match=rf"{reg.kind} '{name}' has no parameter bogus; its parameters: "):
+            reg.resolve(name, {"bogus": 1})
+    with pytest.raises(SpecdescError, match="Did you mean 'level'"):
+        PERTURBATIONS.resolve("noise", {"levle": 0.1})
+    r = Registry("thing")
+    r.add("f", lambda x, *, a, b=2: None)
+    assert r.parameters("f") == {"x": REQUIRED, "a": REQUIRED, "b": 2}
+    with pytest.raises(SpecdescError, match="needs x, a"):
+        r.resolve("f", {"b": 3})
 
 
 def test_cli_list_prints_every_descriptor_with_parameters():

@@ -1,25 +1,36 @@
 """The Descriptor base class and the descriptor registry.
 
-A descriptor is a class constructed from keyword parameters only, which it stores verbatim
-(scikit-learn style). It declares the operator it needs, with that operator's parameters, how many
-nonzero eigenpairs it needs and whether it needs eigenvectors; ``compute(spectrum)`` maps a
-:class:`~specdesc.spectrum.Spectrum` to a 1-D float array. Third-party packages register theirs
-through the entry-point group ``specdesc.descriptors``.
+A descriptor is a pure function of a :class:`~specdesc.spectrum.Spectrum` plus its own
+parameters. A subclass declares
+
+* its parameters, as annotated class attributes with defaults (``normalize: bool = True``), from
+  which the base class makes a keyword-only constructor that stores each verbatim (scikit-learn
+  style; a subclass may instead write that ``__init__`` itself);
+* ``default_operator``, the Laplacian it reads unless told otherwise, and ``needs_vectors``;
+* ``compute(spectrum) -> (d,) array``.
+
+The base class owns the parameters every descriptor shares: ``n_eigs`` (the nonzero eigenpairs
+read), ``operator`` (any registered operator: the free axis) and ``operator_params`` (checked by
+the operator's own signature), and turns them into the :class:`~specdesc.spectrum.SpectrumRequest`
+that the eigen-backend serves. Third-party packages register descriptors through the entry-point
+group ``specdesc.descriptors``; :func:`specdesc.testing.check_descriptor` checks one.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
-from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import numpy as np
 
 from ..errors import SpecdescError
+from ..operators import OPERATORS, Operator, get_operator
 from ..registry import Registry
+from ..spectrum.request import SpectrumRequest
 
 DESCRIPTORS = Registry("descriptor", entry_point_group="specdesc.descriptors")
-
 
 def register_descriptor(name: str):
     """Class decorator: register a :class:`Descriptor` subclass under ``name``."""
@@ -32,49 +43,76 @@ def register_descriptor(name: str):
     return deco
 
 
-@dataclass(frozen=True)
-class SpectrumRequest:
-    """What a descriptor needs from the eigen-backend."""
-
-    operator: str
-    operator_params: tuple[tuple[str, Any], ...]
-    n_nonzero: int
-    vectors: bool
-
-    @property
-    def group(self) -> tuple:
-        """Requests with the same group are served by one solve."""
-        return (self.operator, self.operator_params)
-
-
 class Descriptor:
     """Base class of spectral descriptors.
 
-    Subclasses set the class attributes and implement :meth:`n_eigs_required` and
-    :meth:`compute`; their ``__init__`` takes keyword parameters with defaults and stores each
-    under its own name, nothing else.
+    Parameters
+    ----------
+    n_eigs : int
+        Nonzero eigenpairs the descriptor reads (after one zero mode per connected component).
+    operator : str
+        The registered operator whose spectrum is read; default: the class's ``default_operator``.
+    operator_params : dict, optional
+        That operator's parameters (e.g. ``{"mass": "barycentric"}`` for ``cotangent``); unset
+        ones, and ones given as None, take the operator's defaults.
 
     Attributes
     ----------
     name : str
         Registry key (set by :func:`register_descriptor`).
-    operator : str
-        The operator whose spectrum the descriptor reads: "cotangent" or "graph".
+    default_operator : str
+        The operator a subclass reads by default: ``"cotangent"`` or ``"graph"``.
     needs_vectors : bool
         Whether :meth:`compute` reads eigenvectors.
+    needs_area_mass : bool
+        Whether :meth:`compute` needs eigenvalues of an operator whose mass measures area
+        (Weyl's law); such a descriptor refuses the graph operator.
     rtol : float
         Relative tolerance to which the descriptor is reproducible under rigid motion and vertex
-        renumbering (used by the contract tests; sampling-based descriptors need more).
+        renumbering (used by the contract check; sampling-based descriptors need more).
     """
 
     name: ClassVar[str] = ""
-    operator: ClassVar[str] = "cotangent"
+    default_operator: ClassVar[str] = "cotangent"
     needs_vectors: ClassVar[bool] = False
+    needs_area_mass: ClassVar[bool] = False
     rtol: ClassVar[float] = 1e-6
+
+    # defaults of the shared parameters (a subclass's constructor states its own)
+    n_eigs: int = 33
+    operator: str = "cotangent"
+    operator_params: dict[str, Any] | None = None
+
+    def __init__(self, *, n_eigs: int = 33, operator: str = "cotangent", operator_params: dict | None = None):
+        self.n_eigs = n_eigs
+        self.operator = operator
+        self.operator_params = operator_params
+
+    def __init_subclass__(cls, **kwargs):
+        """Make the keyword-only constructor of a subclass from its annotated class attributes.
+
+        Its parameters: ``n_eigs`` (first, unless the subclass places it), the subclass's own, then
+        ``operator`` (defaulting to the subclass's ``default_operator``) and ``operator_params``.
+        A subclass that writes ``__init__`` itself (or inherits one written so) keeps it.
+        """
+        super().__init_subclass__(**kwargs)
+        maker = next(k for k in cls.__mro__ if "__init__" in k.__dict__)
+        if maker is not Descriptor and "__dataclass_fields__" not in maker.__dict__:
+            return  # this class or an ancestor wrote its constructor: it stays
+        own = cls.__dict__.get("__annotations__", {})
+        ann = {} if "n_eigs" in own else {"n_eigs": "int"}
+        ann.update(own)
+        if "operator" not in own:
+            ann["operator"] = "str"
+            cls.operator = cls.default_operator
+        ann.setdefault("operator_params", "dict | None")
+        cls.__annotations__ = ann
+        dataclasses.dataclass(eq=False, repr=False, kw_only=True)(cls)
 
     # --- parameters (scikit-learn conventions) ---------------------------------------------------
     @classmethod
     def param_names(cls) -> list[str]:
+        """Constructor parameters, in the constructor's order."""
         sig = inspect.signature(cls.__init__)
         return [p for p, v in sig.parameters.items() if p != "self" and v.kind in (v.KEYWORD_ONLY, v.POSITIONAL_OR_KEYWORD)]
 
@@ -95,35 +133,69 @@ class Descriptor:
         return self
 
     # --- what to compute -------------------------------------------------------------------------
-    def operator_params(self) -> dict[str, Any]:
-        """Parameters passed to the operator (e.g. ``{"mass": "voronoi"}``)."""
-        return {}
+    def check_params(self) -> None:
+        """Raise SpecdescError on invalid parameters of the subclass's own (called before any solve)."""
 
     def n_eigs_required(self) -> int:
-        """Nonzero eigenpairs :meth:`compute` reads."""
-        raise NotImplementedError
+        """Nonzero eigenpairs :meth:`compute` reads (``n_eigs`` unless a subclass says otherwise)."""
+        return self.n_eigs
 
-    def check_params(self) -> None:
-        """Raise SpecdescError on invalid parameters (called before any solve)."""
+    def n_features(self) -> int:
+        """Length of the descriptor vector (``n_eigs`` unless a subclass says otherwise)."""
+        return int(self.n_eigs)
+
+    def check_operator(self, op: Operator) -> None:
+        """Refuse an operator whose spectrum :meth:`compute` cannot read (before any solve)."""
+        if self.needs_area_mass and not op.area_mass:
+            takers = [n for n in OPERATORS.names() if get_operator(n).area_mass]
+            raise SpecdescError(
+                f"{self._label()} needs the eigenvalues of an operator whose mass matrix measures area "
+                f"(Weyl's law); the {op.name!r} operator's B is the degree matrix. Operators that give one: "
+                f"{', '.join(takers)}"
+            )
 
     def request(self) -> SpectrumRequest:
+        """The spectrum this descriptor reads, every parameter checked first."""
+        check_positive_int(self, "n_eigs")
+        if not isinstance(self.operator_params, (Mapping, type(None))):
+            raise SpecdescError(f"{self._label()}: operator_params must be a mapping, got {self.operator_params!r}")
         self.check_params()
+        op = get_operator(self.operator)
+        self.check_operator(op)
         n = self.n_eigs_required()
-        if not isinstance(n, (int, np.integer)) or n < 1:
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise SpecdescError(f"{self!r}: needs a positive number of eigenvalues, got {n!r}")
-        return SpectrumRequest(self.operator, tuple(sorted(self.operator_params().items())), int(n), self.needs_vectors)
+        try:
+            return SpectrumRequest.make(self.operator, dict(self.operator_params or {}), n_nonzero=int(n),
+                                        n_vectors=int(n) if self.needs_vectors else 0)
+        except SpecdescError as exc:
+            raise SpecdescError(f"{self._label()}: {exc}") from None
+
+    @classmethod
+    def operators(cls) -> list[str]:
+        """The registered operators that the descriptor, with its default parameters, can read."""
+        ok = []
+        for name in OPERATORS.names():
+            try:
+                cls(operator=name).request()
+            except SpecdescError:
+                continue
+            ok.append(name)
+        return ok
 
     def compute(self, spectrum) -> np.ndarray:
         """The descriptor of one spectrum: a (d,) float64 array."""
         raise NotImplementedError
 
     def __call__(self, spectrum) -> np.ndarray:
-        self.check_params()
-        if spectrum.operator != self.operator:
-            raise SpecdescError(
-                f"{self.name} reads the {self.operator!r} spectrum, got a {spectrum.operator!r} one", spectrum.source
-            )
+        req = self.request()
+        if not req.matches(spectrum):
+            raise SpecdescError(f"{self._label()} reads the {req} spectrum, got a {spectrum.operator!r} one "
+                                f"with {spectrum.params}", spectrum.source)
         return np.asarray(self.compute(spectrum), dtype=np.float64)
+
+    def _label(self) -> str:
+        return f"{self.name or type(self).__name__} on {self.operator!r}"
 
     def __repr__(self) -> str:
         ps = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
@@ -134,6 +206,32 @@ class Descriptor:
 
     def __hash__(self) -> int:
         return hash((type(self).__name__, tuple(sorted((k, repr(v)) for k, v in self.get_params().items()))))
+
+
+def build_descriptor(descriptor: "str | Descriptor", **params: Any) -> Descriptor:
+    """A Descriptor instance from a registry name (plus parameters, checked) or an instance."""
+    if isinstance(descriptor, Descriptor):
+        if params:
+            raise SpecdescError("pass parameters either to the descriptor instance or by name, not both")
+        return descriptor
+    return DESCRIPTORS.build(descriptor, **params)
+
+
+def descriptor_labels(descriptors) -> list[tuple[str, Descriptor]]:
+    """(label, Descriptor) pairs from a name, an instance, a list of them or a mapping label -> one.
+
+    Labels default to the registry names; a repeated name gets ``#2``, ``#3``...
+    """
+    if isinstance(descriptors, Mapping):
+        return [(str(k), build_descriptor(v)) for k, v in descriptors.items()]
+    if isinstance(descriptors, (str, Descriptor)):
+        descriptors = [descriptors]
+    items, seen = [], {}
+    for x in descriptors:
+        d = build_descriptor(x)
+        seen[d.name] = seen.get(d.name, 0) + 1
+        items.append((d.name if seen[d.name] == 1 else f"{d.name}#{seen[d.name]}", d))
+    return items
 
 
 def check_positive_int(owner: Descriptor, name: str, minimum: int = 1) -> int:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+from .base import Descriptor, check_positive_int, register_descriptor
 
 
 @register_descriptor("cshapedna")
@@ -24,13 +24,17 @@ class CShapeDNA(Descriptor):
     defaults ``n_eigs=66, n_coeffs=33`` give a 33-dimensional descriptor, the size used for every
     descriptor in the LESI paper, from the 34 distinct coefficients of a 66-point real DFT.
 
+    The eigenvalues must follow Weyl's law, so the operator's mass must measure area (cotangent or
+    robust; the graph operator is refused).
+
     Parameters
     ----------
     n_eigs : int, default 66
         Nonzero eigenvalues used.
     n_coeffs : int, default 33
         DFT magnitudes kept; at most ``n_eigs // 2 + 1``.
-    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
+    operator : str, default "cotangent"
+    operator_params : dict, optional
 
     References
     ----------
@@ -38,25 +42,18 @@ class CShapeDNA(Descriptor):
     Computer-Aided Design 53, 62-69 (2014).
     """
 
-    operator = "cotangent"
-
-    def __init__(self, n_eigs: int = 66, n_coeffs: int = 33, mass: str = "voronoi"):
-        self.n_eigs = n_eigs
-        self.n_coeffs = n_coeffs
-        self.mass = mass
+    needs_area_mass = True
+    n_eigs: int = 66
+    n_coeffs: int = 33
 
     def check_params(self) -> None:
         n = check_positive_int(self, "n_eigs", 2)
         c = check_positive_int(self, "n_coeffs")
         if c > n // 2 + 1:
             raise SpecdescError(f"CShapeDNA: n_coeffs={c} exceeds the {n // 2 + 1} distinct DFT coefficients of {n} eigenvalues")
-        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
 
-    def operator_params(self):
-        return {"mass": self.mass}
-
-    def n_eigs_required(self) -> int:
-        return int(self.n_eigs)
+    def n_features(self) -> int:
+        return int(self.n_coeffs)
 
     def compute(self, spectrum) -> np.ndarray:
         lam = spectrum.nonzero(self.n_eigs)

@@ -6,7 +6,7 @@ import numpy as np
 from scipy.spatial.distance import pdist
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+from .base import Descriptor, check_positive_int, register_descriptor
 
 
 def gps_embedding(evals: np.ndarray, evecs: np.ndarray) -> np.ndarray:
@@ -48,7 +48,8 @@ class GPS(Descriptor):
     n_samples : int, default 1024
         Vertices sampled (with replacement) for the distance histograms; all pairs among them.
     seed : int, default 0
-    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
+    operator : str, default "cotangent"
+    operator_params : dict, optional
 
     References
     ----------
@@ -56,31 +57,22 @@ class GPS(Descriptor):
     representation." Proc. Eurographics Symposium on Geometry Processing, 225-233 (2007).
     """
 
-    operator = "cotangent"
     needs_vectors = True
     rtol = 1e-4
-
-    def __init__(self, n_eigs: int = 15, n_shells: int = 4, n_bins: int = 16, n_samples: int = 1024,
-                 seed: int = 0, mass: str = "voronoi"):
-        self.n_eigs = n_eigs
-        self.n_shells = n_shells
-        self.n_bins = n_bins
-        self.n_samples = n_samples
-        self.seed = seed
-        self.mass = mass
+    n_eigs: int = 15
+    n_shells: int = 4
+    n_bins: int = 16
+    n_samples: int = 1024
+    seed: int = 0
 
     def check_params(self) -> None:
-        for p in ("n_eigs", "n_shells", "n_bins"):
+        for p in ("n_shells", "n_bins"):
             check_positive_int(self, p)
         check_positive_int(self, "n_samples", 2)
         check_positive_int(self, "seed", 0)
-        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
 
-    def operator_params(self):
-        return {"mass": self.mass}
-
-    def n_eigs_required(self) -> int:
-        return int(self.n_eigs)
+    def n_features(self) -> int:
+        return self.n_shells * (self.n_shells + 1) // 2 * self.n_bins
 
     def compute(self, spectrum) -> np.ndarray:
         X = gps_embedding(spectrum.nonzero(self.n_eigs), spectrum.nonzero_vectors(self.n_eigs))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_positive_int, register_descriptor
+from .base import Descriptor, register_descriptor
 
 
 def log_normalize(evals: np.ndarray) -> np.ndarray:
@@ -20,13 +20,14 @@ def log_normalize(evals: np.ndarray) -> np.ndarray:
 class LESI(Descriptor):
     """Spectrum of the heat-kernel graph Laplacian of the mesh's 1-ring edges.
 
-    The operator is ``L y = lambda D y`` with ``W_ij = exp(-|x_i - x_j|^2 / t)`` on mesh edges,
-    ``t = 2 dmax^2`` (``dmax`` the longest edge), ``D = diag(W 1)``, ``L = D - W``. The descriptor
-    drops one zero eigenvalue per connected component and keeps the next ``n_eigs``.
+    The operator (``graph``) is ``L y = lambda D y`` with ``W_ij = exp(-|x_i - x_j|^2 / t)`` on
+    mesh edges, ``t = 2 dmax^2`` (``dmax`` the longest edge), ``D = diag(W 1)``, ``L = D - W``. The
+    descriptor drops one zero eigenvalue per connected component and keeps the next ``n_eigs``.
 
     Because ``t`` scales with ``dmax^2``, the weights and hence the raw spectrum are exactly
     invariant to uniform scaling; ``normalize=True`` additionally takes
-    ``log(l_i) - log(l_1)`` (the paper's normalization; its first entry is always 0).
+    ``log(l_i) - log(l_1)`` (the paper's normalization; its first entry is always 0). On another
+    operator (``operator="cotangent"``) the same normalization applies to that spectrum.
 
     Parameters
     ----------
@@ -34,8 +35,9 @@ class LESI(Descriptor):
         Nonzero eigenvalues kept (the paper's ``d = 33``).
     normalize : bool, default True
         Log-normalize (the paper's LESI); False gives the raw spectrum.
-    t : float, optional
-        Override the heat-kernel width ``t`` (absolute, in squared length units).
+    operator : str, default "graph"
+    operator_params : dict, optional
+        ``{"t": ...}`` overrides the heat-kernel width ``t`` (absolute, in squared length units).
 
     References
     ----------
@@ -43,23 +45,9 @@ class LESI(Descriptor):
     Learning in Global Shape Descriptors." (Method, Sections 3.1-3.3; Algorithm 1.)
     """
 
-    operator = "graph"
-
-    def __init__(self, n_eigs: int = 33, normalize: bool = True, t: float | None = None):
-        self.n_eigs = n_eigs
-        self.normalize = normalize
-        self.t = t
-
-    def check_params(self) -> None:
-        check_positive_int(self, "n_eigs")
-        if self.t is not None and not float(self.t) > 0:
-            raise SpecdescError(f"LESI: t must be positive, got {self.t!r}")
-
-    def operator_params(self):
-        return {"t": None if self.t is None else float(self.t)}
-
-    def n_eigs_required(self) -> int:
-        return int(self.n_eigs)
+    default_operator = "graph"
+    n_eigs: int = 33
+    normalize: bool = True
 
     def compute(self, spectrum) -> np.ndarray:
         lam = spectrum.nonzero(self.n_eigs)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+from .base import Descriptor, check_choice, register_descriptor
 
 NORMALIZATIONS = ("none", "first", "area", "volume", "reweight")
 
@@ -40,9 +40,11 @@ def normalize_evals(evals: np.ndarray, method: str = "none", *, area: float | No
 class ShapeDNA(Descriptor):
     """The first ``n_eigs`` nonzero eigenvalues of the cotangent Laplace-Beltrami operator.
 
-    Solves ``A x = lambda B x`` with A the cotangent stiffness and B a mass matrix, drops one zero
-    eigenvalue per connected component. Raw eigenvalues scale as ``1/s^2`` under a uniform
-    scaling by ``s``; the normalizations remove that.
+    Solves ``A x = lambda B x`` with A the cotangent stiffness and B a mass matrix (the operator's
+    ``mass`` parameter: ``operator_params={"mass": "barycentric"}`` is LaPy's ``lump=True``), drops
+    one zero eigenvalue per connected component. Raw eigenvalues scale as ``1/s^2`` under a uniform
+    scaling by ``s``; the normalizations remove that. ``area`` and ``volume`` need an operator
+    whose mass measures area, so they refuse ``graph``.
 
     Parameters
     ----------
@@ -50,8 +52,8 @@ class ShapeDNA(Descriptor):
         Nonzero eigenvalues kept.
     normalize : {"none", "first", "area", "volume", "reweight"}, default "none"
         See :func:`normalize_evals`.
-    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
-        Mass matrix of the cotangent operator (barycentric equals LaPy's ``lump=True``).
+    operator : str, default "cotangent"
+    operator_params : dict, optional
 
     References
     ----------
@@ -59,23 +61,15 @@ class ShapeDNA(Descriptor):
     and solids." Computer-Aided Design 38(4), 342-366 (2006).
     """
 
-    operator = "cotangent"
+    n_eigs: int = 33
+    normalize: str = "none"
 
-    def __init__(self, n_eigs: int = 33, normalize: str = "none", mass: str = "voronoi"):
-        self.n_eigs = n_eigs
-        self.normalize = normalize
-        self.mass = mass
+    @property
+    def needs_area_mass(self) -> bool:
+        return self.normalize in ("area", "volume")
 
     def check_params(self) -> None:
-        check_positive_int(self, "n_eigs")
         check_choice(self, "normalize", NORMALIZATIONS)
-        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
-
-    def operator_params(self):
-        return {"mass": self.mass}
-
-    def n_eigs_required(self) -> int:
-        return int(self.n_eigs)
 
     def compute(self, spectrum) -> np.ndarray:
         lam = spectrum.nonzero(self.n_eigs)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Descriptor, check_choice, check_positive_int, register_descriptor
+from .base import Descriptor, register_descriptor
 from .shapedna import normalize_evals
 
 
@@ -19,7 +19,8 @@ class ShapeDNANormalized(Descriptor):
     Parameters
     ----------
     n_eigs : int, default 33
-    mass : {"voronoi", "barycentric", "full"}, default "voronoi"
+    operator : str, default "cotangent"
+    operator_params : dict, optional
 
     References
     ----------
@@ -27,21 +28,7 @@ class ShapeDNANormalized(Descriptor):
     Section 4.3 (multi-class classification); Reuter et al. (2006).
     """
 
-    operator = "cotangent"
-
-    def __init__(self, n_eigs: int = 33, mass: str = "voronoi"):
-        self.n_eigs = n_eigs
-        self.mass = mass
-
-    def check_params(self) -> None:
-        check_positive_int(self, "n_eigs")
-        check_choice(self, "mass", ("voronoi", "barycentric", "full"))
-
-    def operator_params(self):
-        return {"mass": self.mass}
-
-    def n_eigs_required(self) -> int:
-        return int(self.n_eigs)
+    n_eigs: int = 33
 
     def compute(self, spectrum) -> np.ndarray:
         return normalize_evals(spectrum.nonzero(self.n_eigs), "first")

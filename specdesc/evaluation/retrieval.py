@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
+from .distances import pairwise_distances
 
 METRIC_NAMES = ("NN", "FT", "ST", "E", "DCG")
 
@@ -63,3 +64,9 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
     out = {k: float(np.mean(v)) for k, v in per.items()}
     out["n_queries"] = len(per["NN"])
     return out
+
+
+def evaluate_retrieval(X: np.ndarray, labels, distance: str = "euclidean") -> tuple[dict[str, float], np.ndarray]:
+    """Distances between the rows of ``X``, then :func:`retrieval_metrics`: ``(metrics, D)``."""
+    D = pairwise_distances(X, distance)
+    return retrieval_metrics(D, labels), D

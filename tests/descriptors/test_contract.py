@@ -1,6 +1,9 @@
-"""One contract test per property, parametrized over every registered descriptor."""
+"""The descriptor contract: the public check over every registered descriptor on every operator it
+accepts, the check's own power to fail, and each descriptor's YAML."""
 
-import pickle
+import importlib
+import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -8,73 +11,61 @@ import pytest
 import yaml
 
 import specdesc
-from specdesc import DESCRIPTORS, Mesh, SpecdescError, describe, describe_many
+from specdesc import DESCRIPTORS, OPERATORS, Descriptor, SpecdescError, describe
 from specdesc.mesh.shapes import icosphere
+from specdesc.spectrum import compute as compute_mod
+from specdesc.testing import check_descriptor
 
-from conftest import random_rotation
-
+ROOT = Path(__file__).resolve().parents[2]
+CONF = ROOT / "conf" / "descriptor"
 NAMES = DESCRIPTORS.names()
-CONF = Path(__file__).resolve().parents[2] / "conf" / "descriptor"
+PAIRS = [(n, op) for n in NAMES for op in DESCRIPTORS.get(n).operators()]
 
 
 def test_the_five_paper_descriptors_are_registered():
     assert {"lesi", "shapedna", "shapedna_normalized", "cshapedna", "gps"} <= set(NAMES)
 
 
-@pytest.fixture(scope="module")
-def reference(small_blob):
-    return describe_many(small_blob, NAMES, cache=False)
+def test_every_descriptor_reads_every_operator_but_where_it_cannot():
+    accepted = {n: DESCRIPTORS.get(n).operators() for n in NAMES}
+    assert set(accepted["lesi"]) == set(accepted["shapedna"]) == set(OPERATORS.names())
+    assert accepted["cshapedna"] == ["cotangent", "robust"]  # Weyl's law needs an area mass
 
 
-@pytest.mark.parametrize("name", NAMES)
-def test_finite_and_1d(name, reference):
-    x = reference[name]
-    assert x.ndim == 1 and x.size > 0 and np.isfinite(x).all()
+@pytest.mark.parametrize("name,operator", PAIRS, ids=[f"{n}-{op}" for n, op in PAIRS])
+def test_public_contract_check(name, operator):
+    out = check_descriptor(DESCRIPTORS.get(name), operators=[operator])
+    assert set(out) == {operator}
 
 
-@pytest.mark.parametrize("name", NAMES)
-def test_invariant_to_rigid_motion(name, small_blob, reference):
-    R = random_rotation(1)
-    moved = small_blob.with_verts(small_blob.verts @ R.T + np.array([3.0, -2.0, 0.5]))
-    x = describe(moved, name, cache=False)
-    tol = DESCRIPTORS.get(name).rtol
-    np.testing.assert_allclose(x, reference[name], rtol=tol, atol=tol * np.abs(reference[name]).max())
+def test_default_operator_reproduces_the_class_constant_it_replaced(small_blob):
+    for name in NAMES:
+        cls = DESCRIPTORS.get(name)
+        d = cls()
+        assert d.operator == cls.default_operator == ("graph" if name == "lesi" else "cotangent")
+        np.testing.assert_array_equal(describe(small_blob, name, cache=False),
+                                      describe(small_blob, name, operator=cls.default_operator, cache=False))
 
 
-@pytest.mark.parametrize("name", NAMES)
-def test_invariant_to_vertex_renumbering(name, small_blob, reference):
-    perm = np.random.default_rng(2).permutation(small_blob.n_verts)
-    inv = np.argsort(perm)
-    faces = inv[np.asarray(small_blob.faces)][:, [1, 2, 0]]  # renumber and rotate each face
-    faces = faces[np.random.default_rng(3).permutation(len(faces))]
-    m = Mesh(small_blob.verts[perm], faces)
-    x = describe(m, name, cache=False)
-    tol = DESCRIPTORS.get(name).rtol
-    np.testing.assert_allclose(x, reference[name], rtol=tol, atol=tol * np.abs(reference[name]).max())
-
-
-@pytest.mark.parametrize("name", NAMES)
-def test_deterministic(name, medium_blob):
-    a = describe(medium_blob, name, cache=False)
-    b = describe(medium_blob, name, cache=False)
-    np.testing.assert_array_equal(a, b)
-
-
-@pytest.mark.parametrize("name", NAMES)
-def test_picklable(name, small_blob, reference):
-    d = DESCRIPTORS.build(name)
-    d2 = pickle.loads(pickle.dumps(d))
-    assert d2 == d and d2.get_params() == d.get_params()
-    spec = specdesc.compute_spectrum(small_blob, d.operator, n_nonzero=d.n_eigs_required(),
-                                     vectors=d.needs_vectors, cache=False, **d.operator_params())
-    np.testing.assert_array_equal(d2(pickle.loads(pickle.dumps(spec))), d(spec))
-    np.testing.assert_allclose(d(spec), reference[name], rtol=1e-9, atol=1e-12)
+def test_a_refused_operator_fails_before_any_solve(small_blob, monkeypatch):
+    calls = []
+    monkeypatch.setattr(compute_mod, "eigensolve", lambda *a, **k: calls.append(1))
+    with pytest.raises(SpecdescError) as ei:
+        describe(small_blob, "cshapedna", operator="graph")
+    msg = str(ei.value)
+    assert "cshapedna" in msg and "'graph'" in msg and "cotangent, robust" in msg
+    with pytest.raises(SpecdescError, match="shapedna on 'graph'.*area"):
+        describe(small_blob, "shapedna", operator="graph", normalize="area")
+    with pytest.raises(SpecdescError, match="operator 'robust' has no parameter mass"):
+        describe(small_blob, "shapedna", operator="robust", operator_params={"mass": "barycentric"})
+    with pytest.raises(SpecdescError, match="unknown operator 'cotan'.*Did you mean 'cotangent'"):
+        describe(small_blob, "lesi", operator="cotan")
+    assert calls == []
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_too_many_eigenvalues_is_a_clear_error(name):
-    tiny = icosphere(0)  # 12 vertices
-    tiny = tiny.renamed("tiny.off")
+    tiny = icosphere(0).renamed("tiny.off")  # 12 vertices
     with pytest.raises(SpecdescError) as ei:
         describe(tiny, name, cache=False, n_eigs=40, **({"n_coeffs": 5} if name == "cshapedna" else {}))
     msg = str(ei.value)
@@ -82,22 +73,26 @@ def test_too_many_eigenvalues_is_a_clear_error(name):
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_constructor_stores_params_verbatim_and_yaml_states_defaults(name):
-    cls = DESCRIPTORS.get(name)
-    d = cls()
-    assert d.get_params() == cls.defaults()
-    assert all(v is not inspect_empty for v in cls.defaults().values()), "every parameter has a default"
-    conf = yaml.safe_load((CONF / f"{name}.yaml").read_text())
-    assert conf["name"] == name
-    assert conf["params"] == cls.defaults()
+def test_unknown_parameter_rejected_with_the_known_ones(name, small_blob):
+    with pytest.raises(SpecdescError, match="no parameter not_a_param; its parameters: n_eigs="):
+        describe(small_blob, name, cache=False, not_a_param=1)
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_invalid_parameters_rejected(name, small_blob):
-    with pytest.raises(SpecdescError):
-        describe(small_blob, name, cache=False, n_eigs=0)
-    with pytest.raises(SpecdescError, match="no parameter"):
-        describe(small_blob, name, cache=False, not_a_param=1)
+def test_yaml_states_the_defaults(name):
+    cls = DESCRIPTORS.get(name)
+    conf = yaml.safe_load((CONF / f"{name}.yaml").read_text())
+    assert conf["name"] == name and conf["operator"] == cls.default_operator
+    assert {"operator_params": "default"} in conf["defaults"]
+    shared = ("operator", "operator_params")
+    assert conf["params"] == {k: v for k, v in cls.defaults().items() if k not in shared}
+
+
+def test_yaml_operator_params_list_every_operators_parameters():
+    """So that `descriptor.operator_params.NAME=...` works for any operator without `+`."""
+    listed = yaml.safe_load((CONF / "operator_params" / "default.yaml").read_text())
+    every = {p for op in OPERATORS.names() for p in OPERATORS.get(op).defaults()}
+    assert set(listed) == every and all(v is None for v in listed.values())
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -106,6 +101,87 @@ def test_docstring_cites_a_paper(name):
     assert "References" in doc and "Parameters" in doc
 
 
-import inspect as _inspect  # noqa: E402
+# --- the check itself must be able to fail ----------------------------------------------------------
 
-inspect_empty = _inspect.Parameter.empty
+class FirstEigenvalues(Descriptor):
+    """The first nonzero eigenvalues (a correct plugin, the base of the broken ones below)."""
+
+    n_eigs: int = 5
+
+    def compute(self, spectrum):
+        return spectrum.nonzero(self.n_eigs).copy()
+
+
+class OrderDependent(FirstEigenvalues):
+    def compute(self, spectrum):
+        return spectrum.mass[:5] / spectrum.mass.sum()  # the first vertices' masses: depends on numbering
+
+
+class WrongLength(FirstEigenvalues):
+    def compute(self, spectrum):
+        return spectrum.nonzero(self.n_eigs)[:-1]
+
+
+class AltersParams(FirstEigenvalues):
+    def __init__(self, n_eigs=5, operator="cotangent", operator_params=None):
+        super().__init__(n_eigs=int(n_eigs), operator=operator, operator_params=dict(operator_params or {}))
+
+
+class NotFinite(FirstEigenvalues):
+    def compute(self, spectrum):
+        with np.errstate(divide="ignore"):
+            return np.log(spectrum.nonzero(self.n_eigs) - spectrum.nonzero(self.n_eigs)[0])
+
+
+class Padded(FirstEigenvalues):
+    def compute(self, spectrum):  # silently pads a short spectrum instead of saying so
+        ev = spectrum.evals[spectrum.n_components:]
+        return np.pad(ev[: self.n_eigs], (0, max(0, self.n_eigs - len(ev))))
+
+
+def test_a_correct_plugin_passes():
+    out = check_descriptor(FirstEigenvalues)
+    assert set(out) == set(OPERATORS.names()) and all(v.shape == (5,) for v in out.values())
+
+
+@pytest.mark.parametrize("cls,fault", [
+    (OrderDependent, "renumbering"), (WrongLength, "n_features"), (AltersParams, "verbatim"),
+    (NotFinite, "non-finite"), (Padded, "too few eigenpairs"),
+])
+def test_the_check_catches_broken_descriptors(cls, fault):
+    with pytest.raises(AssertionError, match=fault):
+        check_descriptor(cls, operators=["cotangent"])
+
+
+def test_a_plugin_from_an_entry_point_passes_without_a_yaml(monkeypatch):
+    import specdesc.registry as reg
+
+    class _EP:
+        name, value = "first_eigenvalues", "someone_elses_package:FirstEigenvalues"
+
+        def load(self):
+            return FirstEigenvalues
+
+    r = reg.Registry("descriptor", entry_point_group="specdesc.descriptors")
+    monkeypatch.setattr(reg, "entry_points", lambda group: [_EP()])
+    cls = r.get("first_eigenvalues")
+    assert cls.name == "first_eigenvalues" and not (CONF / "first_eigenvalues.yaml").exists()
+    check_descriptor(cls, operators=["graph"])
+
+
+def test_readme_add_a_descriptor_example_is_one_short_file_that_passes_the_check(scratch_descriptors, tmp_path,
+                                                                                  monkeypatch):
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Add a descriptor"):]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    body = [ln for ln in code.splitlines() if ln.strip()]
+    assert len(body) <= 20, f"the README's descriptor is {len(body)} lines"
+    name = re.search(r'@register_descriptor\("(\w+)"\)', code).group(1)
+    module = re.search(r"# (\w+)\.py", code).group(1)
+    (tmp_path / f"{module}.py").write_text(code)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, module, raising=False)
+    importlib.import_module(module)  # registers it, as a user's import would
+    cls = DESCRIPTORS.get(name)
+    check_descriptor(cls)
+    assert specdesc.describe(icosphere(3), name, cache=False).shape == (cls().n_features(),)

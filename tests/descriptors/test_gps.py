@@ -9,7 +9,7 @@ from specdesc.mesh.shapes import blob
 
 def test_embedding_is_scaled_eigenvectors():
     m = blob(3, seed=51)
-    s = specdesc.spectrum(m, "cotangent", k=6, vectors=True, cache=False)
+    s = specdesc.compute_spectrum(m, "cotangent", k=6, vectors=True, cache=False)
     X = gps_embedding(s.nonzero(5), s.nonzero_vectors(5))
     np.testing.assert_allclose(X * np.sqrt(s.evals[1:6]), s.evecs[:, 1:6], rtol=1e-12)
     # mass-weighted centre at the origin (phi_i are B-orthogonal to the constant zero mode)

@@ -69,16 +69,16 @@ def test_raw_lesi_exactly_scale_invariant():
 def test_explicit_t_breaks_scale_invariance_as_it_should():
     m = blob(3, seed=22)
     t = 2 * float((np.diff(m.verts[m.edges], axis=1) ** 2).sum(-1).max())
-    a = describe(m, "lesi", normalize=False, t=t, cache=False)
+    a = describe(m, "lesi", normalize=False, operator_params={"t": t}, cache=False)
     np.testing.assert_allclose(a, describe(m, "lesi", normalize=False, cache=False), rtol=1e-12)
-    b = describe(m.with_verts(m.verts * 2), "lesi", normalize=False, t=t, cache=False)
+    b = describe(m.with_verts(m.verts * 2), "lesi", normalize=False, operator_params={"t": t}, cache=False)
     assert not np.allclose(a, b, rtol=1e-3)
 
 
 def test_two_disjoint_spheres_drop_two_zero_modes():
     one = icosphere(2)
     two = disjoint_union(one, one)
-    spec = specdesc.spectrum(two, "graph", k=10, cache=False)
+    spec = specdesc.compute_spectrum(two, "graph", k=10, cache=False)
     assert spec.n_components == 2 and list(spec.evals[:2]) == [0.0, 0.0] and spec.evals[2] > 1e-3
     x = describe(two, "lesi", normalize=False, n_eigs=8, cache=False)
     # each copy's spectrum appears twice: the union's nonzero eigenvalues pair up
@@ -89,7 +89,7 @@ def test_two_disjoint_spheres_drop_two_zero_modes():
 def test_isolated_vertex_removed_and_reported():
     s = blob(2, seed=23)
     m = Mesh(np.vstack([s.verts, [[9.0, 9.0, 9.0]]]), s.faces, name="with_isolated.off")
-    spec = specdesc.spectrum(m, "graph", k=6, cache=False)
+    spec = specdesc.compute_spectrum(m, "graph", k=6, cache=False)
     assert spec.cleaning["unreferenced_verts"] == 1 and spec.n_verts == s.n_verts and spec.n_components == 1
     np.testing.assert_allclose(describe(m, "lesi", cache=False), describe(s, "lesi", cache=False), atol=1e-12)
 

@@ -16,7 +16,7 @@ def test_barycentric_shapedna_equals_lapy_on_tosca(tosca_dir):
     m = specdesc.read_mesh(tosca_dir / "centaur0.off")
     k = 34
     ev, _ = lapy.Solver(lapy.TriaMesh(np.asarray(m.verts), np.asarray(m.triangles)), lump=True).eigs(k=k)
-    x = describe(m, "shapedna", n_eigs=k - 1, mass="barycentric", cache=False)
+    x = describe(m, "shapedna", n_eigs=k - 1, operator_params={"mass": "barycentric"}, cache=False)
     np.testing.assert_allclose(x, ev[1:], rtol=1e-6)
 
 
@@ -24,7 +24,7 @@ def test_barycentric_spectrum_equals_lapy_on_generated_mesh():
     lapy = pytest.importorskip("lapy")
     m = blob(4, seed=31)
     ev, _ = lapy.Solver(lapy.TriaMesh(np.asarray(m.verts), np.asarray(m.triangles)), lump=True).eigs(k=20)
-    s = specdesc.spectrum(m, "cotangent", k=20, mass="barycentric", cache=False)
+    s = specdesc.compute_spectrum(m, "cotangent", k=20, mass="barycentric", cache=False)
     np.testing.assert_allclose(s.evals[1:], ev[1:], rtol=1e-8)
 
 
@@ -81,7 +81,7 @@ def test_shrec_351_zero_area_faces_cleaned_not_crashing(shrec_dir):
     B = igl.massmatrix(m.verts, m.triangles, igl.MASSMATRIX_TYPE_VORONOI)
     with pytest.raises(RuntimeError, match="Factor is exactly singular"):
         eigsh(A, k=10, M=B, sigma=-0.01)
-    s = specdesc.spectrum(m, "cotangent", k=34, cache=False)
+    s = specdesc.compute_spectrum(m, "cotangent", k=34, cache=False)
     assert s.cleaning["zero_area_faces"] == 5
     x = describe(m, "shapedna", cache=False)
     assert np.isfinite(x).all() and (x > 0).all()

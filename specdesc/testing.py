@@ -1,0 +1,175 @@
+"""The public descriptor contract check, for plugin authors (in the spirit of scikit-learn's
+``check_estimator``).
+
+    from specdesc.testing import check_descriptor
+    check_descriptor(MyDescriptor)          # raises AssertionError naming the broken promise
+
+It builds the descriptor from its defaults and, on every registered operator it accepts, checks:
+parameters stored verbatim, ``repr``, equality, hashing and pickling; a finite float vector of the
+documented length (:meth:`~specdesc.Descriptor.n_features`); the same vector twice; invariance to
+a rigid motion and to a renumbering of the vertices (to the class's ``rtol``); and a clear
+:class:`~specdesc.SpecdescError` for a bad ``n_eigs`` and for a spectrum holding too few
+eigenpairs. It needs no configuration file and nothing from this repository: a descriptor
+registered by entry point is checked the same way.
+"""
+
+from __future__ import annotations
+
+import inspect
+import pickle
+from dataclasses import replace
+from typing import Iterable
+
+import numpy as np
+
+from .descriptors.base import Descriptor
+from .errors import SpecdescError
+from .mesh.core import Mesh
+from .mesh.shapes import blob
+from .spectrum.compute import compute_spectrum
+
+
+def random_rotation(seed: int) -> np.ndarray:
+    """A random proper rotation (3, 3), reproducible by seed."""
+    q, r = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def moved(mesh: Mesh, seed: int = 1) -> Mesh:
+    """``mesh`` under a random rotation and translation."""
+    return mesh.with_verts(mesh.verts @ random_rotation(seed).T + np.array([3.0, -2.0, 0.5]))
+
+
+def renumbered(mesh: Mesh, seed: int = 2) -> Mesh:
+    """``mesh`` with its vertices and faces in a random order and each face's corners rotated."""
+    rng = np.random.default_rng(seed)
+    perm = rng.permutation(mesh.n_verts)
+    inv = np.argsort(perm)
+    faces = inv[np.asarray(mesh.faces)][:, [1, 2, 0]]
+    return Mesh(mesh.verts[perm], faces[rng.permutation(len(faces))], name=mesh.name)
+
+
+def _spectrum(mesh: Mesh, d: Descriptor):
+    req = d.request()
+    return compute_spectrum(mesh, req.operator, n_nonzero=req.n_nonzero, vectors=req.n_vectors, cache=False,
+                            **req.operator_params)
+
+
+def _difference(a: np.ndarray, b: np.ndarray) -> float:
+    """``max |a - b| / (|b| + max |b|)``: at most ``rtol`` when ``a`` is within ``rtol`` of ``b``
+    relatively, or absolutely on the scale of ``b``'s largest entry."""
+    return float(np.max(np.abs(a - b) / (np.abs(b) + max(float(np.abs(b).max()), 1e-300))))
+
+
+def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh: Mesh | None = None,
+                     params: dict | None = None) -> dict[str, np.ndarray]:
+    """Check that the Descriptor subclass ``cls`` keeps the contract; raise AssertionError if not.
+
+    Parameters
+    ----------
+    cls : Descriptor subclass
+    operators : iterable of str, optional
+        Operators to check on; default every registered one the class accepts with ``params``
+        (:meth:`Descriptor.operators`). Refusing an operator must happen in :meth:`request`.
+    mesh : Mesh, optional
+        The test shape; default a closed, asymmetric 642-vertex blob.
+    params : dict, optional
+        Non-default parameters to check the descriptor with.
+
+    Returns
+    -------
+    dict operator -> the descriptor vector of ``mesh``.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Descriptor)):
+        raise AssertionError(f"{cls!r} is not a specdesc.Descriptor subclass")
+    params = dict(params or {})
+    _check_parameters(cls, params)
+    mesh = mesh if mesh is not None else blob(3, seed=1).renamed("check_descriptor_blob")
+    if operators is None:
+        operators = [op for op in cls.operators() if _accepts(cls, op, params)]
+    operators = list(operators)
+    if not operators:
+        raise AssertionError(f"{cls.__name__} accepts no registered operator with parameters {params}")
+    return {op: _check_on(cls, op, params, mesh) for op in operators}
+
+
+def _accepts(cls, op, params) -> bool:
+    try:
+        cls(**{**params, "operator": op}).request()
+    except SpecdescError:
+        return False
+    return True
+
+
+def _check_parameters(cls, params) -> None:
+    name = cls.__name__
+    defaults = cls.defaults()
+    missing = [k for k, v in defaults.items() if v is inspect.Parameter.empty]
+    if missing:
+        raise AssertionError(f"{name}: every parameter needs a default; {', '.join(missing)} has none")
+    for shared in ("n_eigs", "operator", "operator_params"):
+        if shared not in defaults:
+            raise AssertionError(f"{name}: the constructor must take {shared!r} (the base class's parameters)")
+    d = cls()
+    if d.get_params() != defaults:
+        raise AssertionError(f"{name}() stores {d.get_params()}, its signature says {defaults}: parameters "
+                             f"must be stored verbatim (scikit-learn convention)")
+    given = {**defaults, **params}
+    d = cls(**given)
+    for k, v in given.items():
+        if getattr(d, k) is not v:
+            raise AssertionError(f"{name}: parameter {k} is not stored verbatim (scikit-learn convention)")
+    text = repr(d)
+    if not text.startswith(name + "(") or any(f"{k}=" not in text for k in given):
+        raise AssertionError(f"{name}: repr {text!r} should name the class and every parameter")
+    twin = cls(**given)
+    if not (d == twin and hash(d) == hash(twin)):
+        raise AssertionError(f"{name}: two instances with the same parameters must be equal and hash alike")
+    if d == cls(**{**given, "n_eigs": int(given["n_eigs"]) + 1}):
+        raise AssertionError(f"{name}: instances with different parameters must differ")
+    back = pickle.loads(pickle.dumps(d))
+    if back != d or back.get_params() != d.get_params():
+        raise AssertionError(f"{name}: a pickled copy must equal the original")
+    if cls().set_params(**given) != d:
+        raise AssertionError(f"{name}: set_params must store the values given")
+    for bad in (0, -1, 2.5):
+        try:
+            cls(**{**given, "n_eigs": bad}).request()
+        except SpecdescError:
+            continue
+        raise AssertionError(f"{name}(n_eigs={bad!r}).request() must raise SpecdescError")
+
+
+def _check_on(cls, op: str, params: dict, mesh: Mesh) -> np.ndarray:
+    d = cls(**{**params, "operator": op})
+    where = f"{cls.__name__} on {op!r}"
+    spec = _spectrum(mesh, d)
+    evals = spec.evals.copy()
+    x = d(spec)
+    if not (isinstance(x, np.ndarray) and x.ndim == 1 and x.dtype == np.float64):
+        raise AssertionError(f"{where}: must return a 1-D float64 array, got {type(x).__name__} {getattr(x, 'shape', '')}")
+    if x.shape != (d.n_features(),):
+        raise AssertionError(f"{where}: returned {x.shape[0]} values, n_features() says {d.n_features()}")
+    if not np.isfinite(x).all():
+        raise AssertionError(f"{where}: non-finite values {x}")
+    if not np.array_equal(spec.evals, evals):
+        raise AssertionError(f"{where}: compute() must not modify the spectrum")
+    if not np.array_equal(d(spec), x) or not np.array_equal(d(_spectrum(mesh, d)), x):
+        raise AssertionError(f"{where}: not deterministic")
+    for what, other in (("a rigid motion", moved(mesh)), ("a renumbering of the vertices", renumbered(mesh))):
+        y = d(_spectrum(other, d))
+        err = _difference(y, x)
+        if not err <= d.rtol:
+            raise AssertionError(f"{where}: not invariant to {what}: relative difference {err:.2e} > rtol {d.rtol:g}")
+    keep = spec.n_components + d.n_eigs_required() - 1  # one eigenpair fewer than it reads
+    short = replace(spec, evals=spec.evals[:keep], evecs=None if spec.evecs is None else spec.evecs[:, :keep])
+    try:
+        d(short)
+    except SpecdescError:
+        pass
+    else:
+        raise AssertionError(f"{where}: a spectrum with too few eigenpairs must raise SpecdescError")
+    return x
