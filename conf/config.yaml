@@ -1,10 +1,10 @@
-# python run.py [descriptor=NAME] [dataset=NAME] [task=retrieval|classification|robustness]
-#               [perturbation=noise|scale|downsample] [compute=...] [experiment=paper]
+# python run.py [descriptor=NAME] [descriptor.operator=cotangent|graph|robust] [dataset=NAME]
+#               [task=retrieval|classification|robustness [perturbation=noise|scale|downsample]]
+#               [compute=...] [experiment=paper|paper_quick]
 defaults:
   - descriptor: lesi
   - dataset: synthetic
-  - task: retrieval
-  - perturbation: noise     # used by task=robustness
+  - task: retrieval          # task=robustness brings the perturbation group (default noise)
   - compute: default
   - paths: default
   - experiment: null          # presets: experiment=paper, experiment=paper_quick
@@ -12,9 +12,9 @@ defaults:
 
 hydra:
   run:
-    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${descriptor.name}_${dataset.name}
+    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,}_${oc.select:dataset.name,all}
   sweep:
     dir: ${paths.output}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${hydra.job.num}_${task.name}_${descriptor.name}_${dataset.name}
+    subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,}_${oc.select:dataset.name,all}
   job:
     chdir: false

@@ -36,6 +36,8 @@ def _fmt(v, key):
         return f"{v:.3g}"
     if key == "wall_time_s":
         return f"{v:.1f}"
+    if isinstance(v, dict):
+        return " ".join(f"{k}={x}" for k, x in sorted(v.items()))
     if isinstance(v, float):
         return f"{v:.4f}"
     return str(v)
@@ -44,12 +46,18 @@ def _fmt(v, key):
 def table(rows: list[dict]) -> tuple[list[str], list[list[str]]]:
     has_r = any("NN" in r for r in rows)
     has_c = any("accuracy_mean" in r for r in rows)
-    cols = ["task", "dataset", "descriptor"] + (RETRIEVAL if has_r else []) + (CLASSIFICATION if has_c else [])
+    cols = ["task", "dataset", "descriptor"] + (["operator"] if any(r.get("operator") for r in rows) else [])
+    seen: dict = {}
+    for r in rows:  # the operator's parameters, where runs of one operator differ in them
+        seen.setdefault(r.get("operator"), set()).add(_fmt(r.get("operator_params"), "operator_params"))
+    if any(len(v) > 1 for v in seen.values()):
+        cols.append("operator_params")
+    cols += (RETRIEVAL if has_r else []) + (CLASSIFICATION if has_c else [])
     if any("ttest" in r for r in rows):
         cols += ["t-test vs", "p"]
     cols += ["n_shapes", "n_failed", "wall_time_s", "error"]
     body = []
-    for r in sorted(rows, key=lambda r: (r.get("task", ""), r.get("dataset", ""), r.get("descriptor", ""))):
+    for r in sorted(rows, key=lambda r: tuple(str(r.get(k) or "") for k in ("task", "dataset", "descriptor", "operator"))):
         tt = r.get("ttest") or {}
         vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", "")}
         body.append([_fmt(vals.get(c, ""), c) for c in cols])

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from specdesc import build_descriptor
+from specdesc import Descriptor, build_descriptor
 from specdesc.compute import FeatureSet, compute_features
 from specdesc.datasets import build_dataset
 from specdesc.spectrum import SpectrumCache
@@ -23,13 +23,27 @@ def plain(node) -> Any:
     return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
-def dataset_from_cfg(cfg: DictConfig):
-    params = plain(cfg.dataset.get("params", {})) or {}
-    return build_dataset(cfg.dataset.name, **params)
+def dataset_from_cfg(cfg: DictConfig, node=None):
+    """The dataset of a ``conf/dataset/*.yaml`` node (default: the run's ``dataset``)."""
+    node = cfg.dataset if node is None else node
+    return build_dataset(node.name, **(plain(node.get("params", {})) or {}))
 
 
-def descriptor_from_cfg(dcfg) -> Any:
-    return build_descriptor(dcfg.name, **(plain(dcfg.get("params", {})) or {}))
+def descriptor_from_cfg(dcfg) -> Descriptor:
+    """The descriptor of a ``conf/descriptor/*.yaml`` node: ``name``, ``params``, ``operator``, ``operator_params``."""
+    params = dict(plain(dcfg.get("params", {})) or {})
+    if dcfg.get("operator") is not None:
+        params["operator"] = dcfg.operator
+    given = {k: v for k, v in (plain(dcfg.get("operator_params")) or {}).items() if v is not None}
+    if given:  # the yaml lists every operator's parameters as null: keep the ones set
+        params["operator_params"] = given
+    return build_descriptor(dcfg.name, **params)
+
+
+def run_info(task: str, label: str, d: Descriptor, dataset: str) -> dict:
+    """The fields every task's ``metrics.json`` starts with (``experiments.collect`` tables them)."""
+    return {"task": task, "descriptor": label, "operator": d.operator,
+            "operator_params": d.request().operator_params, "dataset": dataset}
 
 
 def cache_dir_from_cfg(cfg: DictConfig, sub: str):

@@ -9,6 +9,12 @@ random scale, 20% downsampling); Figures 8-10 (the distance matrices of the same
 LESI SVM confusion matrix). McGill is used when ``task.mcgill_root`` points at it; otherwise the
 SVM runs on SHREC'07 and the paper's McGill values are shown beside, labelled as a different
 dataset.
+
+The report is composed from the tasks' own functions (:func:`experiments.retrieval.evaluate`,
+:func:`experiments.classification.classify` and ``compare``, :func:`experiments.robustness.sweep`);
+its datasets and perturbations are the ``conf/dataset`` and ``conf/perturbation`` configs, placed
+under ``task.datasets`` and ``task.robustness.perturbations`` by ``conf/task/paper.yaml``'s
+defaults list.
 """
 
 from __future__ import annotations
@@ -21,12 +27,14 @@ import numpy as np
 from omegaconf import DictConfig
 
 from specdesc import SpecdescError, build_descriptor, describe, plotting
+from specdesc.compute import align
 from specdesc.datasets import build_dataset
-from specdesc.evaluation import METRIC_NAMES, cross_validate, paired_ttest, pairwise_distances, retrieval_metrics
-from specdesc.perturbations import PerturbedDataset
+from specdesc.evaluation import METRIC_NAMES
 
-from .common import cache_from_cfg, compute, mesh_cache_from_cfg, plain, write_json
-from .robustness import setting_tag
+from .classification import classify, compare
+from .common import cache_from_cfg, compute, dataset_from_cfg, plain, write_json
+from .retrieval import evaluate
+from .robustness import sweep
 
 log = logging.getLogger(__name__)
 
@@ -88,15 +96,35 @@ def _diff(a, b, nd=4):
     return "" if a is None or b is None else f"{a - b:+.{nd}f}"
 
 
-def _load_dataset(name: str, cfg: DictConfig):
-    params = {}
-    if name in ("tosca", "shrec07"):
-        params["root"] = cfg.paths.get("data")
-    elif name == "mcgill":
-        params["root"] = cfg.task.get("mcgill_root")
-    elif name == "synthetic":
-        params = plain(cfg.task.get("synthetic", {})) or {}
-    return build_dataset(name, **params)
+def _refuse_single_groups(cfg: DictConfig) -> None:
+    """The paper runs several descriptors and datasets: a single ``descriptor=`` or ``dataset=`` (or
+    ``+perturbation=``) given with it would be silently ignored, so it is refused."""
+    fixes = {"descriptor": "task.descriptors=[lesi,gps] (and task.robustness.descriptors=[...])",
+             "dataset": "task.datasets (e.g. ~task.datasets.shrec07) and task.robustness.dataset",
+             "perturbation": "task.robustness.perturbations (composed from conf/perturbation)"}
+    given = [g for g in fixes if cfg.get(g) is not None]
+    if given:
+        raise SpecdescError(
+            f"the paper report does not use the {' or '.join(given)} group (it runs several): choose with "
+            + "; ".join(fixes[g] for g in given)
+        )
+
+
+def _load_datasets(cfg: DictConfig, notes: list[str]) -> dict:
+    """The task's datasets (``conf/dataset`` nodes under ``task.datasets``), plus McGill when
+    ``task.mcgill_root`` is set; one that cannot be loaded is noted and skipped."""
+    nodes = cfg.task.get("datasets") or {}
+    makers = {name: (lambda node=node: dataset_from_cfg(cfg, node)) for name, node in nodes.items()}
+    if cfg.task.get("mcgill_root"):
+        makers["mcgill"] = lambda: build_dataset("mcgill", root=cfg.task.mcgill_root)
+    out = {}
+    for dname, make in makers.items():
+        try:
+            out[dname] = make()
+        except SpecdescError as exc:
+            notes.append(f"{dname} skipped: {exc}")
+            log.warning("%s skipped: %s", dname, exc)
+    return out
 
 
 def _describe_perturbation(pname: str, settings: list[dict]) -> str:
@@ -110,24 +138,19 @@ def _describe_perturbation(pname: str, settings: list[dict]) -> str:
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
+    _refuse_single_groups(cfg)
     t0 = time.perf_counter()
     task = cfg.task
     names = list(task.descriptors)
     descs = {n: build_descriptor(n) for n in names}
+    for d in descs.values():
+        d.request()  # bad parameters fail before any work
     rep = Report(outdir)
     rep.h("Bashiri et al., *An Application of Manifold Learning in Global Shape Descriptors*: regenerated", 1)
     rep.p("Every table and figure below was computed by specdesc from the meshes (`python run.py "
           "experiment=paper`). Published values stand beside ours with the difference (ours minus paper).")
     results: dict = {"task": "paper", "table1": {}, "table2": {}, "robustness": {}, "notes": []}
-
-    datasets = {}
-    wanted = list(task.datasets) + (["mcgill"] if task.get("mcgill_root") else [])
-    for dname in wanted:
-        try:
-            datasets[dname] = _load_dataset(dname, cfg)
-        except SpecdescError as exc:
-            results["notes"].append(f"{dname} skipped: {exc}")
-            log.warning("%s skipped: %s", dname, exc)
+    datasets = _load_datasets(cfg, results["notes"])
     if not datasets:
         raise SpecdescError("no dataset available for the paper report: " + "; ".join(results["notes"]))
 
@@ -141,8 +164,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         results["table1"][dname] = {}
         for n in names:
             fs = fsets[n]
-            m = retrieval_metrics(pairwise_distances(fs.X), fs.labels) if fs.n_shapes >= 2 else {}
-            ours = {k: m.get(k) for k in METRIC_NAMES}
+            entry, _ = evaluate(fs)
+            ours = {k: entry.get(k) for k in METRIC_NAMES}
             ref = PAPER_TABLE1.get(paper_key, {}).get(n) if paper_key else None
             results["table1"][dname][n] = {**ours, "n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
                                            "paper": ref, "paper_dataset": paper_label if ref else None}
@@ -161,25 +184,13 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     # --- Table 2 and Figure 11 ---------------------------------------------------------------------
     svm_ds = "mcgill" if "mcgill" in feats else (task.svm_dataset if task.svm_dataset in feats else next(iter(feats)))
     rep.h("Table 2: linear-SVM classification")
-    fsets = feats[svm_ds]
-    shared = set.intersection(*[set(fsets[n].names) for n in names])
-    common = [c for c in fsets[names[0]].names if c in shared]  # dataset order: the folds match task=classification
-    sel = {}
-    for n in names:
-        index = {nm: j for j, nm in enumerate(fsets[n].names)}
-        sel[n] = np.array([index[c] for c in common], dtype=np.int64)
-    y = fsets[names[0]].labels[sel[names[0]]]
+    fsets = dict(zip(names, align(*(feats[svm_ds][n] for n in names))))  # the same shapes in every row
     ref_name = "lesi" if "lesi" in names else names[0]
     rows, ref_cv = [], None
     for n in names:
-        X = fsets[n].X[sel[n]]
-        cv = cross_validate(X, y, n_splits=int(task.n_splits), n_repeats=int(task.n_repeats), seed=int(task.seed),
-                            scale=bool(task.scale))
-        tt = None
-        if n != ref_name:
-            tt = paired_ttest(fsets[ref_name].X[sel[ref_name]], X, y, n_splits=int(task.n_splits),
-                              seed=int(task.seed), scale=bool(task.scale))
-        else:
+        cv = classify(fsets[n], task)
+        tt = compare(fsets[ref_name], fsets[n], task) if n != ref_name else None
+        if n == ref_name:
             ref_cv = cv
         paper = PAPER_TABLE2.get(n)
         results["table2"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
@@ -189,7 +200,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                      f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else "",
                      "" if tt is None else f"{tt['p']:.3g}"])
     label = "McGill" if svm_ds == "mcgill" else f"{svm_ds} (the paper's values are for McGill, a different dataset)"
-    rep.p(f"Dataset: {label}; {len(common)} shapes; {task.n_repeats} x {task.n_splits}-fold stratified "
+    rep.p(f"Dataset: {label}; {fsets[names[0]].n_shapes} shapes; {task.n_repeats} x {task.n_splits}-fold stratified "
           f"cross-validation; linear SVM{' on standardized features' if task.scale else ''}. The p-value is a "
           f"two-tailed paired t-test of {NAMES.get(ref_name)} against each descriptor on one set of "
           f"{task.n_splits} folds.")
@@ -204,7 +215,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     rep.h("Figure 2: what a uniform scaling does to each spectrum")
     f2 = task.figure2
     try:
-        ds2 = datasets.get(f2.dataset) or _load_dataset(f2.dataset, cfg)
+        if f2.dataset not in datasets:
+            raise SpecdescError(f"dataset {f2.dataset} is not among the report's datasets")
+        ds2 = datasets[f2.dataset]
         rec = next(r for r in ds2 if r.label == f2.label) if f2.get("label") else ds2.records()[0]
         mesh = ds2.load(rec)
         factor = float(f2.factor)
@@ -237,34 +250,29 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         base = datasets[rob_name]
         rob_names = list(task.robustness.descriptors)
         rob_descs = {n: descs.get(n) or build_descriptor(n) for n in rob_names}
-        clean = compute(cfg, rob_descs, dataset=base) if set(rob_names) - set(names) else feats[rob_name]
+        clean = feats[rob_name] if set(rob_names) <= set(names) else None
         table_rows = []
-        for n in rob_names:
-            fs = clean[n]
-            m = retrieval_metrics(pairwise_distances(fs.X), fs.labels)
-            table_rows.append([NAMES.get(n, n), "clean", _fmt(m["NN"]), _fmt(m["FT"]), _fmt(m["ST"]), f"{fs.n_shapes}"])
-            results["robustness"].setdefault(n, {})["clean"] = {k: m[k] for k in METRIC_NAMES}
         for pname, fig_pca, fig_dist in (("noise", 5, 8), ("scale", 6, 9), ("downsample", 7, 10)):
-            p = task.robustness.perturbations[pname]
-            settings = plain(p.settings)
+            pcfg = task.robustness.perturbations[pname]
+            swept = sweep(cfg, base, rob_descs, pcfg, clean=clean)
+            clean = swept["clean"]
             pca_panels, dist_panels = {}, {}
-            for setting in settings:
-                tag = setting_tag(pname, setting)
-                pds = PerturbedDataset(base, pname, setting, seed=int(p.seed), cache=mesh_cache_from_cfg(cfg))
-                pf = compute(cfg, rob_descs, dataset=pds)
+            for tag, pf in swept.items():
+                if tag == "clean" and pname != "noise":
+                    continue  # the clean rows once, before the first perturbation's
                 for n in rob_names:
                     fs = pf[n]
-                    if fs.n_shapes < 2:
+                    entry, D = evaluate(fs)
+                    results["robustness"].setdefault(n, {})[tag] = {k: entry[k] for k in METRIC_NAMES if k in entry} | (
+                        {} if tag == "clean" else {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed})
+                    if D is None:
                         continue
-                    D = pairwise_distances(fs.X)
-                    m = retrieval_metrics(D, fs.labels)
-                    results["robustness"][n][tag] = {**{k: m[k] for k in METRIC_NAMES}, "n_shapes": fs.n_shapes,
-                                                     "n_failed": fs.n_failed}
-                    table_rows.append([NAMES.get(n, n), tag, _fmt(m["NN"]), _fmt(m["FT"]), _fmt(m["ST"]),
-                                       f"{fs.n_shapes} ({fs.n_failed} failed)"])
-                    pca_panels[f"{NAMES.get(n, n)}, {tag}"] = (fs.X, fs.labels)
-                    dist_panels[f"{NAMES.get(n, n)}, {tag}"] = (D, fs.labels)
-            what = _describe_perturbation(pname, settings)
+                    table_rows.append([NAMES.get(n, n), tag, _fmt(entry["NN"]), _fmt(entry["FT"]), _fmt(entry["ST"]),
+                                       f"{fs.n_shapes}" if tag == "clean" else f"{fs.n_shapes} ({fs.n_failed} failed)"])
+                    if tag != "clean":
+                        pca_panels[f"{NAMES.get(n, n)}, {tag}"] = (fs.X, fs.labels)
+                        dist_panels[f"{NAMES.get(n, n)}, {tag}"] = (D, fs.labels)
+            what = _describe_perturbation(pname, plain(pcfg.settings))
             rep.figure(plotting.pca_grid(pca_panels, title=f"2-D PCA on {rob_name} under {pname}",
                                          classes=base.classes, ncols=len(rob_names)),
                        f"fig{fig_pca}_pca_{pname}.png",
@@ -288,3 +296,4 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     write_json(results, outdir / "metrics.json")
     print(f"paper report ({results['wall_time_s']:.0f} s) -> {outdir / 'report.md'}")
     return results
+

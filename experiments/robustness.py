@@ -8,11 +8,11 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from specdesc import plotting
-from specdesc.evaluation import METRIC_NAMES, pairwise_distances, retrieval_metrics
+from specdesc.compute import FeatureSet
 from specdesc.perturbations import PerturbedDataset
 
-from .common import compute, mesh_cache_from_cfg, dataset_from_cfg, descriptor_from_cfg, plain, write_json
+from .common import compute, dataset_from_cfg, descriptor_from_cfg, mesh_cache_from_cfg, plain, run_info, write_json
+from .retrieval import draw, evaluate, scores
 
 
 def setting_tag(name: str, params: dict) -> str:
@@ -24,13 +24,23 @@ def setting_tag(name: str, params: dict) -> str:
     return f"{name} " + " ".join(f"{k}={v}" for k, v in params.items())
 
 
-def perturbed_datasets(cfg: DictConfig, ds):
-    """(tag, dataset) for the clean dataset and every configured perturbation setting."""
-    out = [("clean", ds)]
-    p = cfg.perturbation
-    for setting in plain(p.settings) or [{}]:
-        out.append((setting_tag(p.name, setting),
-                    PerturbedDataset(ds, p.name, setting, seed=int(p.seed), cache=mesh_cache_from_cfg(cfg))))
+def slug(tag: str) -> str:
+    return tag.replace(" ", "_").replace("=", "").replace("%", "pct")
+
+
+def perturbed_datasets(cfg: DictConfig, ds, pcfg) -> list[tuple[str, object]]:
+    """(tag, dataset) for every setting of the perturbation config ``pcfg`` (a ``conf/perturbation`` node)."""
+    return [(setting_tag(pcfg.name, setting),
+             PerturbedDataset(ds, pcfg.name, setting, seed=int(pcfg.seed), cache=mesh_cache_from_cfg(cfg)))
+            for setting in plain(pcfg.settings) or [{}]]
+
+
+def sweep(cfg: DictConfig, base, descriptors: dict, pcfg, clean: dict | None = None) -> dict[str, dict[str, FeatureSet]]:
+    """``{tag: {label: FeatureSet}}`` for the clean dataset (or the given ``clean`` features) and
+    every setting of ``pcfg``."""
+    out = {"clean": clean if clean is not None else compute(cfg, descriptors, dataset=base)}
+    for tag, ds in perturbed_datasets(cfg, base, pcfg):
+        out[tag] = compute(cfg, descriptors, dataset=ds)
     return out
 
 
@@ -38,30 +48,20 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
     base = dataset_from_cfg(cfg)
     label = cfg.descriptor.name
-    desc = descriptor_from_cfg(cfg.descriptor)
-    results = {"task": "robustness", "descriptor": label, "dataset": cfg.dataset.name,
-               "perturbation": cfg.perturbation.name, "settings": {}}
+    d = descriptor_from_cfg(cfg.descriptor)
+    results = {**run_info("robustness", label, d, cfg.dataset.name), "perturbation": cfg.perturbation.name,
+               "settings": {}}
     lines = []
-    for tag, ds in perturbed_datasets(cfg, base):
-        fs = compute(cfg, {label: desc}, dataset=ds)[label]
-        slug = tag.replace(" ", "_").replace("=", "").replace("%", "pct")
-        entry = {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
-                 "failures": [f.as_row() for f in fs.failures]}
-        if fs.n_shapes >= 2:
-            D = pairwise_distances(fs.X, cfg.task.distance)
-            m = retrieval_metrics(D, fs.labels)
-            entry.update({k: m[k] for k in METRIC_NAMES})
-            if cfg.task.figures:
-                t = f"{label} on {cfg.dataset.name}, {tag}"
-                plotting.save(plotting.pca_scatter(fs.X, fs.labels, title=f"2-D PCA: {t}", classes=base.classes),
-                              outdir / f"pca_{slug}.png")
-                plotting.save(plotting.distance_matrix(D, fs.labels, title=f"Distances: {t}", classes=base.classes),
-                              outdir / f"distances_{slug}.png")
+    for tag, feats in sweep(cfg, base, {label: d}, cfg.perturbation).items():
+        fs = feats[label]
+        entry, D = evaluate(fs, cfg.task.distance)
+        entry["failures"] = [f.as_row() for f in fs.failures]
+        if D is not None and cfg.task.figures:
+            draw(fs, D, base.classes, f"{label} on {cfg.dataset.name}, {tag}", outdir, f"_{slug(tag)}")
         results["settings"][tag] = entry
-        lines.append(f"  {tag:24s} " + " ".join(f"{k} {entry[k]:.4f}" for k in METRIC_NAMES if k in entry)
-                     + f" ({fs.n_shapes} shapes, {fs.n_failed} failed)")
+        lines.append(f"  {tag:24s} {scores(entry)} ({fs.n_shapes} shapes, {fs.n_failed} failed)")
     results["wall_time_s"] = round(time.perf_counter() - t0, 2)
     write_json(results, outdir / "metrics.json")
-    print(f"robustness {label} on {cfg.dataset.name} under {cfg.perturbation.name} "
+    print(f"robustness {label} ({d.operator}) on {cfg.dataset.name} under {cfg.perturbation.name} "
           f"({results['wall_time_s']:.1f} s) -> {outdir}\n" + "\n".join(lines))
     return results

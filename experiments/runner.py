@@ -47,6 +47,8 @@ def hydra_job(cfg: DictConfig):
                 raise SystemExit(f"error: {exc}") from None
             raise
         log.error("job failed: %s\n%s", exc, traceback.format_exc())
-        write_json({"task": cfg.task.name, "descriptor": cfg.descriptor.name, "dataset": cfg.dataset.name,
-                    "error": f"{type(exc).__name__}: {exc}"}, outdir / "error.json")
+        write_json({"task": cfg.task.name, "descriptor": OmegaConf.select(cfg, "descriptor.name"),
+                    "operator": OmegaConf.select(cfg, "descriptor.operator"),
+                    "dataset": OmegaConf.select(cfg, "dataset.name"), "error": f"{type(exc).__name__}: {exc}"},
+                   outdir / "error.json")
         return None

@@ -1,9 +1,12 @@
 # GPS (Rustamov 2007): D2 distributions of the GPS embedding by pairs of concentric shells.
+defaults:
+  - operator_params: default   # descriptor.operator_params.mass=barycentric, ...
+  - _self_
 name: gps
+operator: cotangent             # any registered operator: cotangent | graph | robust
 params:
   n_eigs: 15
   n_shells: 4
   n_bins: 16
   n_samples: 1024
   seed: 0
-  mass: voronoi

@@ -1,9 +1,11 @@
 # @package _global_
-# The paper report's machinery on the synthetic dataset only, in about a minute (a smoke test).
+# The paper report's machinery on the synthetic dataset only, in seconds (a smoke test).
 defaults:
+  - /dataset@task.datasets.synthetic: synthetic
   - override /task: paper
+  - override /dataset@task.datasets.tosca: null
+  - override /dataset@task.datasets.shrec07: null
 task:
-  datasets: [synthetic]
   svm_dataset: synthetic
   n_splits: 4
   n_repeats: 2

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
 
 from experiments.common import dataset_from_cfg, descriptor_from_cfg
 from experiments.runner import run
@@ -31,6 +32,8 @@ def test_groups_exist():
 @pytest.mark.parametrize("group,option", OPTIONS, ids=[f"{g}={o}" for g, o in OPTIONS])
 def test_every_option_composes(group, option, tmp_path):
     extra = ["dataset.params.root=" + str(tmp_path)] if (group, option) == ("dataset", "folder") else []
+    if group == "perturbation":  # the group belongs to task=robustness
+        extra.append("task=robustness")
     cfg = cfg_with([f"{group}={option}"] + extra)
     if group == "experiment":  # presets write into the global config
         assert cfg.task.name == "paper"
@@ -38,7 +41,7 @@ def test_every_option_composes(group, option, tmp_path):
         assert cfg[group] is not None
     if group == "descriptor":
         d = descriptor_from_cfg(cfg.descriptor)
-        assert d.name == option
+        assert d.name == option and d.operator == cfg.descriptor.operator and d.operator_params is None
     if group == "dataset":
         try:
             ds = dataset_from_cfg(cfg)
@@ -98,3 +101,62 @@ def test_joblib_launcher_sweep(tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     got = sorted(json.loads(p.read_text())["descriptor"] for p in sweep.rglob("metrics.json"))
     assert got == ["lesi", "shapedna_normalized"]
+
+
+@pytest.mark.parametrize("overrides,operator,params", [
+    (["descriptor=shapedna", "descriptor.operator=robust"], "robust", {"mollify_factor": 1e-5}),
+    (["descriptor=shapedna", "descriptor.operator_params.mass=barycentric"], "cotangent", {"mass": "barycentric"}),
+    (["descriptor=lesi", "descriptor.operator=cotangent"], "cotangent", {"mass": "voronoi"}),
+    (["descriptor=lesi", "descriptor.operator_params.t=0.5"], "graph", {"t": 0.5}),
+    (["descriptor=gps", "descriptor.operator=graph"], "graph", {"t": None}),
+])
+def test_the_operator_is_one_override(overrides, operator, params):
+    d = descriptor_from_cfg(cfg_with(overrides).descriptor)
+    req = d.request()
+    assert req.operator == operator and req.operator_params == params
+
+
+def test_an_operator_parameter_the_operator_lacks_is_refused(tmp_path):
+    cfg = cfg_with(TINY + ["descriptor=shapedna", "descriptor.operator=robust",
+                           "descriptor.operator_params.mass=barycentric"])
+    with pytest.raises(SpecdescError, match="operator 'robust' has no parameter mass"):
+        run(cfg, tmp_path)
+
+
+def test_an_operator_sweep_solves_each_operator_once_per_shape(tmp_path, monkeypatch):
+    """The issue's sweep, in process: shapedna and lesi on cotangent, graph and robust share one
+    solve per (shape, operator) through the cache, whichever descriptor asked first."""
+    from specdesc.spectrum import compute as compute_mod
+
+    calls = []
+    real = compute_mod.eigensolve
+    monkeypatch.setattr(compute_mod, "eigensolve", lambda A, B, k, **kw: calls.append(k) or real(A, B, k, **kw))
+    got = {}
+    for d in ("shapedna", "lesi"):
+        for op in ("cotangent", "graph", "robust"):
+            cfg = cfg_with(TINY[:-1] + [f"descriptor={d}", f"descriptor.operator={op}", f"paths.cache={tmp_path}",
+                                        "task.figures=false"])
+            m = run(cfg, tmp_path / f"{d}_{op}")
+            assert m["operator"] == op and m["n_failed"] == 0
+            got[d, op] = m["FT"]
+    assert len(calls) == 3 * 12  # 12 shapes, three operators
+    assert len(list((tmp_path / "spectra").rglob("*.npz"))) == 3 * 12
+    assert got["lesi", "graph"] != got["lesi", "cotangent"]
+
+
+def test_the_paper_preset_composes_groups_and_refuses_single_ones(tmp_path):
+    cfg = cfg_with(["experiment=paper"])
+    assert "descriptor" not in cfg and "dataset" not in cfg and "perturbation" not in cfg
+    assert set(cfg.task.datasets) == {"tosca", "shrec07"} and cfg.task.datasets.tosca.name == "tosca"
+    import yaml
+
+    for p in ("noise", "scale", "downsample"):  # perturbation settings live only in conf/perturbation
+        assert OmegaConf.to_container(cfg.task.robustness.perturbations[p]) == yaml.safe_load(
+            (CONF / "perturbation" / f"{p}.yaml").read_text())
+    quick = cfg_with(["experiment=paper_quick"])
+    assert set(quick.task.datasets) == {"synthetic"}
+    for extra, fix in ((["descriptor=gps"], "task.descriptors"), (["dataset=tosca"], "task.datasets"),
+                       (["+perturbation=noise"], "task.robustness.perturbations")):
+        with pytest.raises(SpecdescError, match=f"does not use the .* group.*{fix}"):
+            run(cfg_with(["experiment=paper_quick"] + extra), tmp_path)
+    assert cfg_with(["task=paper"]).get("descriptor") is None

@@ -33,7 +33,8 @@ def test_lesi_is_exactly_scale_robust_and_shapedna_is_not(tmp_path):
 
 
 def test_paper_report_on_synthetic(tmp_path):
-    cfg = cfg_with(["experiment=paper_quick", "task.synthetic.n_classes=3", "task.synthetic.per_class=4",
+    cfg = cfg_with(["experiment=paper_quick", "task.datasets.synthetic.params.n_classes=3",
+                    "task.datasets.synthetic.params.per_class=4",
                     "task.n_splits=2", "task.n_repeats=1", "compute.n_jobs=1"])
     res = run(cfg, tmp_path)
     report = (tmp_path / "report.md").read_text()
