@@ -12,9 +12,9 @@ defaults:
 
 hydra:
   run:
-    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,}_${oc.select:dataset.name,all}
+    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
   sweep:
     dir: ${paths.output}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,}_${oc.select:dataset.name,all}
+    subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
   job:
     chdir: false

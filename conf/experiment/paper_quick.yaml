@@ -12,3 +12,6 @@ task:
   figure2: {dataset: synthetic, label: capsule, factor: 0.7}
   robustness:
     dataset: synthetic
+hydra:
+  run:
+    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_paper_quick
