@@ -2,13 +2,13 @@
 #               [task=retrieval|classification|robustness [perturbation=noise|scale|downsample]]
 #               [compute=...] [experiment=paper|paper_quick]
 defaults:
+  - _self_                   # first, so that presets (experiment=...) can set hydra's run folder
   - descriptor: lesi
   - dataset: synthetic
   - task: retrieval          # task=robustness brings the perturbation group (default noise)
   - compute: default
   - paths: default
   - experiment: null          # presets: experiment=paper, experiment=paper_quick
-  - _self_
 
 hydra:
   run:

@@ -56,6 +56,9 @@ PAPER_TABLE1 = {
         "lesi": {"NN": 0.9647, "FT": 0.7046, "ST": 0.8739, "E": 0.6644, "DCG": 0.9251},
     },
 }
+#: dataset -> (the paper's dataset whose values it stands beside, how the report labels that)
+PAPER_DATASET = {"tosca": ("tosca", "TOSCA"), "mcgill": ("mcgill", "McGill"),
+                 "shrec07_mcgill": ("mcgill", "McGill (stand-in: SHREC'07's 7 McGill classes)")}
 #: Bashiri et al., Table 2 (linear SVM, McGill, 10-fold CV x 3), accuracy in percent
 PAPER_TABLE2 = {"shapedna": 21.02, "shapedna_normalized": 90.60, "cshapedna": 71.37, "gps": 50.11, "lesi": 95.69}
 
@@ -157,10 +160,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     # --- Table 1 and Figures 3-4 -------------------------------------------------------------------
     feats = {dname: compute(cfg, descs, dataset=ds) for dname, ds in datasets.items()}
     rep.h("Table 1: retrieval")
-    rows = []
+    in_paper, beyond = [], []
     for dname, fsets in feats.items():
-        paper_key = dname if dname in PAPER_TABLE1 else ("mcgill" if dname == "shrec07" else None)
-        paper_label = {"tosca": "TOSCA", "mcgill": "McGill", "shrec07": "McGill (paper; a different dataset)"}.get(dname, "")
+        paper_key, paper_label = PAPER_DATASET.get(dname, (None, None))
         results["table1"][dname] = {}
         for n in names:
             fs = fsets[n]
@@ -170,16 +172,30 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             results["table1"][dname][n] = {**ours, "n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
                                            "paper": ref, "paper_dataset": paper_label if ref else None}
             cells = [_fmt(ours[k]) + (f" ({_fmt(ref[k])}, {_diff(ours[k], ref[k])})" if ref else "") for k in METRIC_NAMES]
-            rows.append([dname, NAMES.get(n, n), *cells, f"{fs.n_shapes} ({fs.n_failed} failed)",
-                         paper_label if ref else "not in the paper"])
-    rep.table(["dataset", "descriptor", *[f"{k} (paper, diff)" for k in METRIC_NAMES], "shapes", "paper's dataset"], rows)
-    for i, (dname, fsets) in enumerate(feats.items()):
+            shapes = f"{fs.n_shapes} ({fs.n_failed} failed)"
+            if paper_key:
+                in_paper.append([dname, NAMES.get(n, n), *cells, shapes, paper_label if ref else "not in the paper"])
+            else:
+                beyond.append([dname, NAMES.get(n, n), *cells, shapes])
+    if in_paper:
+        rep.p("The paper's McGill values stand beside McGill when `task.mcgill_root` gives it, else beside the "
+              "McGill stand-in. " + " ".join(f"**{d}**: {datasets[d].description}." for d in datasets
+                                             if d in PAPER_DATASET))
+        rep.table(["dataset", "descriptor", *[f"{k} (paper, diff)" for k in METRIC_NAMES], "shapes",
+                   "paper's dataset"], in_paper)
+    if beyond:
+        rep.p("Datasets the paper does not use (no published values): "
+              + " ".join(f"**{d}**: {datasets[d].description}." for d in datasets if d not in PAPER_DATASET))
+        rep.table(["dataset", "descriptor", *METRIC_NAMES, "shapes"], beyond)
+    mcgill_like = "mcgill" if "mcgill" in feats else "shrec07_mcgill"
+    for dname, fsets in feats.items():
         ds = datasets[dname]
         panels = {NAMES.get(n, n): (fsets[n].X, fsets[n].labels) for n in names if fsets[n].n_shapes >= 2}
-        fig_no = {"tosca": 3, "mcgill": 4, "shrec07": 4}.get(dname, 3 + i)
+        fig_no = {"tosca": "3", mcgill_like: "4"}.get(dname)
+        what = f"Figure {fig_no}" if fig_no else "Beyond the paper"
         rep.figure(plotting.pca_grid(panels, title=f"2-D PCA of each descriptor on {dname}", classes=ds.classes),
-                   f"fig{fig_no}_pca_{dname}.png",
-                   f"Figure {fig_no}: 2-D PCA projection of each descriptor on {dname} (colour: class).")
+                   f"fig{fig_no or ''}_pca_{dname}.png",
+                   f"{what}: 2-D PCA projection of each descriptor on {dname} (colour: class).")
 
     # --- Table 2 and Figure 11 ---------------------------------------------------------------------
     svm_ds = "mcgill" if "mcgill" in feats else (task.svm_dataset if task.svm_dataset in feats else next(iter(feats)))
@@ -199,7 +215,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                      f"{paper:.2f}%" if paper is not None else "",
                      f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else "",
                      "" if tt is None else f"{tt['p']:.3g}"])
-    label = "McGill" if svm_ds == "mcgill" else f"{svm_ds} (the paper's values are for McGill, a different dataset)"
+    label = {"mcgill": "McGill",
+             "shrec07_mcgill": "shrec07_mcgill, the McGill stand-in (the paper's values are McGill's)"}.get(
+        svm_ds, f"{svm_ds} (the paper's values are for McGill, a different dataset)")
     rep.p(f"Dataset: {label}; {fsets[names[0]].n_shapes} shapes; {task.n_repeats} x {task.n_splits}-fold stratified "
           f"cross-validation; linear SVM{' on standardized features' if task.scale else ''}. The p-value is a "
           f"two-tailed paired t-test of {NAMES.get(ref_name)} against each descriptor on one set of "

@@ -3,3 +3,4 @@
 name: mcgill
 params:
   root: null
+  classes: null            # keep only these classes, e.g. dataset.params.classes=[ants,hands]

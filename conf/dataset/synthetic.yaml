@@ -4,3 +4,4 @@ params:
   n_classes: 6
   per_class: 8
   seed: 0
+  classes: null            # keep only these classes, e.g. dataset.params.classes=[capsule,cone]

@@ -5,6 +5,7 @@ defaults:
   - override /task: paper
   - override /dataset@task.datasets.tosca: null
   - override /dataset@task.datasets.shrec07: null
+  - override /dataset@task.datasets.shrec07_mcgill: null
 task:
   svm_dataset: synthetic
   n_splits: 4

@@ -3,8 +3,9 @@
 # through the defaults list; it runs several descriptors and datasets, so the single `descriptor` and
 # `dataset` groups are dropped: choose with task.descriptors=[...] and ~task.datasets.NAME instead.
 defaults:
-  - /dataset@datasets.tosca: tosca                  # Table 1 (retrieval) and Figures 3-4 (PCA)
-  - /dataset@datasets.shrec07: shrec07
+  - /dataset@datasets.tosca: tosca                    # Table 1 (retrieval) and Figure 3 (PCA)
+  - /dataset@datasets.shrec07_mcgill: shrec07_mcgill  # McGill's rows of Table 1, Figure 4, Table 2
+  - /dataset@datasets.shrec07: shrec07                # all 20 classes: a table of its own
   - /perturbation@robustness.perturbations.noise: noise            # Figures 5 and 8
   - /perturbation@robustness.perturbations.scale: scale            # Figures 6 and 9
   - /perturbation@robustness.perturbations.downsample: downsample  # Figures 7 and 10
@@ -12,9 +13,9 @@ defaults:
   - override /dataset@_global_.dataset: null
   - _self_
 name: paper
-mcgill_root: null                   # the McGill articulated set in its published layout, when available
+mcgill_root: null                   # the real McGill articulated set in its published layout, when available
 descriptors: [shapedna, shapedna_normalized, cshapedna, gps, lesi]
-svm_dataset: shrec07                # Table 2 and Figure 11 (McGill when mcgill_root is set)
+svm_dataset: shrec07_mcgill         # Table 2 and Figure 11 (McGill when mcgill_root is set)
 n_splits: 10
 n_repeats: 3
 seed: 0

@@ -61,6 +61,23 @@ class Dataset:
         """Class names in order of first appearance."""
         return list(dict.fromkeys(r.label for r in self._records))
 
+    def keep_classes(self, classes) -> None:
+        """Keep only the shapes of ``classes`` (None keeps all), in dataset order.
+
+        Every registered dataset takes this as its ``classes`` parameter (Hydra:
+        ``dataset.params.classes=[ant,hand]``). An unknown name is an error listing the classes.
+        """
+        if classes is None:
+            return
+        wanted = [classes] if isinstance(classes, str) else list(classes)
+        known = self.classes
+        unknown = [c for c in wanted if c not in known]
+        if unknown or not wanted:
+            raise SpecdescError(f"dataset {self.name or type(self).__name__!r} has no class "
+                                f"{', '.join(map(repr, unknown)) or '(none given)'}; its classes: {', '.join(known)}")
+        keep = set(wanted)
+        self._records = [r for r in self._records if r.label in keep]
+
     def load(self, record: ShapeRecord) -> Mesh:
         """The mesh of one record (read from its file)."""
         if record.path is None:
@@ -70,10 +87,11 @@ class Dataset:
     def subset(self, n_per_class: int | None = None, classes: list[str] | None = None) -> "Dataset":
         """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default)."""
         out = _Subset(self)
+        out._records = list(self._records)
+        out.keep_classes(classes)
+        kept, out._records = out._records, []
         counts: dict[str, int] = {}
-        for r in self._records:
-            if classes is not None and r.label not in classes:
-                continue
+        for r in kept:
             if n_per_class is not None and counts.get(r.label, 0) >= n_per_class:
                 continue
             counts[r.label] = counts.get(r.label, 0) + 1

@@ -32,15 +32,19 @@ class TOSCA(FolderDataset):
     root : path, optional
         The unpacked folder, or a folder holding ``tosca_hires.tar.xz``; default ``$SPECDESC_DATA``.
     include_gorilla : bool, default False
+    classes : list of str, optional
+        Keep only these classes.
     """
 
     description = "TOSCA high-resolution, 76 meshes in 8 classes (gorillas excluded as in the paper)"
     archive = "tosca_hires"
 
-    def __init__(self, root: str | os.PathLike | None = None, include_gorilla: bool = False):
+    def __init__(self, root: str | os.PathLike | None = None, include_gorilla: bool = False,
+                 classes: list[str] | None = None):
         super().__init__(_locate(self.archive, root))
         if not include_gorilla:
             self._records = [r for r in self._records if r.label != "gorilla"]
+        self.keep_classes(classes)
 
 
 @register_dataset("shrec07")
@@ -52,20 +56,58 @@ class SHREC07(FolderDataset):
     root : path, optional
         The unpacked folder, or a folder holding ``shrec07_watertight.tar.xz``; default
         ``$SPECDESC_DATA``.
+    classes : list of str, optional
+        Keep only these classes.
     """
 
-    description = "SHREC'07 watertight, 400 meshes in 20 classes"
+    description = ("SHREC'07 watertight, 400 meshes in 20 classes (half of them rigid objects: cups, chairs, "
+                   "tables, ...)")
     archive = "shrec07_watertight"
 
-    def __init__(self, root: str | os.PathLike | None = None):
-        super().__init__(_locate(self.archive, root))
+    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
+        super().__init__(_locate(self.archive, root), classes=classes)
+
+
+#: SHREC'07's classes that are McGill's articulated ones, with McGill's names
+MCGILL_CLASSES = {"ant": "ants", "glasses": "spectacles", "hand": "hands", "human": "humans", "octopus": "octopuses",
+                  "plier": "pliers", "teddy": "teddy bears"}
+#: McGill's articulated classes that SHREC'07 does not have
+MCGILL_MISSING = ("crabs", "snakes", "spiders")
+
+
+@register_dataset("shrec07_mcgill")
+class SHREC07McGill(SHREC07):
+    """SHREC'07 restricted to the seven classes it shares with McGill's articulated set: a McGill stand-in.
+
+    McGill's articulated set (Siddiqi et al. 2008: 255 meshes, 10 classes) is not obtainable
+    here. Seven of its classes are SHREC'07 classes: ant, glasses (McGill's spectacles), hand,
+    human, octopus, plier and teddy (McGill: ants, spectacles, hands, humans, octopuses, pliers,
+    teddy bears), 20 meshes each, 140 in all. McGill's crabs, snakes and spiders have no
+    counterpart and are missing; the meshes are SHREC'07's (watertight, other poses and
+    resolutions), not McGill's, so numbers on it are comparable to the paper's McGill values only
+    as a stand-in.
+
+    Parameters
+    ----------
+    root : path, optional
+        As for ``shrec07``.
+    classes : list of str, optional
+        A further restriction, among the seven.
+    """
+
+    description = ("SHREC'07's 7 McGill articulated classes, 140 meshes (ant, glasses = McGill's spectacles, hand, "
+                   "human, octopus, plier, teddy); McGill's crabs, snakes and spiders are missing")
+
+    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
+        super().__init__(root, classes=list(MCGILL_CLASSES))
+        self.keep_classes(classes)
 
 
 MCGILL_HELP = (
     "the McGill 3D Shape Benchmark (articulated set, 255 meshes in 10 classes) is not bundled; "
     "download it from the McGill Shape Analysis Group (www.cim.mcgill.ca/~shape/benchMark/), unpack "
     "it so that each class folder holds its '<class>Ply' folder of .ply files, and set "
-    "dataset.root=/path/to/that/folder (or pass root= in Python)"
+    "dataset.params.root=/path/to/that/folder (or pass root= in Python)"
 )
 
 
@@ -81,11 +123,13 @@ class McGill(FolderDataset):
     ----------
     root : path
         The folder holding the class folders. Required: the data are not on this machine.
+    classes : list of str, optional
+        Keep only these classes.
     """
 
-    description = "McGill articulated shapes, 255 meshes in 10 classes (needs dataset.root)"
+    description = "McGill articulated shapes, 255 meshes in 10 classes (needs dataset.params.root)"
 
-    def __init__(self, root: str | os.PathLike | None = None):
+    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
         if root is None:
             raise SpecdescError("dataset 'mcgill' needs a root: " + MCGILL_HELP)
         r = Path(root).expanduser()
@@ -95,3 +139,4 @@ class McGill(FolderDataset):
             raise SpecdescError("no '<class>/<class>Ply/*.ply' files under this root: " + MCGILL_HELP, str(r))
         super().__init__(r, labels="__no_labels_file__", extensions=(".ply",))
         self._records = [x for x in self._records if Path(x.path).parent.name.lower().endswith("ply")]
+        self.keep_classes(classes)

@@ -39,14 +39,18 @@ class FolderDataset(Dataset):
     root : path
     labels : str, default "labels.csv"
     extensions : tuple of str, default (".off", ".ply", ".obj")
+    classes : list of str, optional
+        Keep only these classes (see :meth:`Dataset.keep_classes`).
     """
 
     description = "any directory of meshes with labels.csv (file,class) or one subfolder per class"
 
-    def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=SUPPORTED):
+    def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=SUPPORTED,
+                 classes: list[str] | None = None):
         super().__init__()
         if root is None:
-            raise SpecdescError("dataset 'folder' needs root= (dataset.root=...): the folder of meshes")
+            raise SpecdescError("dataset 'folder' needs a root: the folder of meshes "
+                                "(dataset.params.root=/path in Hydra, root= in Python)")
         self.root = Path(root).expanduser()
         if not self.root.is_dir():
             raise SpecdescError("dataset folder not found", str(self.root))
@@ -64,6 +68,7 @@ class FolderDataset(Dataset):
                 self._records.append(ShapeRecord(str(p.relative_to(self.root).with_suffix("")), self.class_of(p), str(p)))
         if not self._records:
             raise SpecdescError(f"no meshes ({', '.join(exts)}) found", str(self.root))
+        self.keep_classes(classes)
 
     def class_of(self, path: Path) -> str:
         """The class of a mesh file in the subfolder layout: its top-level folder under root."""

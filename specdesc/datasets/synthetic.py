@@ -104,11 +104,14 @@ class Synthetic(Dataset):
     per_class : int, default 8
     seed : int, default 0
     scale_range : (float, float), default (0.6, 1.7)
+    classes : list of str, optional
+        Keep only these of the generated classes (see :meth:`Dataset.keep_classes`).
     """
 
     description = "generated tubes: 6 classes x 8 near-isometric variants with random scale and resolution"
 
-    def __init__(self, n_classes: int = 6, per_class: int = 8, seed: int = 0, scale_range=(0.6, 1.7)):
+    def __init__(self, n_classes: int = 6, per_class: int = 8, seed: int = 0, scale_range=(0.6, 1.7),
+                 classes: list[str] | None = None):
         super().__init__()
         if not 1 <= n_classes <= len(CLASSES):
             raise SpecdescError(f"synthetic: n_classes must be 1..{len(CLASSES)}, got {n_classes}")
@@ -127,6 +130,7 @@ class Synthetic(Dataset):
                     ("jitter", (float(rng.uniform(-0.03, 0.03)), float(rng.uniform(0, 2)))),
                 )
                 self._records.append(ShapeRecord(f"{kind}{i}", kind, None, spec))
+        self.keep_classes(classes)
 
     def load(self, record: ShapeRecord) -> Mesh:
         if not record.spec:

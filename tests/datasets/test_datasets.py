@@ -44,7 +44,7 @@ def test_folder_errors(tmp_path):
     (tmp_path / "labels.csv").write_text("name,label\nx.off,a\n")
     with pytest.raises(SpecdescError, match="header 'file,class'"):
         FolderDataset(tmp_path)
-    with pytest.raises(SpecdescError, match="needs root"):
+    with pytest.raises(SpecdescError, match=r"needs a root.*dataset\.params\.root="):
         build_dataset("folder")
 
 
@@ -64,7 +64,7 @@ def test_mcgill_published_layout(tmp_path):
 def test_mcgill_without_root_says_where_to_get_it(tmp_path):
     with pytest.raises(SpecdescError) as ei:
         build_dataset("mcgill")
-    assert "dataset.root" in str(ei.value) and "McGill" in str(ei.value)
+    assert "dataset.params.root=" in str(ei.value) and "McGill" in str(ei.value)
     with pytest.raises(SpecdescError, match="Ply"):
         McGill(tmp_path)
 
@@ -122,3 +122,51 @@ def test_tosca_and_shrec07_records(tosca_dir, shrec_dir):
                                                        "michael": 20, "victoria": 12, "wolf": 3}
     s = build_dataset("shrec07", root=str(shrec_dir))
     assert len(s) == 400 and len(s.classes) == 20 and set(s.summary()["classes"].values()) == {20}
+
+
+def test_every_dataset_takes_classes():
+    for name in DATASETS.names():
+        assert "classes" in DATASETS.parameters(name), name
+    ds = Synthetic(classes=["cone", "capsule"])
+    assert ds.classes == ["capsule", "cone"] and len(ds) == 16  # dataset order kept
+    full = Synthetic()
+    kept = [r for r in full if r.label in ("capsule", "cone")]
+    assert [r.name for r in ds] == [r.name for r in kept]
+    assert ds.load(ds.records()[0]).fingerprint() == full.load(kept[0]).fingerprint()
+    with pytest.raises(SpecdescError) as ei:
+        Synthetic(classes=["capsule", "pyramid"])
+    msg = str(ei.value)
+    assert "no class 'pyramid'" in msg and "its classes: capsule, spindle, dumbbell, beads, cone, ripples" in msg
+    with pytest.raises(SpecdescError, match="no class 'z'"):
+        full.subset(classes=["z"])
+
+
+def test_classes_from_a_folder_and_from_hydra(tmp_path):
+    root = make_folder(tmp_path)
+    assert FolderDataset(root, classes=["b"]).classes == ["b"] and len(FolderDataset(root, classes=["b"])) == 3
+    from hydra import compose, initialize_config_dir
+    from pathlib import Path
+
+    from experiments.common import dataset_from_cfg
+
+    conf = Path(__file__).resolve().parents[2] / "conf"
+    with initialize_config_dir(config_dir=str(conf), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["dataset.params.classes=[bulb,cone]",
+                                                       "dataset.params.n_classes=8"])
+    assert dataset_from_cfg(cfg).classes == ["cone", "bulb"]
+
+
+@pytest.mark.data
+def test_shrec07_mcgill_stand_in(shrec_dir):
+    from specdesc.datasets import MCGILL_CLASSES
+
+    ds = build_dataset("shrec07_mcgill", root=str(shrec_dir))
+    assert len(ds) == 140 and set(ds.summary()["classes"].values()) == {20}
+    assert set(ds.classes) == set(MCGILL_CLASSES) == {"ant", "glasses", "hand", "human", "octopus", "plier", "teddy"}
+    assert MCGILL_CLASSES["glasses"] == "spectacles"
+    assert all(m in ds.description for m in ("crabs", "snakes", "spiders", "spectacles"))
+    full = build_dataset("shrec07", root=str(shrec_dir))
+    assert [r.name for r in ds] == [r.name for r in full if r.label in MCGILL_CLASSES]
+    assert build_dataset("shrec07_mcgill", root=str(shrec_dir), classes=["hand"]).classes == ["hand"]
+    with pytest.raises(SpecdescError, match="no class 'cup'"):  # a SHREC'07 class McGill lacks
+        build_dataset("shrec07_mcgill", root=str(shrec_dir), classes=["cup"])

@@ -47,7 +47,7 @@ def test_every_option_composes(group, option, tmp_path):
             ds = dataset_from_cfg(cfg)
             assert len(ds) > 0
         except SpecdescError as exc:  # real data absent, or an empty folder: a clear message
-            assert option in ("tosca", "shrec07", "mcgill", "folder"), exc
+            assert option in ("tosca", "shrec07", "shrec07_mcgill", "mcgill", "folder"), exc
             assert str(exc)
 
 
@@ -147,7 +147,8 @@ def test_an_operator_sweep_solves_each_operator_once_per_shape(tmp_path, monkeyp
 def test_the_paper_preset_composes_groups_and_refuses_single_ones(tmp_path):
     cfg = cfg_with(["experiment=paper"])
     assert "descriptor" not in cfg and "dataset" not in cfg and "perturbation" not in cfg
-    assert set(cfg.task.datasets) == {"tosca", "shrec07"} and cfg.task.datasets.tosca.name == "tosca"
+    assert set(cfg.task.datasets) == {"tosca", "shrec07", "shrec07_mcgill"} and cfg.task.datasets.tosca.name == "tosca"
+    assert cfg.task.svm_dataset == "shrec07_mcgill"  # Table 2 on the McGill stand-in
     import yaml
 
     for p in ("noise", "scale", "downsample"):  # perturbation settings live only in conf/perturbation

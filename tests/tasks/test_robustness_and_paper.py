@@ -38,7 +38,7 @@ def test_paper_report_on_synthetic(tmp_path):
                     "task.n_splits=2", "task.n_repeats=1", "compute.n_jobs=1"])
     res = run(cfg, tmp_path)
     report = (tmp_path / "report.md").read_text()
-    for fig in ("fig2_scale", "fig3_pca_synthetic", "fig5_pca_noise", "fig6_pca_scale", "fig7_pca_downsample",
+    for fig in ("fig2_scale", "fig_pca_synthetic", "fig5_pca_noise", "fig6_pca_scale", "fig7_pca_downsample",
                 "fig8_distances_noise", "fig9_distances_scale", "fig10_distances_downsample", "fig11_confusion"):
         assert (tmp_path / "figures" / f"{fig}.png").stat().st_size > 10_000
         assert f"figures/{fig}.png" in report
