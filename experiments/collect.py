@@ -57,7 +57,8 @@ def table(rows: list[dict]) -> tuple[list[str], list[list[str]]]:
         cols += ["t-test vs", "p"]
     cols += ["n_shapes", "n_failed", "wall_time_s", "error"]
     body = []
-    for r in sorted(rows, key=lambda r: tuple(str(r.get(k) or "") for k in ("task", "dataset", "descriptor", "operator"))):
+    order = ("task", "dataset", "descriptor", "operator")
+    for r in sorted(rows, key=lambda r: tuple(str(r.get(k) or "") for k in order)):
         tt = r.get("ttest") or {}
         vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", "")}
         body.append([_fmt(vals.get(c, ""), c) for c in cols])

@@ -35,7 +35,8 @@ def perturbed_datasets(cfg: DictConfig, ds, pcfg) -> list[tuple[str, object]]:
             for setting in plain(pcfg.settings) or [{}]]
 
 
-def sweep(cfg: DictConfig, base, descriptors: dict, pcfg, clean: dict | None = None) -> dict[str, dict[str, FeatureSet]]:
+def sweep(cfg: DictConfig, base, descriptors: dict, pcfg,
+          clean: dict | None = None) -> dict[str, dict[str, FeatureSet]]:
     """``{tag: {label: FeatureSet}}`` for the clean dataset (or the given ``clean`` features) and
     every setting of ``pcfg``."""
     out = {"clean": clean if clean is not None else compute(cfg, descriptors, dataset=base)}

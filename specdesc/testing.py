@@ -150,7 +150,8 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh) -> np.ndarray:
     evals = spec.evals.copy()
     x = d(spec)
     if not (isinstance(x, np.ndarray) and x.ndim == 1 and x.dtype == np.float64):
-        raise AssertionError(f"{where}: must return a 1-D float64 array, got {type(x).__name__} {getattr(x, 'shape', '')}")
+        raise AssertionError(f"{where}: must return a 1-D float64 array, got {type(x).__name__} "
+                             f"{getattr(x, 'shape', '')}")
     if x.shape != (d.n_features(),):
         raise AssertionError(f"{where}: returned {x.shape[0]} values, n_features() says {d.n_features()}")
     if not np.isfinite(x).all():

@@ -31,7 +31,8 @@ def test_different_operator_parameters_do_not_share(monkeypatch):
     calls = []
     real = compute_mod.eigensolve
     monkeypatch.setattr(compute_mod, "eigensolve", lambda A, B, k, **kw: calls.append(k) or real(A, B, k, **kw))
-    describe_many(blob(2, seed=72), {"v": "shapedna", "b": specdesc.build_descriptor("shapedna", operator_params={"mass": "barycentric"})},
+    barycentric = specdesc.build_descriptor("shapedna", operator_params={"mass": "barycentric"})
+    describe_many(blob(2, seed=72), {"v": "shapedna", "b": barycentric},
                   cache=False)
     assert len(calls) == 2
 
@@ -58,3 +59,22 @@ def test_spectrum_record():
         specdesc.compute_spectrum(m, "graph", k=3, n_nonzero=3)
     with pytest.raises(SpecdescError, match="expected a Mesh"):
         describe(42, "lesi")
+
+
+def test_the_operator_axis_reads_the_named_laplacian():
+    """Shape-DNA on the robust Laplacian and LESI's normalization on the cotangent spectrum, against
+    dense solves of the matrices made directly by robust-laplacian and libigl."""
+    import igl
+    import robust_laplacian
+    import scipy.linalg as sla
+
+    m = blob(3, seed=75)
+    L, M = robust_laplacian.mesh_laplacian(m.verts, m.triangles)
+    ref = sla.eigh(L.toarray(), M.toarray(), eigvals_only=True)[1:34]
+    np.testing.assert_allclose(describe(m, "shapedna", operator="robust", cache=False), ref, rtol=1e-8)
+    C = -igl.cotmatrix(m.verts, m.triangles)
+    B = igl.massmatrix(m.verts, m.triangles, igl.MASSMATRIX_TYPE_VORONOI)
+    lam = sla.eigh(C.toarray(), B.toarray(), eigvals_only=True)[1:34]
+    np.testing.assert_allclose(describe(m, "lesi", operator="cotangent", cache=False),
+                               np.log(lam) - np.log(lam[0]), atol=1e-8)
+    assert not np.allclose(describe(m, "lesi", cache=False), np.log(lam) - np.log(lam[0]), atol=1e-3)

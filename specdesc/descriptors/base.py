@@ -32,6 +32,7 @@ from ..spectrum.request import SpectrumRequest
 
 DESCRIPTORS = Registry("descriptor", entry_point_group="specdesc.descriptors")
 
+
 def register_descriptor(name: str):
     """Class decorator: register a :class:`Descriptor` subclass under ``name``."""
 
