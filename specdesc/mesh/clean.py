@@ -2,11 +2,14 @@
 
 The steps, in order:
 
+0. weld vertices at identical positions (within ``weld_tolerance``), as a triangle soup (each face
+   with its own corners, as many STL-derived files are) or a mesh unwelded along a seam needs;
 1. drop faces that repeat a vertex index (``[3, 7, 3]``);
 2. drop duplicate faces (the same vertex set, whatever the order or orientation);
 3. optionally (the cotangent path) drop zero-area faces, whose cotangents are infinite;
 4. remove unreferenced vertices, isolated ones included;
-5. count connected components of the edge graph.
+5. count connected components of the edge graph, and warn when there are so many that the mesh is
+   most likely an unwelded soup (fewer than :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces each).
 
 Each step is counted in a :class:`CleanReport`; nothing is silently changed.
 """
@@ -25,6 +28,8 @@ log = logging.getLogger(__name__)
 
 #: a triangle counts as zero-area when its area is at most this fraction of the mean triangle area
 ZERO_AREA_RTOL = 1e-12
+#: more components than one per this many faces is reported as suspicious (a soup has one per face)
+SUSPICIOUS_FACES_PER_COMPONENT = 10
 
 
 @dataclass(frozen=True)
@@ -39,6 +44,8 @@ class CleanReport:
         Sizes before cleaning.
     n_verts, n_faces : int
         Sizes after cleaning.
+    welded_verts : int
+        Vertices merged into another at the same position (within the weld tolerance).
     repeated_index_faces, duplicate_faces, zero_area_faces : int
         Faces dropped by each rule.
     unreferenced_verts : int
@@ -54,6 +61,7 @@ class CleanReport:
     n_faces_in: int
     n_verts: int
     n_faces: int
+    welded_verts: int = 0
     repeated_index_faces: int = 0
     duplicate_faces: int = 0
     zero_area_faces: int = 0
@@ -63,11 +71,19 @@ class CleanReport:
 
     @property
     def changed(self) -> bool:
-        return bool(self.repeated_index_faces or self.duplicate_faces or self.zero_area_faces or self.unreferenced_verts)
+        return bool(self.welded_verts or self.repeated_index_faces or self.duplicate_faces or self.zero_area_faces
+                    or self.unreferenced_verts)
+
+    @property
+    def suspicious_components(self) -> bool:
+        """More components than one per :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces."""
+        return self.n_components > 1 and self.n_components * SUSPICIOUS_FACES_PER_COMPONENT > self.n_faces
 
     def messages(self) -> list[str]:
         """One line per step that changed something, plus the component count when above one."""
         out = []
+        if self.welded_verts:
+            out.append(f"welded {self.welded_verts} vertices at the position of another")
         if self.repeated_index_faces:
             out.append(f"dropped {self.repeated_index_faces} faces with a repeated vertex index")
         if self.duplicate_faces:
@@ -76,7 +92,10 @@ class CleanReport:
             out.append(f"dropped {self.zero_area_faces} zero-area faces")
         if self.unreferenced_verts:
             out.append(f"removed {self.unreferenced_verts} unreferenced (isolated) vertices")
-        if self.n_components > 1:
+        if self.suspicious_components:
+            out.append(f"{self.n_components} connected components for {self.n_faces} faces: a triangle soup or "
+                       f"an unwelded mesh? (weld_tolerance welds vertices closer than it)")
+        elif self.n_components > 1:
             out.append(f"{self.n_components} connected components")
         return out
 
@@ -87,6 +106,7 @@ class CleanReport:
             "n_faces_in": self.n_faces_in,
             "n_verts": self.n_verts,
             "n_faces": self.n_faces,
+            "welded_verts": self.welded_verts,
             "repeated_index_faces": self.repeated_index_faces,
             "duplicate_faces": self.duplicate_faces,
             "zero_area_faces": self.zero_area_faces,
@@ -99,7 +119,8 @@ class CleanReport:
         return f"{self.source or 'mesh'}: " + ("; ".join(msgs) if msgs else "clean")
 
 
-def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: float = ZERO_AREA_RTOL) -> tuple[Mesh, CleanReport]:
+def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: float = ZERO_AREA_RTOL,
+               weld_tolerance: float = 0.0) -> tuple[Mesh, CleanReport]:
     """Clean ``mesh`` and report what was done.
 
     Parameters
@@ -109,6 +130,9 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
         Also drop faces whose (triangulated) area is at most ``zero_area_rtol`` times the mean
         triangle area. The cotangent operators need it; the graph operator does not.
     zero_area_rtol : float, default 1e-12
+    weld_tolerance : float, default 0.0
+        Vertices at most this far apart (absolute, in the mesh's units) are welded into one, the
+        lowest index keeping its position; 0 welds exactly coincident vertices only.
 
     Returns
     -------
@@ -122,6 +146,13 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     """
     n_v0, n_f0 = mesh.n_verts, mesh.n_faces
     src = mesh.name
+
+    # 0. weld coincident vertices: faces point at the first vertex of each position; the others are
+    # then unreferenced and go in step 4
+    target = weld_targets(mesh.verts, weld_tolerance)
+    n_weld = int((target != np.arange(n_v0)).sum())
+    if n_weld:
+        mesh = Mesh._from_csr(mesh.verts, target[mesh.face_data], mesh.face_offsets, src)
     d, o = mesh.face_data, mesh.face_offsets
     sizes = mesh.face_sizes
     face_id = np.repeat(np.arange(n_f0), sizes)
@@ -160,11 +191,12 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
         raise SpecdescError("no valid face left after cleaning (all faces are degenerate)", src)
     out = mesh if keep.all() else mesh.select_faces(keep)
 
-    # 4. unreferenced vertices
+    # 4. unreferenced vertices (the welded ones among them)
     used = out.referenced()
-    n_unref = int((~used).sum())
-    if n_unref:
+    n_unref = int((~used).sum()) - n_weld
+    if n_unref or n_weld:
         out, vmap = out.submesh_vertices(used)
+        vmap = vmap[target]  # a welded vertex maps to where its twin went
     else:
         vmap = np.arange(n_v0)
 
@@ -176,6 +208,7 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
         n_faces_in=n_f0,
         n_verts=out.n_verts,
         n_faces=out.n_faces,
+        welded_verts=n_weld,
         repeated_index_faces=n_rep,
         duplicate_faces=n_dup,
         zero_area_faces=n_zero,
@@ -183,6 +216,35 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
         n_components=n_comp,
         vertex_map=vmap,
     )
-    if rep.changed:
+    if rep.suspicious_components:
+        log.warning("%s", rep)
+    elif rep.changed:
         log.info("%s", rep)
     return out, rep
+
+
+def weld_targets(verts: np.ndarray, tolerance: float = 0.0) -> np.ndarray:
+    """(n_verts,) index of the vertex each vertex is welded into: the lowest index among those at
+    the same position (``tolerance`` 0) or chained within ``tolerance`` of each other."""
+    n = len(verts)
+    if not tolerance > 0:
+        v = verts + 0.0  # -0.0 and 0.0 are one position
+        order = np.lexsort(v.T[::-1])  # stable: equal positions stay in index order
+        sv = v[order]
+        first = np.ones(n, dtype=bool)
+        first[1:] = (sv[1:] != sv[:-1]).any(axis=1)
+        target = np.empty(n, dtype=np.int64)
+        target[order] = order[first][np.cumsum(first) - 1]
+        return target
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(verts).query_pairs(float(tolerance), output_type="ndarray")
+    if not len(pairs):
+        return np.arange(n, dtype=np.int64)
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, label = connected_components(g, directed=False)
+    lowest = np.full(label.max() + 1, n, dtype=np.int64)
+    np.minimum.at(lowest, label, np.arange(n))
+    return lowest[label]

@@ -19,7 +19,7 @@ from ..store import NpzStore, cache_root, store_key
 from .record import Spectrum, wanted
 
 #: bump when the meaning of a cached spectrum changes (solver, cleaning, operator conventions)
-CACHE_VERSION = 2
+CACHE_VERSION = 3  # 3: cleaning welds coincident vertices
 
 
 def default_cache_dir() -> Path:

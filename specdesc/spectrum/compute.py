@@ -11,6 +11,7 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
+from scipy.sparse.linalg import ArpackError
 
 from ..errors import SpecdescError
 from ..mesh.clean import clean_mesh
@@ -123,7 +124,11 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
             f"asked for {asked}, but the mesh has only {cleaned.n_verts} vertices after cleaning", mesh.name
         )
     A, B = op(cleaned, **params)
-    evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, **solver)
+    try:
+        evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, **solver)
+    except (np.linalg.LinAlgError, ArpackError) as exc:  # the package's error, naming the mesh
+        raise SpecdescError(f"the eigensolver failed on the {op.name} operator ({type(exc).__name__}: {exc}) "
+                            f"with {cleaned.n_verts} vertices in {c} components", mesh.name) from exc
     if evecs is not None and evecs.shape[1] > n_vec:
         evecs = np.ascontiguousarray(evecs[:, :n_vec])
     return Spectrum(
