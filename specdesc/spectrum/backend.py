@@ -72,7 +72,8 @@ class SolveInfo:
     """How one solve went: method, factorization, shift, solves, margin, checks.
 
     ``n_solves`` counts right-hand sides solved with the factor; ``block`` is how many were
-    solved per call (1 for ARPACK), so ``n_solves / block`` factor calls were made.
+    solved per call (1 for ARPACK), so ``n_solves / block`` factor calls were made. ``fallback``
+    says that the block Lanczos gave up and ARPACK finished the solve.
     """
 
     method: str = ""
@@ -84,6 +85,7 @@ class SolveInfo:
     margin: int = 0
     retries: int = 0
     inertia_checked: bool = False
+    fallback: bool = False
 
 
 def default_margin(k: int, method: str = "arpack") -> int:
@@ -257,7 +259,8 @@ def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol,
         # ARPACK takes over, with its own (wider) margin, through the same factor
         m = min(max(m, k + default_margin(k, "arpack")), n - 1)
         info.margin = m - k
-        log.warning("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
+        info.fallback = True
+        log.info("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
         s_solve, dv = solve, dinv.diagonal()
 
         def solve(x):

@@ -6,6 +6,7 @@ file, an operator and its parameters, how many eigenpairs.
 
 from __future__ import annotations
 
+import logging
 import os
 from dataclasses import replace
 from typing import Any
@@ -17,10 +18,11 @@ from ..errors import SpecdescError
 from ..mesh.clean import clean_mesh
 from ..mesh.core import Mesh
 from ..operators import get_operator
-from .backend import eigensolve
+from .backend import SolveInfo, eigensolve
 from .cache import SpectrumCache, spectrum_key
 from .record import Spectrum, wanted
 
+log = logging.getLogger(__name__)
 
 CacheArg = bool | str | os.PathLike | SpectrumCache | None
 
@@ -124,11 +126,16 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
             f"asked for {asked}, but the mesh has only {cleaned.n_verts} vertices after cleaning", mesh.name
         )
     A, B = op(cleaned, **params)
+    solver = dict(solver)
+    info = solver.pop("info", None) or SolveInfo()
     try:
-        evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, **solver)
+        evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, info=info, **solver)
     except (np.linalg.LinAlgError, ArpackError) as exc:  # the package's error, naming the mesh
         raise SpecdescError(f"the eigensolver failed on the {op.name} operator ({type(exc).__name__}: {exc}) "
                             f"with {cleaned.n_verts} vertices in {c} components", mesh.name) from exc
+    if info.fallback:
+        log.warning("%s: the block Lanczos did not converge on the %s operator (%d eigenvalues); ARPACK finished "
+                    "the solve (%d solves in all)", mesh.name, op.name, total, info.n_solves)
     if evecs is not None and evecs.shape[1] > n_vec:
         evecs = np.ascontiguousarray(evecs[:, :n_vec])
     return Spectrum(

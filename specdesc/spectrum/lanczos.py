@@ -10,7 +10,8 @@ the basis grows by a block of ``b`` columns per step:
   2-3x cheaper per column than ``b`` single ones);
 * each new block is orthogonalized against the basis by block classical Gram-Schmidt
   (matrix-matrix products), with a second pass where the first one cancelled more than
-  ``reorth``-fold ("twice is enough"), and normalized by Cholesky QR;
+  ``reorth``-fold ("twice is enough") or where the basis is losing orthogonality (below), and
+  normalized by Cholesky QR;
 * the projected matrix ``H = V^T S V`` is assembled from the orthogonalization coefficients, its
   eigenpairs are the Ritz pairs, and the residual norm of Ritz pair ``i`` is
   ``|R Y[last block, i]|`` (the block Krylov relation ``S V = V H + P R E^T``);
@@ -18,6 +19,16 @@ the basis grows by a block of ``b`` columns per step:
 
 Known invariant vectors (the exact null space of a Laplacian, one per connected component) are
 locked: the basis is kept orthogonal to them and they never enter ``H``.
+
+Loss of orthogonality. In exact arithmetic ``S P_j`` couples only to the blocks ``P_j`` and
+``P_{j-1}`` (and, on the first step after a restart, to the kept Ritz vectors), so first-pass
+coefficients outside that band measure how far the basis has drifted from orthogonal. Once Ritz
+pairs converge, one Gram-Schmidt pass lets that drift grow geometrically (about tenfold a step
+on a 2,562-vertex blob whose leading pairs converged to 1e-12 early: orthogonality 2e-7, no pair
+converging at the 1e-9 asked for, 2,800 operator columns, then ARPACK). A second pass whenever an
+out-of-band coefficient exceeds :data:`BAND_TOL` times the block's norm keeps the basis orthogonal
+to 1e-12 there (convergence in 272 columns), and costs 0-4 extra passes of about 30 steps on
+TOSCA meshes and icospheres (measured: cat0, michael0, wolf0, 10k-41k spheres).
 """
 
 from __future__ import annotations
@@ -25,6 +36,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+
+#: second Gram-Schmidt pass when a coefficient outside Lanczos's band exceeds this times the block norm
+BAND_TOL = 1e-10
 
 
 @dataclass
@@ -147,6 +162,7 @@ def block_lanczos(
     H = np.zeros((max_basis + b, max_basis + b))
     P, _ = np.linalg.qr(_project_out(rng.standard_normal((n, b)), V[:, :c]))
     j = 0  # Krylov columns
+    band = 0  # Krylov columns [0, band) that the next block may not couple to in exact arithmetic
     while True:
         w = P.shape[1]
         V[:, c + j : c + j + w] = P
@@ -159,9 +175,11 @@ def block_lanczos(
         C = Vj.T @ W
         norm0 = np.linalg.norm(W, axis=0)
         W -= Vj @ C
-        # a second pass only where the first cancelled a lot: the loss of orthogonality after one
-        # classical Gram-Schmidt pass is about eps * |W| / |W - V C|
-        if np.any(norm0 > reorth * np.linalg.norm(W, axis=0)):
+        # a second pass only where the first cancelled a lot (the loss of orthogonality after one
+        # classical Gram-Schmidt pass is about eps * |W| / |W - V C|), or where coefficients outside
+        # the band show that the basis has drifted
+        drift = band > 0 and float(np.abs(C[c : c + band]).max()) > BAND_TOL * float(norm0.max())
+        if drift or np.any(norm0 > reorth * np.linalg.norm(W, axis=0)):
             C2 = Vj.T @ W
             W -= Vj @ C2
             C += C2
@@ -170,6 +188,7 @@ def block_lanczos(
         H[:j, j - w : j] = C
         H[j - w : j, :j] = C.T
         P, R = _orthonormal_block(W, Vj, rng)
+        band = j - w  # the next block couples to this one and to itself only
         if j < m:  # too few Ritz pairs yet (and a restart needs j > max_basis - b >= m)
             continue
         theta, Y = np.linalg.eigh(H[:j, :j])
@@ -190,3 +209,4 @@ def block_lanczos(
             H[:] = 0.0
             H[np.arange(keep), np.arange(keep)] = theta[:keep]
             j = keep
+            band = 0  # the first block after a restart couples to every kept Ritz vector

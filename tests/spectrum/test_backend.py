@@ -218,10 +218,30 @@ def test_block_falls_back_to_arpack_when_it_does_not_converge(monkeypatch, caplo
     real = backend.block_lanczos
     monkeypatch.setattr(backend, "block_lanczos", lambda *a, **kw: real(*a, **{**kw, "max_columns": 16}))
     info = SolveInfo()
-    with caplog.at_level("WARNING"):
+    with caplog.at_level("INFO"):
         w, _ = eigensolve(A, B, 12, info=info)
-    assert info.method == "arpack" and "falling back to ARPACK" in caplog.text
+    assert info.method == "arpack" and info.fallback and "falling back to ARPACK" in caplog.text
     np.testing.assert_allclose(w, ref, rtol=1e-12, atol=1e-14)
+    caplog.clear()
+    from specdesc import compute_spectrum
+
+    with caplog.at_level("WARNING"):  # the warning a user sees names the mesh
+        compute_spectrum(blob(4, seed=15).renamed("lumpy.off"), "graph", k=12, cache=False)
+    assert "lumpy.off: the block Lanczos did not converge on the graph operator" in caplog.text
+
+
+def test_block_converges_where_converged_pairs_would_drift():
+    """The reliability trial's `python -m specdesc demo` mesh: its leading cotangent pairs converge to
+    1e-12 early, after which one Gram-Schmidt pass let the basis drift (orthogonality 2e-7), no pair
+    met the 1e-9 asked for GPS's eigenvectors and ARPACK took over after 2,800 solves."""
+    A, B = get_operator("cotangent")(blob(4, seed=0))
+    info = SolveInfo()
+    w, v = eigensolve(A, B, 67, vectors=16, n_zero=1, info=info)
+    assert info.method == "block-lanczos" and not info.fallback and info.n_solves < 600
+    exact, vecs = sla.eigh(A.toarray(), B.toarray(), subset_by_index=[0, 66])
+    np.testing.assert_allclose(w[1:], exact[1:], rtol=1e-10)
+    np.testing.assert_allclose(v.T @ (B @ v), np.eye(16), atol=1e-10)
+    np.testing.assert_allclose(A @ v, (B @ v) * w[:16], atol=1e-8 * w[15])
 
 
 def test_a_multiplicity_beyond_the_block_size_with_check():
