@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import csv
+import logging
 import os
+from collections import Counter
 from pathlib import Path
 
 from ..errors import SpecdescError
 from ..mesh.io import SUPPORTED
 from .base import Dataset, ShapeRecord, register_dataset
+
+log = logging.getLogger(__name__)
 
 
 def read_labels_csv(path: Path) -> list[tuple[str, str]]:
@@ -38,7 +42,8 @@ class FolderDataset(Dataset):
     ----------
     root : path
     labels : str, default "labels.csv"
-    extensions : tuple of str, default (".off", ".ply", ".obj")
+    extensions : tuple of str, default (".off", ".ply", ".obj", ".stl")
+        Files read as meshes in the subfolder layout (the others are counted in the log).
     classes : list of str, optional
         Keep only these classes (see :meth:`Dataset.keep_classes`).
     """
@@ -61,7 +66,12 @@ class FolderDataset(Dataset):
                 p = self.root / f
                 self._records.append(ShapeRecord(Path(f).stem if "/" not in f else f.rsplit(".", 1)[0], c, str(p)))
         else:
-            files = sorted(p for p in self.root.rglob("*") if p.suffix.lower() in exts and p.is_file())
+            every = [p for p in self.root.rglob("*") if p.is_file() and not p.name.startswith(".")]
+            files = sorted(p for p in every if p.suffix.lower() in exts)
+            skipped = Counter(p.suffix.lower() or p.name for p in every if p.suffix.lower() not in exts)
+            if skipped:
+                log.info("%s: %d files are not read as meshes (%s)", self.root, sum(skipped.values()),
+                         ", ".join(f"{k}: {v}" for k, v in sorted(skipped.items())))
             for p in files:
                 if p.parent == self.root:
                     raise SpecdescError(f"{p.name} is not in a class subfolder and there is no {labels}", str(self.root))

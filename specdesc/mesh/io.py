@@ -1,10 +1,15 @@
-"""Reading and writing meshes, keeping polygon faces: OFF and OBJ (own readers), PLY (plyfile).
+"""Reading and writing meshes, keeping polygon faces: OFF, OBJ and STL (own readers), PLY (plyfile).
 
 plyfile reads PLY (ASCII and binary) robustly with its face lists. meshio was tried and left: its
 OFF reader accepts triangles only, its PLY reader loops forever on a header cut short, and its OBJ
 reader rejects files with fewer texture coordinates than vertices. OFF is the format of TOSCA and SHREC'07,
 so the small OFF reader here keeps quads and mixed polygons, ignores per-vertex and per-face
-colours and comments, and says which line is at fault.
+colours and comments, and says which line is at fault. STL (binary or ASCII) is a triangle soup,
+every facet with its own corners: cleaning welds it.
+
+The format is read off the file's first bytes where they say it (``ply``, ``OFF`` and its
+variants), else off the suffix; a UTF-8 byte-order mark is skipped, and bytes that are not UTF-8
+in a comment do not make a text file "binary".
 """
 
 from __future__ import annotations
@@ -19,18 +24,19 @@ import numpy as np
 from ..errors import SpecdescError
 from .core import Mesh
 
-SUPPORTED = (".off", ".ply", ".obj")
+SUPPORTED = (".off", ".ply", ".obj", ".stl")
+WRITABLE = (".off", ".ply", ".obj")
 
 PathLike = str | os.PathLike
 
 
 def read_mesh(path: PathLike) -> Mesh:
-    """Read a mesh from an OFF, PLY or OBJ file, keeping polygon faces.
+    """Read a mesh from an OFF, PLY, OBJ or STL file, keeping polygon faces.
 
     Parameters
     ----------
     path : str or PathLike
-        The file; its suffix picks the format.
+        The file; its first bytes pick the format where they name it (PLY, OFF), else its suffix.
 
     Returns
     -------
@@ -47,39 +53,61 @@ def read_mesh(path: PathLike) -> Mesh:
     src = str(p)
     if not p.is_file():
         raise SpecdescError("file not found" if not p.exists() else "not a regular file", src)
-    ext = p.suffix.lower()
-    if ext == ".off":
-        verts, faces = _read_off(p)
-    elif ext == ".ply":
-        verts, faces = _read_ply(p)
-    elif ext == ".obj":
-        verts, faces = _read_obj(p)
-    else:
-        raise SpecdescError(f"unknown mesh format {ext!r}; supported: {', '.join(SUPPORTED)}", src)
+    readers = {".off": _read_off, ".ply": _read_ply, ".obj": _read_obj, ".stl": _read_stl}
+    ext = _sniff(p) or p.suffix.lower()
+    if ext not in readers:
+        raise SpecdescError(f"unknown mesh format {p.suffix.lower() or '(no suffix)'!r}; supported: "
+                            f"{', '.join(SUPPORTED)}", src)
+    verts, faces = readers[ext](p)
     return Mesh(verts, faces, name=src)
+
+
+def _sniff(p: Path) -> str | None:
+    """The format the file's first bytes name (``.ply`` or ``.off``), or None."""
+    try:
+        with open(p, "rb") as fh:
+            head = fh.read(256)
+    except OSError as exc:
+        raise SpecdescError(f"cannot read: {exc}", str(p)) from None
+    head = head.removeprefix(b"\xef\xbb\xbf")
+    first = head.split(None, 1)[0] if head.split() else b""
+    if first == b"ply":
+        return ".ply"
+    word = first.upper()
+    if word.endswith(b"OFF") and not set(word[:-3].decode("latin-1")) - set("STCN4"):
+        return ".off"
+    return None
+
+
+def _text(p: Path, what: str) -> str:
+    """The file as text: a UTF-8 BOM skipped, bytes that are not UTF-8 replaced (comments may hold them)."""
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise SpecdescError(f"cannot read {what}: {exc}", str(p)) from None
+    if b"\x00" in raw:
+        raise SpecdescError(f"not a text {what} file (it holds NUL bytes: binary {what} is not supported)", str(p))
+    return raw.removeprefix(b"\xef\xbb\xbf").decode("utf-8", errors="replace")
 
 
 def write_mesh(mesh: Mesh, path: PathLike) -> Path:
     """Write ``mesh`` as OFF (ASCII, polygons kept), PLY or OBJ (through meshio). Returns the path."""
     p = Path(path)
     ext = p.suffix.lower()
+    if ext not in WRITABLE:
+        raise SpecdescError(f"cannot write mesh format {ext!r}; writable: {', '.join(WRITABLE)}", str(p))
     if ext == ".off":
         _write_off(mesh, p)
     elif ext == ".ply":
         _write_ply(mesh, p)
-    elif ext == ".obj":
-        _write_obj(mesh, p)
     else:
-        raise SpecdescError(f"unknown mesh format {ext!r}; supported: {', '.join(SUPPORTED)}", str(p))
+        _write_obj(mesh, p)
     return p
 
 
 def _read_off(p: Path) -> tuple[np.ndarray, list]:
     src = str(p)
-    try:
-        text = p.read_text(encoding="utf-8", errors="strict")
-    except UnicodeDecodeError:
-        raise SpecdescError("not an ASCII OFF file (binary OFF is not supported)", src) from None
+    text = _text(p, "OFF")
     fast = _read_off_uniform(text)
     if fast is not None:
         return fast
@@ -95,6 +123,8 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
     kw = head[0].upper()
     if not kw.endswith("OFF") or set(kw[:-3]) - set("STCN"):
         raise SpecdescError(f"not an OFF file: line {no} starts with {head[0]!r}, expected 'OFF'", src)
+    if any(t.upper() == "BINARY" for t in head[1:]):
+        raise SpecdescError("binary OFF is not supported (the header says OFF BINARY)", src)
     rest = head[1:]
     pos = 1
     if len(rest) < 2:  # counts on the next line
@@ -116,6 +146,10 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
         raise SpecdescError(
             f"truncated: header declares {n_faces} faces, file has {len(flines)} face lines", src
         )
+    extra = lines[pos + n_verts + n_faces :]
+    if extra:
+        raise SpecdescError(f"line {extra[0][0]}: the header declares {n_verts} vertices and {n_faces} faces, "
+                            f"but {len(extra)} more lines follow them", src)
     try:
         verts = np.array([t[:3] for _, t in vlines], dtype=np.float64)
     except ValueError:
@@ -200,7 +234,9 @@ def _read_ply(p: Path) -> tuple[np.ndarray, list]:
 
     src = str(p)
     try:
-        ply = plyfile.PlyData.read(str(p))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's "input contained no data" on an empty element
+            ply = plyfile.PlyData.read(str(p))
         v = ply["vertex"].data
         verts = np.column_stack([v["x"], v["y"], v["z"]]).astype(np.float64)
     except Exception as exc:  # plyfile's parse errors, missing elements or properties
@@ -222,10 +258,7 @@ def _read_obj(p: Path) -> tuple[np.ndarray, list]:
     texture-coordinate count differs from the vertex count, which is most textured OBJs).
     """
     src = str(p)
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise SpecdescError(f"cannot read OBJ: {exc}", src) from None
+    text = _text(p, "OBJ")
     verts: list[list[str]] = []
     faces: list[list[int]] = []
     for no, raw in enumerate(text.splitlines(), start=1):
@@ -254,6 +287,38 @@ def _read_obj(p: Path) -> tuple[np.ndarray, list]:
     if not faces:
         raise SpecdescError("mesh has no faces", src)
     return v, faces
+
+
+def _read_stl(p: Path) -> tuple[np.ndarray, np.ndarray]:
+    """STL, binary (80-byte header, a count, 50-byte facets) or ASCII (``facet ... vertex x y z``)."""
+    src = str(p)
+    raw = p.read_bytes()
+    if len(raw) >= 84:
+        n = int(np.frombuffer(raw, dtype="<u4", count=1, offset=80)[0])
+        if len(raw) == 84 + 50 * n:  # binary: the size is exact
+            rec = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+            tri = np.frombuffer(raw, dtype=rec, count=n, offset=84)["v"].astype(np.float64)
+            if n == 0:
+                raise SpecdescError("mesh has no faces (binary STL with 0 facets)", src)
+            return tri.reshape(-1, 3), np.arange(3 * n).reshape(-1, 3)
+    text = raw.removeprefix(b"\xef\xbb\xbf").decode("utf-8", errors="replace")
+    tokens = text.split()
+    if not tokens or tokens[0].lower() != "solid":
+        raise SpecdescError("not an STL file: neither a binary STL (84 + 50 n bytes) nor ASCII ('solid ...')", src)
+    coords = []
+    for i, t in enumerate(tokens):
+        if t.lower() == "vertex":
+            try:
+                coords.append([float(x) for x in tokens[i + 1 : i + 4]])
+            except ValueError:
+                raise SpecdescError(f"ASCII STL: vertex {len(coords)} has coordinates that are not numbers", src) from None
+            if len(coords[-1]) != 3:
+                raise SpecdescError(f"ASCII STL: truncated at vertex {len(coords) - 1}", src)
+    if not coords:
+        raise SpecdescError("mesh has no faces (ASCII STL without facets)", src)
+    if len(coords) % 3:
+        raise SpecdescError(f"ASCII STL: {len(coords)} vertices is not three per facet", src)
+    return np.array(coords), np.arange(len(coords)).reshape(-1, 3)
 
 
 def _face_lists(mesh: Mesh) -> list[np.ndarray]:

@@ -91,6 +91,6 @@ def test_bad_files_raise_package_error_naming_file(tmp_path, name):
 def test_missing_file_and_unknown_format(tmp_path):
     with pytest.raises(SpecdescError, match="file not found"):
         read_mesh(tmp_path / "nope.off")
-    p = write(tmp_path, "m.stl", "solid")
-    with pytest.raises(SpecdescError, match="unknown mesh format"):
+    p = write(tmp_path, "m.fbx", "Kaydara FBX")
+    with pytest.raises(SpecdescError, match=r"unknown mesh format '\.fbx'; supported: .off, .ply, .obj, .stl"):
         read_mesh(p)
