@@ -9,6 +9,7 @@ and left out of that descriptor's matrix; the run goes on.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import time
@@ -131,6 +132,32 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
     return record.name, out
 
 
+class _Recorder(logging.Handler):
+    def __init__(self):
+        super().__init__(logging.INFO)
+        self.records: list[tuple[str, int, str]] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.records.append((record.name, record.levelno, record.getMessage()))
+
+
+def _describe_in_worker(dataset, record, items, **kw) -> tuple[str, dict[str, Any], list]:
+    """:func:`describe_shape` in a worker process, returning what specdesc logged there (INFO and
+    above: cleaning reports, solver fallbacks, failures) so that the parent's log holds it."""
+    logger = logging.getLogger("specdesc")
+    rec, level, propagate = _Recorder(), logger.level, logger.propagate
+    logger.addHandler(rec)
+    logger.setLevel(logging.INFO)
+    logger.propagate = False  # the worker has no log of its own to write to
+    try:
+        name, out = describe_shape(dataset, record, items, **kw)
+    finally:
+        logger.removeHandler(rec)
+        logger.setLevel(level)
+        logger.propagate = propagate
+    return name, out, rec.records
+
+
 def _failure(name: str, descriptor: str, stage: str, exc: BaseException) -> Failure:
     if isinstance(exc, SpecdescError):
         msg = str(exc)
@@ -197,22 +224,20 @@ def compute_features(
     t0 = time.perf_counter()
     results: dict[str, dict[str, Any]] = {}
     bar = _progress(len(records), show, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
-    if backend == "serial" or n_jobs == 1 or len(records) <= 1:
-        for r in records:
-            name, out = describe_shape(dataset, r, items, cache=cache, check=check, prefetch=pre)
-            results[name] = out
-            bar.update(1)
-    elif backend == "dask":
-        for name, out in _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, cache=cache,
-                                   check=check, prefetch=pre):
-            results[name] = out
-            bar.update(1)
-    else:
-        from joblib import Parallel, delayed
+    kw = {"cache": cache, "check": check, "prefetch": pre}
+    with _logging_beside(bar):
+        if backend == "serial" or n_jobs == 1 or len(records) <= 1:
+            done = (describe_shape(dataset, r, items, **kw) + ([],) for r in records)
+        elif backend == "dask":
+            done = _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, **kw)
+        else:
+            from joblib import Parallel, delayed
 
-        par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
-        jobs = (delayed(describe_shape)(dataset, r, items, cache=cache, check=check, prefetch=pre) for r in records)
-        for name, out in par(jobs):
+            par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
+            done = par(delayed(_describe_in_worker)(dataset, r, items, **kw) for r in records)
+        for name, out, logged in done:
+            for logger, level, msg in logged:  # what the worker logged, into this process's log
+                logging.getLogger(logger).log(level, "%s", msg)
             results[name] = out
             bar.update(1)
     bar.close()
@@ -233,7 +258,7 @@ def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
         client = Client(cluster)
     try:
         ds = client.scatter(dataset, broadcast=True)
-        futures = client.map(describe_shape, [ds] * len(records), records, items=items, pure=False, **kw)
+        futures = client.map(_describe_in_worker, [ds] * len(records), records, items=items, pure=False, **kw)
         for fut in as_completed(futures):
             yield fut.result()
     finally:
@@ -264,6 +289,15 @@ class _NoBar:
 
     def close(self):
         pass
+
+
+def _logging_beside(bar):
+    """Log lines written above the progress bar rather than onto its line."""
+    if isinstance(bar, _NoBar):
+        return contextlib.nullcontext()
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    return logging_redirect_tqdm()
 
 
 def _progress(total: int, show: bool, desc: str):

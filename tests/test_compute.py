@@ -80,3 +80,36 @@ def test_dask_isolates_failures(folder_with_bad_shapes):
     pytest.importorskip("distributed")
     out = compute_features(folder_with_bad_shapes, ["lesi"], n_jobs=2, cache=False, backend="dask")["lesi"]
     assert out.n_shapes == 4 and {f.name: f.stage for f in out.failures} == {"broken": "load", "tiny": "spectrum"}
+
+
+def test_cleaning_reports_from_worker_processes_reach_the_log(tmp_path, caplog):
+    """The trial's finding: cleaning reports never reached run.log under joblib or Dask."""
+    rows = []
+    for i in range(3):
+        m = blob(2, seed=i)
+        if i == 1:  # an isolated vertex to be cleaned away
+            m = specdesc.Mesh(np.vstack([m.verts, [[9.0, 9.0, 9.0]]]), m.faces)
+        specdesc.write_mesh(m, tmp_path / f"m{i}.off")
+        rows.append(f"m{i}.off,a")
+    (tmp_path / "labels.csv").write_text("file,class\n" + "\n".join(rows) + "\n")
+    with caplog.at_level("INFO"):
+        compute_features(FolderDataset(tmp_path), ["lesi"], n_jobs=2, cache=False)
+    assert f"{tmp_path / 'm1.off'}: removed 1 unreferenced (isolated) vertices" in caplog.text
+
+
+def test_a_small_mesh_failure_quotes_its_own_need_not_the_prefetch(tmp_path):
+    """The trial's finding: a small mesh's shapedna failure quoted cShape-DNA's 66 prefetched
+    eigenvalues."""
+    ds = FolderDataset(_folder(tmp_path, icosphere(1)))  # 42 vertices: fine for 33, not for 66
+    fs = compute_features(ds, ["shapedna"], cache=False, prefetch=["cshapedna", "gps"])["shapedna"]
+    assert fs.n_shapes == 1 and fs.n_failed == 0
+    tiny = FolderDataset(_folder(tmp_path / "t", icosphere(0)))  # 12 vertices
+    (f,) = compute_features(tiny, ["shapedna"], cache=False, prefetch=["cshapedna"])["shapedna"].failures
+    assert "asked for 33 nonzero eigenvalues" in f.error and "66" not in f.error
+
+
+def _folder(root, mesh):
+    root.mkdir(parents=True, exist_ok=True)
+    specdesc.write_mesh(mesh, root / "m.off")
+    (root / "labels.csv").write_text("file,class\nm.off,a\n")
+    return root

@@ -9,7 +9,8 @@ The steps, in order:
 3. optionally (the cotangent path) drop zero-area faces, whose cotangents are infinite;
 4. remove unreferenced vertices, isolated ones included;
 5. count connected components of the edge graph, and warn when there are so many that the mesh is
-   most likely an unwelded soup (fewer than :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces each).
+   most likely an unwelded soup (four or more, with fewer than
+   :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces each).
 
 Each step is counted in a :class:`CleanReport`; nothing is silently changed.
 """
@@ -28,8 +29,10 @@ log = logging.getLogger(__name__)
 
 #: a triangle counts as zero-area when its area is at most this fraction of the mean triangle area
 ZERO_AREA_RTOL = 1e-12
-#: more components than one per this many faces is reported as suspicious (a soup has one per face)
+#: more components than one per this many faces (and at least SUSPICIOUS_MIN_COMPONENTS) is reported
+#: as suspicious: a soup has one per face
 SUSPICIOUS_FACES_PER_COMPONENT = 10
+SUSPICIOUS_MIN_COMPONENTS = 4
 
 
 @dataclass(frozen=True)
@@ -76,8 +79,10 @@ class CleanReport:
 
     @property
     def suspicious_components(self) -> bool:
-        """More components than one per :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces."""
-        return self.n_components > 1 and self.n_components * SUSPICIOUS_FACES_PER_COMPONENT > self.n_faces
+        """At least :data:`SUSPICIOUS_MIN_COMPONENTS` components, more than one per
+        :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces."""
+        return (self.n_components >= SUSPICIOUS_MIN_COMPONENTS
+                and self.n_components * SUSPICIOUS_FACES_PER_COMPONENT > self.n_faces)
 
     def messages(self) -> list[str]:
         """One line per step that changed something, plus the component count when above one."""
