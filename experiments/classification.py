@@ -4,11 +4,12 @@ paired t-test against another descriptor and the confusion matrix (Figure 11).""
 from __future__ import annotations
 
 import time
+from collections import Counter
 from pathlib import Path
 
 from omegaconf import DictConfig
 
-from specdesc import build_descriptor, plotting
+from specdesc import SpecdescError, build_descriptor, plotting
 from specdesc.compute import FeatureSet, align
 from specdesc.evaluation import cross_validate, paired_ttest
 
@@ -17,6 +18,18 @@ from .common import compute, dataset_from_cfg, descriptor_from_cfg, run_info, ti
 
 def _svm(t) -> dict:
     return {"seed": int(t.seed), "scale": bool(t.scale), "C": float(t.get("C", 1.0))}
+
+
+def check_folds(ds, t) -> None:
+    """Refuse, before anything is computed, a fold count that the dataset's classes cannot fill."""
+    sizes = Counter(r.label for r in ds)
+    k = int(t.n_splits)
+    if len(sizes) < 2 or max(sizes.values()) < k:
+        biggest = max(sizes.values()) if sizes else 0
+        raise SpecdescError(
+            f"{k}-fold cross-validation needs two classes and one with at least {k} shapes; the largest class "
+            f"of {ds.name or 'the dataset'} has {biggest} ({len(sizes)} classes): set "
+            f"task.n_splits={max(2, biggest)} or use more shapes per class")
 
 
 def classify(fs: FeatureSet, t) -> dict:
@@ -40,6 +53,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     other = cfg.task.get("compare_to")
     if other and other != label:
         descs[other] = build_descriptor(other)
+    check_folds(ds, cfg.task)  # before any work
     feats = compute(cfg, descs, dataset=ds)
     fs = feats[label]
     write_features(fs, outdir)

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from specdesc import Descriptor, build_descriptor
+from specdesc import Descriptor, SpecdescError, build_descriptor
 from specdesc.compute import FeatureSet, compute_features
 from specdesc.datasets import build_dataset
 from specdesc.spectrum import SpectrumCache
@@ -70,11 +70,17 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[
     """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset."""
     ds = dataset if dataset is not None else dataset_from_cfg(cfg)
     c = cfg.compute
-    return compute_features(
+    feats = compute_features(
         ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),
         progress=c.progress, prefetch=list(c.get("prefetch") or []) or None, backend=c.backend,
         address=c.get("address"),
     )
+    for label, fs in feats.items():
+        if len(ds) and fs.n_shapes == 0:  # nothing to evaluate: the run fails, saying why
+            reasons = "; ".join(sorted({f"{f.stage}: {f.error}" for f in fs.failures})[:3])
+            raise SpecdescError(f"every one of the {len(ds)} shapes of {ds.name or 'the dataset'} failed for "
+                                f"{label} (first reasons: {reasons})")
+    return feats
 
 
 def write_features(fs: FeatureSet, outdir: Path, stem: str = "features") -> None:

@@ -101,16 +101,17 @@ class Synthetic(Dataset):
     ----------
     n_classes : int, default 6
         At most 8 (see :data:`CLASSES`).
-    per_class : int, default 8
+    per_class : int, default 10
+        (10, so that the default 10-fold cross-validation of ``task=classification`` runs)
     seed : int, default 0
     scale_range : (float, float), default (0.6, 1.7)
     classes : list of str, optional
         Keep only these of the generated classes (see :meth:`Dataset.keep_classes`).
     """
 
-    description = "generated tubes: 6 classes x 8 near-isometric variants with random scale and resolution"
+    description = "generated tubes: 6 classes x 10 near-isometric variants with random scale and resolution"
 
-    def __init__(self, n_classes: int = 6, per_class: int = 8, seed: int = 0, scale_range=(0.6, 1.7),
+    def __init__(self, n_classes: int = 6, per_class: int = 10, seed: int = 0, scale_range=(0.6, 1.7),
                  classes: list[str] | None = None):
         super().__init__()
         if not 1 <= n_classes <= len(CLASSES):

@@ -128,7 +128,7 @@ def test_every_dataset_takes_classes():
     for name in DATASETS.names():
         assert "classes" in DATASETS.parameters(name), name
     ds = Synthetic(classes=["cone", "capsule"])
-    assert ds.classes == ["capsule", "cone"] and len(ds) == 16  # dataset order kept
+    assert ds.classes == ["capsule", "cone"] and len(ds) == 20  # dataset order kept
     full = Synthetic()
     kept = [r for r in full if r.label in ("capsule", "cone")]
     assert [r.name for r in ds] == [r.name for r in kept]

@@ -161,3 +161,16 @@ def test_the_paper_preset_composes_groups_and_refuses_single_ones(tmp_path):
         with pytest.raises(SpecdescError, match=f"does not use the .* group.*{fix}"):
             run(cfg_with(["experiment=paper_quick"] + extra), tmp_path)
     assert cfg_with(["task=paper"]).get("descriptor") is None
+
+
+def test_classification_runs_on_the_default_dataset(tmp_path):
+    """The trial's finding: `python run.py task=classification` failed after computing every feature."""
+    m = run(cfg_with(["task=classification", "compute.n_jobs=1", "task.figures=false"]), tmp_path)
+    assert m["n_splits"] == 10 and m["n_shapes"] == 60 and 0 <= m["accuracy_mean"] <= 1
+
+
+def test_too_few_shapes_for_the_folds_is_refused_before_any_solve(tmp_path, solves):
+    cfg = cfg_with(TINY + ["task=classification"])
+    with pytest.raises(SpecdescError, match=r"10-fold .* largest class of synthetic has 4 .*task\.n_splits=4"):
+        run(cfg, tmp_path)
+    assert solves == []
