@@ -39,14 +39,28 @@ def cmd_list(args) -> int:
 
 
 def cmd_describe(args) -> int:
+    """One descriptor of each file: its values (one file), or ``path<TAB>values`` rows (several).
+
+    A file that cannot be described is reported on stderr with the fault; the others are still
+    described, and the exit status is 2 if any failed.
+    """
     bad = [kv for kv in args.param if "=" not in kv]
     if bad:
         raise SpecdescError(f"-p takes NAME=VALUE (e.g. -p n_eigs=50 or -p operator=robust), got {bad[0]!r}")
     params = dict(kv.split("=", 1) for kv in args.param)
     d = build_descriptor(args.descriptor, **{k: _parse_value(v) for k, v in params.items()})
-    out = describe_many(args.path, [d], cache=not args.no_cache)
-    np.savetxt(sys.stdout, out[d.name][None, :], fmt="%.10g")
-    return 0
+    d.request()  # bad parameters fail once, before any file is read
+    failed = 0
+    for path in args.paths:
+        try:
+            x = describe_many(path, [d], cache=not args.no_cache)[d.name]
+        except SpecdescError as exc:
+            print(f"specdesc: error: {exc}", file=sys.stderr)
+            failed += 1
+            continue
+        row = np.array2string(x, separator=" ", max_line_width=1 << 30, formatter={"float_kind": "{:.10g}".format})
+        print(row.strip("[]").strip() if len(args.paths) == 1 else f"{path}\t{row.strip('[]').strip()}")
+    return 2 if failed else 0
 
 
 def cmd_demo(args) -> int:
@@ -66,8 +80,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="specdesc", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("list", help="list every registered descriptor with its parameters").set_defaults(func=cmd_list)
-    p = sub.add_parser("describe", help="print one descriptor of one mesh file")
-    p.add_argument("path")
+    p = sub.add_parser("describe", help="print one descriptor of each mesh file")
+    p.add_argument("paths", nargs="+", metavar="FILE")
     p.add_argument("-d", "--descriptor", default="lesi")
     p.add_argument("-p", "--param", action="append", default=[], help="descriptor parameter NAME=VALUE (repeatable)")
     p.add_argument("--no-cache", action="store_true", help="do not read or write the spectrum cache")

@@ -146,3 +146,12 @@ def test_cli_describe_and_error(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "specdesc", "describe", str(tmp_path / "none.off")],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "none.off: file not found" in bad.stderr
+
+
+def test_cli_parameter_without_a_value_is_a_clear_error(tmp_path):
+    """The trial's finding: `-p n_eigs` (no '=') ended in a traceback."""
+    p = specdesc.write_mesh(specdesc.mesh.shapes.blob(1, seed=63), tmp_path / "b.off")
+    r = subprocess.run([sys.executable, "-m", "specdesc", "describe", str(p), "-d", "shapedna", "-p", "n_eigs"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "-p takes NAME=VALUE" in r.stderr and "'n_eigs'" in r.stderr
