@@ -1,0 +1,189 @@
+"""The bad-input corpus (tests/data/bad/, made by make_corpus.py there): every file's expected
+outcome, through the Python API, the command line and a folder-dataset run mixed with good meshes.
+
+An outcome is either an error, whose message must name the file and hold the fault, or a
+description, whose spectrum's cleaning report must say what cleaning did.
+"""
+
+import csv
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import specdesc
+from specdesc import SpecdescError
+from specdesc.mesh.shapes import blob
+
+ROOT = Path(__file__).resolve().parents[1]
+BAD = ROOT / "tests" / "data" / "bad"
+SMALL = {"n_eigs": 2}  # the corpus meshes have 3 to 12 vertices
+
+#: file -> (descriptor, parameters, "error" and a fault pattern | "ok" and the cleaning report's counts)
+CASES = {
+    "empty.off": ("lesi", SMALL, "error", "empty file"),
+    "header_only.off": ("lesi", SMALL, "error", "truncated: no vertex/face counts"),
+    "truncated.off": ("lesi", SMALL, "error", "truncated: header declares 8 faces, file has 3 face lines"),
+    "index_out_of_range.off": ("lesi", SMALL, "error", r"face 7 has vertex index 9 out of range \[0, 5\]"),
+    "negative_index.off": ("lesi", SMALL, "error", r"face 7 has vertex index -1 out of range"),
+    "nan.off": ("lesi", SMALL, "error", "1 vertices have NaN or infinite coordinates"),
+    "inf.obj": ("lesi", SMALL, "error", r"NaN or infinite coordinates \(first: vertex 5"),
+    "isolated_vertex.off": ("lesi", SMALL, "ok", {"unreferenced_verts": 1, "n_verts": 6}),
+    "duplicate_faces.off": ("lesi", SMALL, "ok", {"duplicate_faces": 1, "n_faces": 8}),
+    "repeated_index.off": ("lesi", SMALL, "ok", {"repeated_index_faces": 1, "n_faces": 8}),
+    "zero_area_face.off": ("shapedna", SMALL, "ok", {"zero_area_faces": 1, "unreferenced_verts": 1}),
+    "collinear.off": ("shapedna", SMALL, "error", "no valid face left after cleaning"),
+    "single_triangle.off": ("lesi", SMALL, "ok", {"n_verts": 3, "n_faces": 1}),
+    "nonmanifold_edge.off": ("lesi", SMALL, "ok", {"n_verts": 5, "n_faces": 3, "n_components": 1}),
+    "two_components.off": ("lesi", SMALL, "ok", {"n_components": 2, "n_verts": 12}),
+    "open_boundary.off": ("shapedna", SMALL, "ok", {"n_faces": 7, "n_components": 1}),
+    "quads.off": ("lesi", SMALL, "ok", {"n_verts": 8, "n_faces": 6}),
+    "mixed_polygons.off": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 6}),
+    "no_faces.off": ("lesi", SMALL, "error", "mesh has no faces"),
+    "no_faces.obj": ("lesi", SMALL, "error", "mesh has no faces"),
+    "no_faces.ply": ("lesi", SMALL, "error", "mesh has no faces"),
+    "textured.obj": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "binary_little_endian.ply": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "binary_big_endian.ply": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "off_text_named.obj": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "ply_text_named.off": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "not_a_mesh.off": ("lesi", SMALL, "error", "not an OFF file: line 1 starts with 'this'"),
+    "unknown_format.fbx": ("lesi", SMALL, "error", r"unknown mesh format '\.fbx'"),
+    "scale_1e8.off": ("lesi", SMALL, "ok", {"n_verts": 6}),
+    "scale_1e-8.off": ("lesi", SMALL, "ok", {"n_verts": 6}),
+    "too_few_vertices.off": ("lesi", {}, "error", r"asked for 33 nonzero eigenvalues \(\+1 zero modes\), but the "
+                                                  r"mesh has only 4 vertices"),
+    "soup_binary.stl": ("shapedna", SMALL, "ok", {"welded_verts": 18, "n_verts": 6, "n_components": 1}),
+    "soup_ascii.stl": ("shapedna", SMALL, "ok", {"welded_verts": 18, "n_verts": 6, "n_components": 1}),
+    "utf8_bom.off": ("lesi", SMALL, "ok", {"n_verts": 6}),
+    "latin1_comment.off": ("lesi", SMALL, "ok", {"n_verts": 6}),
+    "more_faces_than_declared.off": ("lesi", SMALL, "error", "declares 6 vertices and 7 faces, but 1 more lines"),
+    "binary_off.off": ("lesi", SMALL, "error", "binary OFF is not supported"),
+    "a_directory.off": ("lesi", SMALL, "error", "not a regular file"),
+    "missing.off": ("lesi", SMALL, "error", "file not found"),
+}
+OPERATOR = {"lesi": "graph", "shapedna": "cotangent"}
+
+
+def test_the_corpus_is_what_make_corpus_writes(tmp_path):
+    """The committed files are the generator's output (so the table describes them)."""
+    sys.path.insert(0, str(BAD))
+    try:
+        import make_corpus
+    finally:
+        sys.path.remove(str(BAD))
+    for name, content in make_corpus.corpus().items():
+        data = content.encode("utf-8") if isinstance(content, str) else content
+        assert (BAD / name).read_bytes() == data, name
+    on_disk = {p.name for p in BAD.iterdir() if p.name != "make_corpus.py" and p.name != "__pycache__"}
+    assert on_disk | {"missing.off"} == set(CASES)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_python_api(name):
+    descriptor, params, outcome, expect = CASES[name]
+    path = BAD / name
+    if outcome == "error":
+        with pytest.raises(SpecdescError) as ei:
+            specdesc.describe(path, descriptor, cache=False, **params)
+        assert str(path) in str(ei.value) and re.search(expect, str(ei.value)), str(ei.value)
+        return
+    x = specdesc.describe(path, descriptor, cache=False, **params)
+    assert x.shape == (params.get("n_eigs", 33),) and np.isfinite(x).all()
+    spec = specdesc.compute_spectrum(path, OPERATOR[descriptor], n_nonzero=2, cache=False)
+    assert {k: spec.cleaning[k] for k in expect} == expect
+
+
+def test_scale_is_only_a_scale():
+    """1e8 and 1e-8 copies of the same octahedron: LESI equal, Shape-DNA scaled by s^-2."""
+    ref = specdesc.describe(BAD / "utf8_bom.off", "shapedna", cache=False, n_eigs=5)
+    for name, s in (("scale_1e8.off", 1e8), ("scale_1e-8.off", 1e-8)):
+        np.testing.assert_allclose(specdesc.describe(BAD / name, "shapedna", cache=False, n_eigs=5), ref / s**2,
+                                   rtol=1e-9)
+        np.testing.assert_allclose(specdesc.describe(BAD / name, "lesi", cache=False, n_eigs=5),
+                                   specdesc.describe(BAD / "utf8_bom.off", "lesi", cache=False, n_eigs=5), atol=1e-9)
+
+
+def test_command_line_reports_every_file_and_describes_the_rest():
+    for descriptor in ("lesi", "shapedna"):
+        names = sorted(n for n, c in CASES.items() if c[0] == descriptor and c[1] == SMALL)
+        r = subprocess.run([sys.executable, "-m", "specdesc", "describe", *[str(BAD / n) for n in names],
+                            "-d", descriptor, "-p", "n_eigs=2", "--no-cache"], capture_output=True, text=True,
+                           timeout=300)
+        assert "Traceback" not in r.stderr, r.stderr[-3000:]
+        errors = [n for n in names if CASES[n][2] == "error"]
+        assert r.returncode == (2 if errors else 0)
+        described = {Path(line.split("\t")[0]).name for line in r.stdout.splitlines()}
+        assert described == {n for n in names if CASES[n][2] == "ok"}
+        for n in errors:
+            line = next(ln for ln in r.stderr.splitlines() if f"{BAD / n}:" in ln)
+            assert line.startswith("specdesc: error: ") and re.search(CASES[n][3], line), line
+
+
+def test_a_folder_run_mixing_the_corpus_with_good_meshes(tmp_path):
+    """Every bad file is reported in failures.csv with its stage and reason; the good meshes get
+    exactly the rows a run without the corpus gives them (two worker processes)."""
+    from hydra import compose, initialize_config_dir
+
+    from experiments.runner import run
+
+    names = sorted(n for n, c in CASES.items() if c[0] == "lesi" and c[1] == SMALL and n != "missing.off")
+    mixed, clean = tmp_path / "mixed", tmp_path / "clean"
+    rows = []
+    for folder in (mixed, clean):
+        folder.mkdir()
+    for i in range(6):
+        for folder in (mixed, clean):
+            specdesc.write_mesh(blob(2, seed=100 + i), folder / f"good{i}.off")
+        rows.append((f"good{i}.off", "good"))
+    for n in names:
+        dest = mixed / n
+        if (BAD / n).is_dir():
+            dest.mkdir()
+        else:
+            shutil.copy(BAD / n, dest)
+        rows.append((n, "bad"))
+    (mixed / "labels.csv").write_text("file,class\n" + "".join(f"{f},{c}\n" for f, c in rows))
+    (clean / "labels.csv").write_text("file,class\n" + "".join(f"{f},{c}\n" for f, c in rows if c == "good"))
+
+    def go(root, out):
+        with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=[
+                "dataset=folder", f"dataset.params.root={root}", "descriptor.params.n_eigs=2", "compute.n_jobs=2",
+                "compute.prefetch=[]", "task.figures=false", f"paths.cache={tmp_path / 'cache'}"])
+        return run(cfg, out)
+
+    m = go(mixed, tmp_path / "out_mixed")
+    errors = {n for n in names if CASES[n][2] == "error"}
+    assert m["n_shapes"] == 6 + len(names) - len(errors) and m["n_failed"] == len(errors)
+    with open(tmp_path / "out_mixed" / "failures.csv") as fh:
+        failures = {Path(r["name"]).name: r for r in csv.DictReader(fh)}
+    assert {n.rsplit(".", 1)[0] for n in errors} == set(failures)
+    for n in errors:
+        f = failures[n.rsplit(".", 1)[0]]
+        assert f["stage"] in ("load", "spectrum") and re.search(CASES[n][3], f["error"]), f
+    go(clean, tmp_path / "out_clean")
+    with np.load(tmp_path / "out_mixed" / "features.npz") as a, np.load(tmp_path / "out_clean" / "features.npz") as b:
+        good = [i for i, nm in enumerate(a["names"]) if str(nm).startswith("good")]
+        assert list(a["names"][good]) == list(b["names"])
+        np.testing.assert_array_equal(a["X"][good], b["X"])
+
+
+def test_a_run_in_which_every_shape_fails_exits_non_zero(tmp_path):
+    """The trial's finding: such a run exited 0 with empty metrics."""
+    for n in ("empty.off", "nan.off"):
+        shutil.copy(BAD / n, tmp_path / n)
+    (tmp_path / "labels.csv").write_text("file,class\nempty.off,a\nnan.off,b\n")
+    r = subprocess.run([sys.executable, "run.py", "dataset=folder", f"dataset.params.root={tmp_path}",
+                        f"paths.output={tmp_path / 'out'}", "compute.n_jobs=1"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode != 0
+    assert "every one of the 2 shapes of folder failed for lesi" in r.stderr + r.stdout
+    assert "empty file" in r.stderr + r.stdout
+    assert not list((tmp_path / "out").rglob("metrics.json")) or "NN" not in json.loads(
+        next((tmp_path / "out").rglob("metrics.json")).read_text())
