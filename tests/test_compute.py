@@ -113,3 +113,20 @@ def _folder(root, mesh):
     specdesc.write_mesh(mesh, root / "m.off")
     (root / "labels.csv").write_text("file,class\nm.off,a\n")
     return root
+
+
+def test_failure_lines_are_not_written_onto_the_progress_bar(folder_with_bad_shapes, capfd):
+    import logging
+    import sys
+
+    handler = logging.StreamHandler(sys.stderr)
+    logging.getLogger().addHandler(handler)
+    try:
+        compute_features(folder_with_bad_shapes, ["lesi"], cache=False, progress=True)
+    finally:
+        logging.getLogger().removeHandler(handler)
+    err = capfd.readouterr().err
+    assert "shape/s" in err  # the bar was drawn
+    for line in ("broken failed (*, load)", "tiny failed (lesi, spectrum)"):
+        at = err.index(line)
+        assert err[at - 1] in "\r\n", repr(err[max(0, at - 40) : at + 10])

@@ -81,3 +81,16 @@ def test_partial_eigenvectors_are_stored_and_served(tmp_path, solves):
     np.testing.assert_array_equal(hit.evecs, s.evecs[:, :4])
     compute_spectrum(m, "cotangent", n_nonzero=12, vectors=8, cache=cache)
     assert len(solves) == 2
+
+
+def test_a_corrupt_entry_is_reported_once_in_one_line(tmp_path, caplog):
+    """The trial's finding: each cache warning printed twice, with numpy's allow_pickle advice."""
+    m = blob(2, seed=16)
+    cache = SpectrumCache(tmp_path)
+    compute_spectrum(m, "graph", k=4, cache=cache)
+    entry = next(tmp_path.rglob("*.npz"))
+    entry.write_bytes(b"garbage")
+    with caplog.at_level("WARNING"):
+        compute_spectrum(m, "graph", k=4, cache=cache)
+    assert caplog.text.count("ignoring unreadable spectrum cache entry") == 1
+    assert "allow_pickle" not in caplog.text and "not an .npz archive" in caplog.text

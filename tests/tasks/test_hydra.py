@@ -174,3 +174,12 @@ def test_too_few_shapes_for_the_folds_is_refused_before_any_solve(tmp_path, solv
     with pytest.raises(SpecdescError, match=r"10-fold .* largest class of synthetic has 4 .*task\.n_splits=4"):
         run(cfg, tmp_path)
     assert solves == []
+
+
+def test_a_folder_or_mcgill_without_root_names_the_override():
+    """The trial's finding: the messages suggested dataset.root=..., which Hydra refuses, and began '???:'."""
+    for name in ("folder", "mcgill"):
+        with pytest.raises(SpecdescError) as ei:
+            dataset_from_cfg(cfg_with([f"dataset={name}"]))
+        msg = str(ei.value)
+        assert "dataset.params.root=" in msg and not msg.startswith("???") and "dataset.root=" not in msg
