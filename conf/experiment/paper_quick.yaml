@@ -1,5 +1,5 @@
 # @package _global_
-# The paper report's machinery on the synthetic dataset only, in seconds (a smoke test).
+# The paper report's machinery on the synthetic dataset only (about 40 s on 2 cores; a smoke test).
 defaults:
   - /dataset@task.datasets.synthetic: synthetic
   - override /task: paper
