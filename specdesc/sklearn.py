@@ -21,7 +21,7 @@ from sklearn.base import BaseEstimator, TransformerMixin
 
 from .compute import compute_features
 from .datasets.base import Dataset, ShapeRecord
-from .descriptors.base import DESCRIPTORS, Descriptor, build_descriptor
+from .descriptors.base import Descriptor, build_descriptor
 from .errors import SpecdescError
 from .mesh.core import Mesh
 from .spectrum.compute import as_mesh
@@ -128,4 +128,4 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         return True
 
 
-__all__ = ["DescriptorTransformer", "DESCRIPTORS"]
+__all__ = ["DescriptorTransformer"]

@@ -68,7 +68,7 @@ def compute_spectrum(
     Parameters
     ----------
     mesh : Mesh or path
-        A mesh, or a mesh file (OFF, PLY, OBJ).
+        A mesh, or a mesh file (OFF, PLY, OBJ, STL).
     operator : str, default "cotangent"
         A registered operator: "cotangent", "graph", "robust".
     k, n_nonzero : int
