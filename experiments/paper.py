@@ -116,14 +116,13 @@ def _refuse_single_groups(cfg: DictConfig) -> None:
 def _load_datasets(cfg: DictConfig, notes: list[str]) -> dict:
     """The task's datasets (``conf/dataset`` nodes under ``task.datasets``), plus McGill when
     ``task.mcgill_root`` is set; one that cannot be loaded is noted and skipped."""
-    nodes = cfg.task.get("datasets") or {}
-    makers = {name: (lambda node=node: dataset_from_cfg(cfg, node)) for name, node in nodes.items()}
-    if cfg.task.get("mcgill_root"):
-        makers["mcgill"] = lambda: build_dataset("mcgill", root=cfg.task.mcgill_root)
+    nodes = dict(cfg.task.get("datasets") or {})
+    names = list(nodes) + (["mcgill"] if cfg.task.get("mcgill_root") else [])
     out = {}
-    for dname, make in makers.items():
+    for dname in names:
         try:
-            out[dname] = make()
+            out[dname] = (dataset_from_cfg(cfg, nodes[dname]) if dname in nodes
+                          else build_dataset("mcgill", root=cfg.task.mcgill_root))
         except SpecdescError as exc:
             notes.append(f"{dname} skipped: {exc}")
             log.warning("%s skipped: %s", dname, exc)
