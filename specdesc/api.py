@@ -11,17 +11,17 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from .descriptors.base import Descriptor, build_descriptor, descriptor_labels
-from .spectrum.compute import CacheArg, as_mesh
+from .spectrum.compute import CacheArg, as_shape
 from .spectrum.request import solve_requests
 
 
 def describe(mesh_or_path, descriptor: str | Descriptor = "lesi", *, cache: CacheArg = True,
              check: bool = False, **params: Any) -> np.ndarray:
-    """One descriptor of one mesh or file.
+    """One descriptor of one mesh, point cloud or file.
 
     Parameters
     ----------
-    mesh_or_path : Mesh or path
+    mesh_or_path : Mesh, PointCloud or path
     descriptor : str or Descriptor, default "lesi"
         A registry name (``specdesc.DESCRIPTORS.names()``) or an instance.
     cache : bool, path or SpectrumCache, default True
@@ -47,7 +47,7 @@ def describe(mesh_or_path, descriptor: str | Descriptor = "lesi", *, cache: Cach
 
 def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mapping[str, str | Descriptor], *,
                   cache: CacheArg = True, check: bool = False) -> "OrderedDict[str, np.ndarray]":
-    """Several descriptors of one mesh, each operator solved once.
+    """Several descriptors of one mesh or point cloud, each operator solved once.
 
     Descriptors reading the same operator with the same parameters share one eigen-solve, sized
     for the most eigenpairs any of them needs (with eigenvectors if any needs them).
@@ -63,6 +63,6 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     """
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
-    mesh = as_mesh(mesh_or_path)
+    mesh = as_shape(mesh_or_path)
     spectra = solve_requests(mesh, requests, cache=cache, check=check)
     return OrderedDict((label, d(spec)) for (label, d), spec in zip(items, spectra))

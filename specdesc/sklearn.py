@@ -24,32 +24,33 @@ from .datasets.base import Dataset, ShapeRecord
 from .descriptors.base import Descriptor, build_descriptor
 from .errors import SpecdescError
 from .mesh.core import Mesh
-from .spectrum.compute import as_mesh
+from .mesh.pointcloud import PointCloud
+from .spectrum.compute import as_shape
 
 #: the transformer's own parameters; every other one belongs to the descriptor
 OWN = ("descriptor", "cache", "check", "n_jobs")
 
 
 class _Shapes(Dataset):
-    """The shapes of one ``transform`` call (paths or Mesh objects) as a dataset."""
+    """The shapes of one ``transform`` call (paths, Mesh or PointCloud objects) as a dataset."""
 
     def __init__(self, shapes):
         super().__init__()
         self.name = "shapes"
         self._meshes = {}
         for i, s in enumerate(shapes):
-            if isinstance(s, Mesh):
+            if isinstance(s, (Mesh, PointCloud)):
                 self._meshes[str(i)] = s
                 self._records.append(ShapeRecord(str(i), "", None))
             else:
                 self._records.append(ShapeRecord(str(i), "", str(s)))
 
-    def load(self, record: ShapeRecord) -> Mesh:
-        return self._meshes[record.name] if record.path is None else as_mesh(record.path)
+    def load(self, record: ShapeRecord) -> Mesh | PointCloud:
+        return self._meshes[record.name] if record.path is None else as_shape(record.path)
 
 
 class DescriptorTransformer(TransformerMixin, BaseEstimator):
-    """Map a list of mesh files (or Mesh objects) to their descriptor matrix ``(n_shapes, d)``.
+    """Map a list of shape files (or Mesh / PointCloud objects) to their descriptor matrix ``(n_shapes, d)``.
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """Dataset records and the dataset registry.
 
-A dataset yields :class:`ShapeRecord` objects ``(name, label, path)`` and loads one mesh at a time
-on demand (:meth:`Dataset.load`); it never holds every mesh in memory.
+A dataset yields :class:`ShapeRecord` objects ``(name, label, path)`` and loads one shape (a mesh or
+a point cloud) at a time on demand (:meth:`Dataset.load`); it never holds every shape in memory.
 """
 
 from __future__ import annotations
@@ -13,7 +13,8 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
-from ..mesh.io import read_mesh
+from ..mesh.io import read_shape
+from ..mesh.pointcloud import PointCloud
 from ..registry import Registry
 
 DATASETS = Registry("dataset", entry_point_group="specdesc.datasets")
@@ -78,11 +79,12 @@ class Dataset:
         keep = set(wanted)
         self._records = [r for r in self._records if r.label in keep]
 
-    def load(self, record: ShapeRecord) -> Mesh:
-        """The mesh of one record (read from its file)."""
+    def load(self, record: ShapeRecord) -> Mesh | PointCloud:
+        """The shape of one record, read from its file (:func:`specdesc.read_shape`: a mesh, or a point
+        cloud when the file has no faces)."""
         if record.path is None:
             raise SpecdescError(f"record {record.name!r} has no file and {type(self).__name__} cannot generate it")
-        return read_mesh(record.path)
+        return read_shape(record.path)
 
     def subset(self, n_per_class: int | None = None, classes: list[str] | None = None) -> "Dataset":
         """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default)."""
@@ -111,7 +113,7 @@ class _Subset(Dataset):
         self.parent = parent
         self.name = parent.name
 
-    def load(self, record: ShapeRecord) -> Mesh:
+    def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         return self.parent.load(record)
 
 

@@ -1,4 +1,5 @@
-"""Any folder of meshes, labelled by ``labels.csv`` (file,class) or by one subfolder per class."""
+"""Any folder of meshes or point clouds, labelled by ``labels.csv`` (file,class) or by one subfolder
+per class."""
 
 from __future__ import annotations
 
@@ -10,6 +11,10 @@ from pathlib import Path
 
 from ..errors import SpecdescError
 from ..mesh.io import SUPPORTED
+
+#: files read as shapes in the subfolder layout: the mesh formats, and the point-cloud formats
+#: but ``.txt`` (a folder's notes are .txt too; list .txt files in labels.csv, or in extensions)
+EXTENSIONS = SUPPORTED + (".xyz", ".pts")
 from .base import Dataset, ShapeRecord, register_dataset
 
 log = logging.getLogger(__name__)
@@ -33,24 +38,24 @@ def read_labels_csv(path: Path) -> list[tuple[str, str]]:
 
 @register_dataset("folder")
 class FolderDataset(Dataset):
-    """Meshes in a directory.
+    """Meshes or point clouds in a directory (a file without faces is read as a point cloud).
 
     Labels come from ``labels.csv`` in ``root`` when it exists (paths relative to ``root``), else
-    from the name of each mesh's parent folder (one subfolder per class, searched recursively).
+    from the name of each file's parent folder (one subfolder per class, searched recursively).
 
     Parameters
     ----------
     root : path
     labels : str, default "labels.csv"
-    extensions : tuple of str, default (".off", ".ply", ".obj", ".stl")
-        Files read as meshes in the subfolder layout (the others are counted in the log).
+    extensions : tuple of str, default (".off", ".ply", ".obj", ".stl", ".xyz", ".pts")
+        Files read as shapes in the subfolder layout (the others are counted in the log).
     classes : list of str, optional
         Keep only these classes (see :meth:`Dataset.keep_classes`).
     """
 
-    description = "any directory of meshes with labels.csv (file,class) or one subfolder per class"
+    description = "any directory of meshes or point clouds with labels.csv (file,class) or one subfolder per class"
 
-    def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=SUPPORTED,
+    def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=EXTENSIONS,
                  classes: list[str] | None = None):
         super().__init__()
         if root is None:
@@ -70,14 +75,14 @@ class FolderDataset(Dataset):
             files = sorted(p for p in every if p.suffix.lower() in exts)
             skipped = Counter(p.suffix.lower() or p.name for p in every if p.suffix.lower() not in exts)
             if skipped:
-                log.info("%s: %d files are not read as meshes (%s)", self.root, sum(skipped.values()),
+                log.info("%s: %d files are not read as shapes (%s)", self.root, sum(skipped.values()),
                          ", ".join(f"{k}: {v}" for k, v in sorted(skipped.items())))
             for p in files:
                 if p.parent == self.root:
                     raise SpecdescError(f"{p.name} is not in a class subfolder and there is no {labels}", str(self.root))
                 self._records.append(ShapeRecord(str(p.relative_to(self.root).with_suffix("")), self.class_of(p), str(p)))
         if not self._records:
-            raise SpecdescError(f"no meshes ({', '.join(exts)}) found", str(self.root))
+            raise SpecdescError(f"no shapes ({', '.join(exts)}) found", str(self.root))
         self.keep_classes(classes)
 
     def class_of(self, path: Path) -> str:

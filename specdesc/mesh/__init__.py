@@ -1,6 +1,9 @@
-"""Meshes: the immutable Mesh, file I/O, cleaning, and generated test shapes."""
+"""Shapes: the immutable Mesh and PointCloud, file I/O, cleaning, sampling, and generated test shapes."""
 
 from .core import Mesh
-from .io import read_mesh, write_mesh
+from .io import read_mesh, read_shape, write_mesh, write_points, write_shape
+from .pointcloud import PointCloud
+from .sampling import sample_points
 
-__all__ = ["Mesh", "read_mesh", "write_mesh"]
+__all__ = ["Mesh", "PointCloud", "read_mesh", "read_shape", "sample_points", "write_mesh", "write_points",
+           "write_shape"]

@@ -12,7 +12,8 @@ The steps, in order:
    most likely an unwelded soup (four or more, with fewer than
    :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces each).
 
-Each step is counted in a :class:`CleanReport`; nothing is silently changed.
+Each step is counted in a :class:`CleanReport`; nothing is silently changed. A point cloud's cleaning
+(:func:`clean_points`) merges exact duplicate points, counted in the same report.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from .core import Mesh, unique_rows
+from .pointcloud import PointCloud
 
 log = logging.getLogger(__name__)
 
@@ -54,7 +56,11 @@ class CleanReport:
     unreferenced_verts : int
         Vertices removed because no face uses them (isolated vertices included).
     n_components : int
-        Connected components of the cleaned mesh's edge graph.
+        Connected components of the cleaned mesh's edge graph (of a point cloud: of the operator's
+        neighbourhood graph, filled in when the operator is built).
+    kind : {"mesh", "pointcloud"}
+    duplicate_points : int
+        Points of a point cloud merged into an earlier one at exactly the same position.
     vertex_map : (n_verts_in,) int array
         New index of each input vertex, -1 where removed.
     """
@@ -70,23 +76,27 @@ class CleanReport:
     zero_area_faces: int = 0
     unreferenced_verts: int = 0
     n_components: int = 1
+    kind: str = "mesh"
+    duplicate_points: int = 0
     vertex_map: np.ndarray = field(default=None, repr=False, compare=False)
 
     @property
     def changed(self) -> bool:
         return bool(self.welded_verts or self.repeated_index_faces or self.duplicate_faces or self.zero_area_faces
-                    or self.unreferenced_verts)
+                    or self.unreferenced_verts or self.duplicate_points)
 
     @property
     def suspicious_components(self) -> bool:
         """At least :data:`SUSPICIOUS_MIN_COMPONENTS` components, more than one per
         :data:`SUSPICIOUS_FACES_PER_COMPONENT` faces."""
-        return (self.n_components >= SUSPICIOUS_MIN_COMPONENTS
+        return (self.kind == "mesh" and self.n_components >= SUSPICIOUS_MIN_COMPONENTS
                 and self.n_components * SUSPICIOUS_FACES_PER_COMPONENT > self.n_faces)
 
     def messages(self) -> list[str]:
         """One line per step that changed something, plus the component count when above one."""
         out = []
+        if self.duplicate_points:
+            out.append(f"merged {self.duplicate_points} duplicate points")
         if self.welded_verts:
             out.append(f"welded {self.welded_verts} vertices at the position of another")
         if self.repeated_index_faces:
@@ -117,6 +127,8 @@ class CleanReport:
             "zero_area_faces": self.zero_area_faces,
             "unreferenced_verts": self.unreferenced_verts,
             "n_components": self.n_components,
+            "kind": self.kind,
+            "duplicate_points": self.duplicate_points,
         }
 
     def __str__(self) -> str:
@@ -253,3 +265,38 @@ def weld_targets(verts: np.ndarray, tolerance: float = 0.0) -> np.ndarray:
     lowest = np.full(label.max() + 1, n, dtype=np.int64)
     np.minimum.at(lowest, label, np.arange(n))
     return lowest[label]
+
+
+def clean_points(cloud: PointCloud) -> tuple[PointCloud, CleanReport]:
+    """Merge the exact duplicates of a point cloud (the first of each position kept, with its normal).
+
+    Duplicates would be neighbours at distance zero: a heat weight of one that says nothing of the
+    surface, and a zero-area cell in the robust Laplacian. NaN/inf points never get here (a
+    :class:`PointCloud` refuses them, naming its file).
+
+    Returns
+    -------
+    (PointCloud, CleanReport)
+        The cleaned cloud (the input object itself when nothing changed) and the report; its
+        ``n_components`` is 1 until an operator's graph counts them.
+    """
+    n0 = cloud.n_points
+    target = weld_targets(cloud.points)
+    first = target == np.arange(n0)
+    n_dup = int(n0 - first.sum())
+    out = cloud if not n_dup else cloud.select(first)
+    vmap = np.full(n0, -1, dtype=np.int64)
+    vmap[first] = np.arange(int(first.sum()))
+    vmap = vmap[target]
+    rep = CleanReport(source=cloud.name, n_verts_in=n0, n_faces_in=0, n_verts=out.n_points, n_faces=0,
+                      kind="pointcloud", duplicate_points=n_dup, vertex_map=vmap)
+    if n_dup:
+        log.info("%s", rep)
+    return out, rep
+
+
+def clean_shape(shape, *, drop_zero_area: bool = False) -> tuple:
+    """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud."""
+    if isinstance(shape, PointCloud):
+        return clean_points(shape)
+    return clean_mesh(shape, drop_zero_area=drop_zero_area)

@@ -40,6 +40,8 @@ class Mesh:
         index out of range; the message names ``name`` and the fault.
     """
 
+    kind = "mesh"
+
     def __init__(self, verts: np.ndarray, faces, *, name: str | None = None):
         self.name = name
         src = name or "mesh"

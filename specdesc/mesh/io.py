@@ -1,4 +1,5 @@
-"""Reading and writing meshes, keeping polygon faces: OFF, OBJ and STL (own readers), PLY (plyfile).
+"""Reading and writing shapes: meshes keeping polygon faces (OFF, OBJ and STL by own readers, PLY
+by plyfile) and point clouds (the same formats without faces, and XYZ / PTS / TXT columns).
 
 plyfile reads PLY (ASCII and binary) robustly with its face lists. meshio was tried and left: its
 OFF reader accepts triangles only, its PLY reader loops forever on a header cut short, and its OBJ
@@ -10,12 +11,16 @@ every facet with its own corners: cleaning welds it.
 The format is read off the file's first bytes where they say it (``ply``, ``OFF`` and its
 variants), else off the suffix; a UTF-8 byte-order mark is skipped, and bytes that are not UTF-8
 in a comment do not make a text file "binary".
+
+:func:`read_mesh` always returns a :class:`Mesh` and refuses a file without faces;
+:func:`read_shape` returns a :class:`PointCloud` for one.
 """
 
 from __future__ import annotations
 
 import io
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -23,11 +28,19 @@ import numpy as np
 
 from ..errors import SpecdescError
 from .core import Mesh
+from .pointcloud import PointCloud
 
 SUPPORTED = (".off", ".ply", ".obj", ".stl")
+#: formats that only hold points: whitespace (or comma) separated columns x y z [nx ny nz]
+POINT_FORMATS = (".xyz", ".pts", ".txt")
+#: every format :func:`read_shape` reads
+SHAPE_FORMATS = SUPPORTED + POINT_FORMATS
 WRITABLE = (".off", ".ply", ".obj")
+WRITABLE_POINTS = (".xyz", ".ply", ".off")
 
 PathLike = str | os.PathLike
+
+NO_FACES_HINT = "(a point cloud? specdesc.read_shape reads it as one)"
 
 
 def read_mesh(path: PathLike) -> Mesh:
@@ -47,19 +60,49 @@ def read_mesh(path: PathLike) -> Mesh:
     ------
     SpecdescError
         The file is missing, of an unknown format, malformed (truncated, non-numeric, a face index
-        out of range), has NaN/inf coordinates or no faces. The message names the file.
+        out of range), has NaN/inf coordinates or no faces (the message then says that
+        :func:`read_shape` reads it as a point cloud). The message names the file.
     """
+    p, ext = _format(path, SUPPORTED)
+    if ext in POINT_FORMATS:
+        raise SpecdescError(f"{ext} files hold points, not a mesh {NO_FACES_HINT}", str(p))
+    verts, faces, _ = _READERS[ext](p)
+    if faces is None:
+        raise SpecdescError(f"mesh has no faces {NO_FACES_HINT}", str(p))
+    return Mesh(verts, faces, name=str(p))
+
+
+def read_shape(path: PathLike) -> Mesh | PointCloud:
+    """Read a mesh, or a point cloud when the file has no faces.
+
+    Meshes: OFF, PLY, OBJ, STL. Point clouds: PLY with a vertex element and no faces (``nx ny nz``
+    read as normals), OFF/NOFF or OBJ without faces (OBJ's ``vn`` lines are the normals when there
+    is one per vertex), and XYZ / PTS / TXT text columns ``x y z [nx ny nz]``, separated by
+    whitespace or commas, ``#`` or ``//`` comments, an optional first line holding the point count
+    (a PTS's ``x y z intensity [r g b]`` columns keep the points only).
+
+    Raises
+    ------
+    SpecdescError
+        As :func:`read_mesh`; the message names the file and the fault.
+    """
+    p, ext = _format(path, SHAPE_FORMATS)
+    verts, faces, normals = _READERS[ext](p)
+    if faces is None:
+        return PointCloud(verts, normals, name=str(p))
+    return Mesh(verts, faces, name=str(p))
+
+
+def _format(path: PathLike, supported) -> tuple[Path, str]:
     p = Path(path)
     src = str(p)
     if not p.is_file():
         raise SpecdescError("file not found" if not p.exists() else "not a regular file", src)
-    readers = {".off": _read_off, ".ply": _read_ply, ".obj": _read_obj, ".stl": _read_stl}
     ext = _sniff(p) or p.suffix.lower()
-    if ext not in readers:
-        raise SpecdescError(f"unknown mesh format {p.suffix.lower() or '(no suffix)'!r}; supported: "
-                            f"{', '.join(SUPPORTED)}", src)
-    verts, faces = readers[ext](p)
-    return Mesh(verts, faces, name=src)
+    if ext not in _READERS:
+        raise SpecdescError(f"unknown {'shape' if supported is SHAPE_FORMATS else 'mesh'} format "
+                            f"{p.suffix.lower() or '(no suffix)'!r}; supported: {', '.join(supported)}", src)
+    return p, ext
 
 
 def _sniff(p: Path) -> str | None:
@@ -105,12 +148,13 @@ def write_mesh(mesh: Mesh, path: PathLike) -> Path:
     return p
 
 
-def _read_off(p: Path) -> tuple[np.ndarray, list]:
+def _read_off(p: Path):  # noqa: C901 (one pass over the lines, one message per fault)
+    """OFF and its variants: (verts, faces or None when there are none, normals of an NOFF or None)."""
     src = str(p)
     text = _text(p, "OFF")
     fast = _read_off_uniform(text)
     if fast is not None:
-        return fast
+        return (*fast, None)
     # (line number, tokens) of every non-empty line, comments removed
     lines: list[tuple[int, list[str]]] = []
     for no, raw in enumerate(text.splitlines(), start=1):
@@ -151,7 +195,7 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
         raise SpecdescError(f"line {extra[0][0]}: the header declares {n_verts} vertices and {n_faces} faces, "
                             f"but {len(extra)} more lines follow them", src)
     try:
-        verts = np.array([t[:3] for _, t in vlines], dtype=np.float64)
+        verts = np.array([t[:3] for _, t in vlines] or np.zeros((0, 3)), dtype=np.float64)
     except ValueError:
         for no, t in vlines:
             if len(t) < 3:
@@ -180,11 +224,17 @@ def _read_off(p: Path) -> tuple[np.ndarray, list]:
             )
         faces.append(idx)
     if n_faces == 0:
-        raise SpecdescError("mesh has no faces", src)
+        normals = None
+        if "N" in kw[:-3] and vlines and all(len(t) >= 6 for _, t in vlines):
+            try:
+                normals = np.array([t[3:6] for _, t in vlines], dtype=np.float64)
+            except ValueError:
+                raise SpecdescError("NOFF: vertex normals are not numbers", src) from None
+        return verts, None, normals
     # uniform faces: hand Mesh a 2-D array (fast path)
     if all(len(f) == len(faces[0]) for f in faces):
-        return verts, np.asarray(faces, dtype=np.int64)
-    return verts, faces
+        return verts, np.asarray(faces, dtype=np.int64), None
+    return verts, faces, None
 
 
 def _read_off_uniform(text: str):
@@ -229,7 +279,7 @@ def _read_off_uniform(text: str):
     return verts, faces[:, 1:]
 
 
-def _read_ply(p: Path) -> tuple[np.ndarray, list]:
+def _read_ply(p: Path):
     import plyfile
 
     src = str(p)
@@ -243,16 +293,20 @@ def _read_ply(p: Path) -> tuple[np.ndarray, list]:
         raise SpecdescError(f"cannot read PLY: {type(exc).__name__}: {exc}", src) from None
     names = [e.name for e in ply.elements]
     if "face" not in names or ply["face"].count == 0:
-        raise SpecdescError("mesh has no faces", src)
+        normals = None
+        if {"nx", "ny", "nz"} <= set(v.dtype.names):
+            normals = np.column_stack([v["nx"], v["ny"], v["nz"]]).astype(np.float64)
+        return verts, None, normals
     fd = ply["face"].data
     prop = next((n for n in ("vertex_indices", "vertex_index") if n in fd.dtype.names), None)
     if prop is None:
         raise SpecdescError(f"PLY faces have no vertex_indices property (have: {', '.join(fd.dtype.names)})", src)
-    return verts, [np.asarray(f, dtype=np.int64) for f in fd[prop]]
+    return verts, [np.asarray(f, dtype=np.int64) for f in fd[prop]], None
 
 
-def _read_obj(p: Path) -> tuple[np.ndarray, list]:
+def _read_obj(p: Path):
     """Wavefront OBJ: ``v x y z [w]`` and ``f i[/t][/n] ...`` lines; negative indices count back.
+    Without ``f`` lines it is a point cloud, its ``vn`` lines the normals when one per vertex.
 
     Texture, normal, group and material lines are ignored (meshio's OBJ reader rejects files whose
     texture-coordinate count differs from the vertex count, which is most textured OBJs).
@@ -260,12 +314,15 @@ def _read_obj(p: Path) -> tuple[np.ndarray, list]:
     src = str(p)
     text = _text(p, "OBJ")
     verts: list[list[str]] = []
+    vnormals: list[list[str]] = []
     faces: list[list[int]] = []
     for no, raw in enumerate(text.splitlines(), start=1):
         t = raw.split("#", 1)[0].split()
         if not t:
             continue
-        if t[0] == "v":
+        if t[0] == "vn" and len(t) >= 4:
+            vnormals.append(t[1:4])
+        elif t[0] == "v":
             if len(t) < 4:
                 raise SpecdescError(f"line {no}: a vertex needs 3 coordinates, got {raw.strip()!r}", src)
             verts.append(t[1:4])
@@ -285,11 +342,17 @@ def _read_obj(p: Path) -> tuple[np.ndarray, list]:
     except ValueError:
         raise SpecdescError("vertex coordinates are not numbers", src) from None
     if not faces:
-        raise SpecdescError("mesh has no faces", src)
-    return v, faces
+        normals = None
+        if vnormals and len(vnormals) == len(v):
+            try:
+                normals = np.array(vnormals, dtype=np.float64)
+            except ValueError:
+                raise SpecdescError("vertex normals (vn) are not numbers", src) from None
+        return v, None, normals
+    return v, faces, None
 
 
-def _read_stl(p: Path) -> tuple[np.ndarray, np.ndarray]:
+def _read_stl(p: Path):
     """STL, binary (80-byte header, a count, 50-byte facets) or ASCII (``facet ... vertex x y z``)."""
     src = str(p)
     raw = p.read_bytes()
@@ -300,7 +363,7 @@ def _read_stl(p: Path) -> tuple[np.ndarray, np.ndarray]:
             tri = np.frombuffer(raw, dtype=rec, count=n, offset=84)["v"].astype(np.float64)
             if n == 0:
                 raise SpecdescError("mesh has no faces (binary STL with 0 facets)", src)
-            return tri.reshape(-1, 3), np.arange(3 * n).reshape(-1, 3)
+            return tri.reshape(-1, 3), np.arange(3 * n).reshape(-1, 3), None
     text = raw.removeprefix(b"\xef\xbb\xbf").decode("utf-8", errors="replace")
     tokens = text.split()
     if not tokens or tokens[0].lower() != "solid":
@@ -318,7 +381,90 @@ def _read_stl(p: Path) -> tuple[np.ndarray, np.ndarray]:
         raise SpecdescError("mesh has no faces (ASCII STL without facets)", src)
     if len(coords) % 3:
         raise SpecdescError(f"ASCII STL: {len(coords)} vertices is not three per facet", src)
-    return np.array(coords), np.arange(len(coords)).reshape(-1, 3)
+    return np.array(coords), np.arange(len(coords)).reshape(-1, 3), None
+
+
+_SEP = re.compile(r"[\s,;]+")
+
+
+def _read_xyz(p: Path):
+    """Point columns: ``x y z`` or ``x y z nx ny nz`` per line (a PTS may add intensity and colour)."""
+    src = str(p)
+    text = _text(p, "point")
+    rows: list[tuple[int, list[str]]] = []
+    for no, raw in enumerate(text.splitlines(), start=1):
+        body = raw.split("#", 1)[0].split("//", 1)[0].strip()
+        if body:
+            rows.append((no, [t for t in _SEP.split(body) if t]))
+    if not rows:
+        raise SpecdescError("point cloud has no points (empty file)", src)
+    declared = None
+    if len(rows[0][1]) == 1:  # a count line
+        try:
+            declared = int(rows[0][1][0])
+        except ValueError:
+            raise SpecdescError(f"line {rows[0][0]}: expected a point count or 'x y z', got {rows[0][1][0]!r}",
+                                src) from None
+        rows = rows[1:]
+        if declared != len(rows):
+            raise SpecdescError(f"the first line declares {declared} points, the file has {len(rows)} point lines",
+                                src)
+        if not rows:
+            raise SpecdescError("point cloud has no points", src)
+    ncol = len(rows[0][1])
+    pts = p.suffix.lower() == ".pts"
+    allowed = (3, 4, 6, 7) if pts else (3, 6)
+    if ncol not in allowed:
+        raise SpecdescError(f"line {rows[0][0]}: expected {' or '.join(map(str, allowed))} columns "
+                            f"(x y z{' [intensity] [r g b]' if pts else ' [nx ny nz]'}), got {ncol}", src)
+    for no, t in rows:
+        if len(t) != ncol:
+            raise SpecdescError(f"line {no}: {len(t)} columns, the first point line has {ncol}", src)
+    try:
+        a = np.array([t for _, t in rows], dtype=np.float64)
+    except ValueError:
+        for no, t in rows:
+            try:
+                [float(x) for x in t]
+            except ValueError:
+                raise SpecdescError(f"line {no}: not numbers: {' '.join(t)!r}", src) from None
+        raise  # pragma: no cover
+    normals = a[:, 3:6] if ncol == 6 and not pts else None
+    return a[:, :3], None, normals
+
+
+_READERS = {".off": _read_off, ".ply": _read_ply, ".obj": _read_obj, ".stl": _read_stl,
+            ".xyz": _read_xyz, ".pts": _read_xyz, ".txt": _read_xyz}
+
+
+def write_points(cloud: PointCloud, path: PathLike) -> Path:
+    """Write a point cloud as XYZ (``x y z [nx ny nz]`` lines), PLY (binary, vertex element only) or
+    OFF (no faces). Returns the path."""
+    p = Path(path)
+    ext = p.suffix.lower()
+    if ext not in WRITABLE_POINTS:
+        raise SpecdescError(f"cannot write point-cloud format {ext!r}; writable: {', '.join(WRITABLE_POINTS)}", str(p))
+    cols = cloud.points if cloud.normals is None else np.column_stack([cloud.points, cloud.normals])
+    out = io.StringIO()
+    if ext == ".ply":
+        import plyfile
+
+        names = ["x", "y", "z"] + ([] if cloud.normals is None else ["nx", "ny", "nz"])
+        v = np.empty(cloud.n_points, dtype=[(n, "f8") for n in names])
+        for j, n in enumerate(names):
+            v[n] = cols[:, j]
+        plyfile.PlyData([plyfile.PlyElement.describe(v, "vertex")], text=False).write(str(p))
+        return p
+    if ext == ".off":
+        out.write(f"{'N' if cloud.normals is not None else ''}OFF\n{cloud.n_points} 0 0\n")
+    np.savetxt(out, cols, fmt="%.17g")
+    p.write_text(out.getvalue())
+    return p
+
+
+def write_shape(shape: Mesh | PointCloud, path: PathLike) -> Path:
+    """:func:`write_mesh` or :func:`write_points`, by the kind of shape."""
+    return write_points(shape, path) if isinstance(shape, PointCloud) else write_mesh(shape, path)
 
 
 def _face_lists(mesh: Mesh) -> list[np.ndarray]:

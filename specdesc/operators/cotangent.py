@@ -15,9 +15,12 @@ MASS_TYPES = {
 }
 
 
-@register_operator("cotangent", drop_zero_area=True)
+@register_operator("cotangent", drop_zero_area=True, instead={"pointcloud": "robust"})
 def cotangent(mesh, *, mass: str = "voronoi"):
     """Cotangent stiffness and mass of a triangle mesh (polygons are fan-triangulated).
+
+    Meshes only: cotangent weights need triangles, so a point cloud is refused before any work,
+    the refusal naming ``robust``, whose point-cloud Laplacian gives the same kind of spectrum.
 
     Parameters
     ----------

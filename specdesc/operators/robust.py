@@ -1,9 +1,11 @@
-"""The intrinsic-Delaunay ("robust") Laplacian of Sharp & Crane (2020)."""
+"""The "robust" Laplacians of Sharp & Crane (2020): intrinsic Delaunay on meshes, the tufted cover
+on point clouds."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..errors import SpecdescError
 from . import register_operator
 
 
@@ -31,4 +33,41 @@ def robust(mesh, *, mollify_factor: float = 1e-5):
     L, M = rl.mesh_laplacian(
         np.ascontiguousarray(mesh.verts), np.ascontiguousarray(mesh.triangles), mollify_factor=mollify_factor
     )
+    return L, M
+
+
+@register_operator("robust", kind="pointcloud")
+def robust_points(cloud, *, mollify_factor: float = 1e-5, n_neighbors: int = 30):
+    """The point-cloud Laplacian of Sharp & Crane (2020): a local Delaunay triangulation of each
+    point's neighbours in its tangent plane, the tufted cover of their union, its intrinsic
+    Delaunay Laplacian and lumped mass (which sums to about the surface's area).
+
+    Parameters
+    ----------
+    cloud : PointCloud
+    mollify_factor : float, default 1e-5
+    n_neighbors : int, default 30
+        Neighbours of each point whose tangent-plane triangulation it takes part in.
+
+    Raises
+    ------
+    SpecdescError
+        Fewer than ``n_neighbors + 1`` points, or collinear points (a line has no tangent plane;
+        the ``graph`` operator takes a curve), before the C++ code would stop on them.
+    """
+    import robust_laplacian as rl
+
+    if isinstance(n_neighbors, bool) or not isinstance(n_neighbors, (int, np.integer)) or n_neighbors < 2:
+        raise SpecdescError(f"n_neighbors must be an integer >= 2, got {n_neighbors!r}", cloud.name)
+    if cloud.n_points <= n_neighbors:
+        raise SpecdescError(f"{cloud.n_points} points: the robust point-cloud Laplacian with n_neighbors="
+                            f"{n_neighbors} needs at least {n_neighbors + 1}", cloud.name)
+    if cloud.affine_rank() < 2:
+        raise SpecdescError("the points are collinear: a line has no tangent plane, so the robust point-cloud "
+                            "Laplacian cannot be built (the graph operator takes a curve)", cloud.name)
+    try:
+        L, M = rl.point_cloud_laplacian(np.ascontiguousarray(cloud.points), mollify_factor=mollify_factor,
+                                        n_neighbors=int(n_neighbors))
+    except RuntimeError as exc:  # geometry-central's asserts
+        raise SpecdescError(f"robust-laplacian could not build the point-cloud Laplacian: {exc}", cloud.name) from None
     return L, M

@@ -12,7 +12,7 @@ from ..errors import SpecdescError
 
 @dataclass(frozen=True, eq=False)
 class Spectrum:
-    """Eigenvalues (and optionally eigenvectors) of one operator on one (cleaned) mesh.
+    """Eigenvalues (and optionally eigenvectors) of one operator on one (cleaned) mesh or point cloud.
 
     Attributes
     ----------
@@ -23,13 +23,14 @@ class Spectrum:
     mass : (n_verts,) float64
         Row sums of the mass matrix B (its diagonal for a lumped mass; the degrees for the graph).
     n_components : int
-        Connected components of the cleaned mesh.
+        Connected components of the cleaned mesh (of a point cloud: of the operator's graph).
     area : float
-        Surface area of the cleaned mesh.
+        Surface area of the cleaned mesh; of a point cloud, the sum of an area mass (NaN for the
+        graph operator's degrees).
     volume : float
-        Enclosed volume when the cleaned mesh is closed, else NaN.
+        Enclosed volume when the cleaned mesh is closed, else NaN (always for a point cloud).
     n_verts : int
-        Vertices of the cleaned mesh (the size of the eigenproblem).
+        Vertices of the cleaned mesh, points of the cleaned cloud (the size of the eigenproblem).
     operator : str
     params : dict
         The operator's parameters, defaults filled in.

@@ -79,10 +79,15 @@ class SpectrumRequest:
         return self.operator, json.dumps(self.params, default=repr)
 
     def matches(self, spectrum) -> bool:
-        """Whether ``spectrum`` is of this request's operator and, where it records them, parameters."""
+        """Whether ``spectrum`` is of this request's operator and, where it records them, parameters.
+
+        A spectrum records the parameters of its kind of shape only (a mesh's graph spectrum has no
+        ``n_neighbors``): those are compared.
+        """
         if spectrum.operator != self.operator:
             return False
-        return not spectrum.params or tuple(sorted((k, _freeze(v)) for k, v in spectrum.params.items())) == self.params
+        mine = dict(self.params)
+        return all(k in mine and mine[k] == _freeze(v) for k, v in (spectrum.params or {}).items())
 
     def __str__(self) -> str:
         ps = ", ".join(f"{k}={v!r}" for k, v in self.params)

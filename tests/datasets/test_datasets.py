@@ -39,7 +39,7 @@ def test_folder_dataset_layouts(tmp_path, layout):
 def test_folder_errors(tmp_path):
     with pytest.raises(SpecdescError, match="not found"):
         FolderDataset(tmp_path / "none")
-    with pytest.raises(SpecdescError, match="no meshes"):
+    with pytest.raises(SpecdescError, match="no shapes"):
         FolderDataset(tmp_path)
     (tmp_path / "labels.csv").write_text("name,label\nx.off,a\n")
     with pytest.raises(SpecdescError, match="header 'file,class'"):

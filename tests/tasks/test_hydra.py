@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir())
 OPTIONS = [(g, p.stem) for g in GROUPS for p in sorted((CONF / g).glob("*.yaml"))]
+GRAPH = {"t_rule": "dmax", "n_neighbors": 10}
 TINY = ["dataset.params.n_classes=3", "dataset.params.per_class=4", "compute.n_jobs=1", "compute.prefetch=[]"]
 
 
@@ -104,11 +105,11 @@ def test_joblib_launcher_sweep(tmp_path):
 
 
 @pytest.mark.parametrize("overrides,operator,params", [
-    (["descriptor=shapedna", "descriptor.operator=robust"], "robust", {"mollify_factor": 1e-5}),
+    (["descriptor=shapedna", "descriptor.operator=robust"], "robust", {"mollify_factor": 1e-5, "n_neighbors": 30}),
     (["descriptor=shapedna", "descriptor.operator_params.mass=barycentric"], "cotangent", {"mass": "barycentric"}),
     (["descriptor=lesi", "descriptor.operator=cotangent"], "cotangent", {"mass": "voronoi"}),
-    (["descriptor=lesi", "descriptor.operator_params.t=0.5"], "graph", {"t": 0.5}),
-    (["descriptor=gps", "descriptor.operator=graph"], "graph", {"t": None}),
+    (["descriptor=lesi", "descriptor.operator_params.t=0.5"], "graph", {"t": 0.5, **GRAPH}),
+    (["descriptor=gps", "descriptor.operator=graph"], "graph", {"t": None, **GRAPH}),
 ])
 def test_the_operator_is_one_override(overrides, operator, params):
     d = descriptor_from_cfg(cfg_with(overrides).descriptor)

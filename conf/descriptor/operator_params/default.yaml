@@ -1,5 +1,8 @@
 # Every registered operator's parameters (python -m specdesc list). null takes the operator's own
 # default; the descriptor passes its operator only the ones set, and one its operator lacks is an error.
+# A parameter of one kind of shape only (n_neighbors: point clouds) is ignored on the other.
 mass: null             # cotangent: voronoi (default) | barycentric | full
-t: null                # graph: heat-kernel width t (default 2 * dmax^2, Bashiri et al. eq. 7)
+t: null                # graph: heat-kernel width t (default from t_rule)
+t_rule: null           # graph: dmax (default; t = 2 dmax^2, Bashiri et al. eq. 7) | median (t = 2 median^2)
+n_neighbors: null      # point clouds: the kNN graph's k (graph, default 10), robust's neighbours (default 30)
 mollify_factor: null   # robust: intrinsic mollification, relative to the mean edge length (default 1e-5)

@@ -1,4 +1,5 @@
-"""Writes the bad-input corpus beside this file: small hand-made meshes, each a fault or an oddity.
+"""Writes the bad-input corpus beside this file: small hand-made meshes and point clouds, each a fault
+or an oddity.
 
     python tests/data/bad/make_corpus.py
 
@@ -21,6 +22,16 @@ OCTA_F = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 
 # a cube of 6 quads
 CUBE_V = [[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)]
 CUBE_F = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]]
+
+
+# 14 points of an ellipsoid (Fibonacci spiral), enough for the kNN graph's 10 neighbours
+CLOUD = [[round(float(np.sqrt(1 - z * z) * np.cos(2.4 * i)), 6), round(float(np.sqrt(1 - z * z) * np.sin(2.4 * i)), 6),
+          round(float(0.7 * z), 6)] for i, z in enumerate(np.linspace(-0.95, 0.95, 14))]
+
+
+def xyz(points, normals=None, head="") -> str:
+    rows = [p + (normals[i] if normals else []) for i, p in enumerate(points)]
+    return head + "".join(" ".join(repr(float(c)) for c in r) + "\n" for r in rows)
 
 
 def off(verts, faces, header="OFF", counts=None, comment=None) -> str:
@@ -112,6 +123,22 @@ def corpus() -> dict[str, str | bytes]:
         "latin1_comment.off": off(OCTA_V, OCTA_F, comment="# caf\xe9 (Latin-1)").encode("latin-1"),
         "more_faces_than_declared.off": off(OCTA_V, OCTA_F, counts=(6, 7)),
         "binary_off.off": b"OFF BINARY\n" + struct.pack(">3i", 6, 8, 0) + b"\x00" * 40,
+        # point clouds
+        "cloud.xyz": xyz(CLOUD, head="# x y z\n"),
+        "cloud_normals.xyz": xyz(CLOUD, [[0.0, 0.0, 1.0]] * len(CLOUD)),
+        "cloud_count.pts": f"{len(CLOUD)}\n" + xyz([p + [0.5] for p in CLOUD]),
+        "cloud_commas.txt": "".join(",".join(map(str, p)) + "\n" for p in CLOUD),
+        "cloud_duplicates.xyz": xyz(CLOUD + CLOUD[:3]),
+        "cloud_vertices_only.ply": "ply\nformat ascii 1.0\nelement vertex 14\nproperty float x\nproperty float y\n"
+                                   "property float z\nend_header\n" + xyz(CLOUD),
+        "cloud_no_faces.off": off(CLOUD, []),
+        "cloud_ragged.xyz": xyz(CLOUD[:3]) + "1.0 2.0\n",
+        "cloud_not_numbers.xyz": xyz(CLOUD[:3]) + "1.0 two 3.0\n",
+        "cloud_nan.xyz": xyz(CLOUD[:-1] + [[0.0, float("nan"), 0.0]]),
+        "cloud_five_columns.xyz": xyz([p + [1.0, 2.0] for p in CLOUD]),
+        "cloud_wrong_count.pts": "20\n" + xyz(CLOUD),
+        "cloud_collinear.xyz": xyz([[float(i), 0.0, 0.0] for i in range(40)]),
+        "cloud_too_few.xyz": xyz(CLOUD[:5]),
     }
 
 

@@ -1,0 +1,161 @@
+"""From a mesh to a point cloud: area-weighted uniform samples, Poisson-disk samples, or its vertices."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .core import Mesh
+from .pointcloud import PointCloud
+
+METHODS = ("uniform", "poisson", "vertices")
+#: Poisson-disk samples are drawn from a seeded uniform pool this many times larger (MeshLab's
+#: Monte Carlo rate is 20; 10 makes the pair search four times cheaper)
+POISSON_POOL = 10
+#: maximal Poisson-disk sets of radius r on area A hold about this times A / r^2 points (random
+#: sequential packing of disks of radius r/2 jams near 55% coverage); the first radius guess
+POISSON_DENSITY = 0.7
+
+
+def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str = "uniform") -> PointCloud:
+    """A point cloud of ``n`` points on the surface of ``mesh``, seeded and reproducible.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Polygons are fan-triangulated.
+    n : int
+        Number of points (``method="vertices"``: None keeps every vertex a face uses; a number
+        below that keeps a seeded random subset of them).
+    seed : int, default 0
+    method : {"uniform", "poisson", "vertices"}, default "uniform"
+        ``uniform``: triangles drawn with probability proportional to their area, points uniform
+        in each (so every patch of surface gets points in proportion to its area), normals the
+        triangles' own. ``poisson``: Poisson-disk samples (no two closer than a radius), MeshLab's
+        algorithm (Corsini, Cignoni, Scopigno 2012: dart throwing over a uniform Monte Carlo pool
+        :data:`POISSON_POOL` times larger) with the pool and the throwing order seeded, the radius
+        searched until at least ``n`` samples are kept, the surplus (under 1%) dropped at random.
+        MeshLab's own filter (pymeshlab ``generate_sampling_poisson_disk``) is not used: it draws
+        from an unseeded generator (two runs on one pool at one radius kept 1760 points each, at
+        different places), so its samples cannot be reproduced. ``vertices``: the mesh's
+        own vertices without the connectivity, area-weighted vertex normals.
+
+    Returns
+    -------
+    PointCloud
+        Named after the mesh, with normals.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown method, a bad ``n``, or a mesh without area.
+    """
+    if method not in METHODS:
+        raise SpecdescError(f"unknown sampling method {method!r}; choose one of {', '.join(METHODS)}", mesh.name)
+    if n is not None and (isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1):
+        raise SpecdescError(f"the number of points must be a positive integer, got {n!r}", mesh.name)
+    rng = np.random.default_rng(seed)
+    if method == "vertices":
+        return _vertices(mesh, n, rng)
+    if n is None:
+        raise SpecdescError(f"sampling method {method!r} needs the number of points n", mesh.name)
+    if method == "uniform":
+        p, nr = _uniform(mesh, int(n), rng)
+        return PointCloud._from_arrays(p, nr, mesh.name)
+    return _poisson(mesh, int(n), rng)
+
+
+def _triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """(corners (n_tris, 3, 3), areas) of the triangulation, refusing a mesh without area."""
+    t = mesh.triangles
+    corners = mesh.verts[t]
+    area = mesh.triangle_areas()
+    total = float(area.sum())
+    if not total > 0:
+        raise SpecdescError("cannot sample points on a mesh of zero area", mesh.name)
+    return corners, area / total
+
+
+def _uniform(mesh: Mesh, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    corners, prob = _triangles(mesh)
+    tri = rng.choice(len(prob), size=n, p=prob)
+    r1, r2 = rng.random(n), rng.random(n)
+    s = np.sqrt(r1)  # uniform in the triangle: (1 - s, s (1 - r2), s r2)
+    a, b, c = corners[tri, 0], corners[tri, 1], corners[tri, 2]
+    pts = (1 - s)[:, None] * a + (s * (1 - r2))[:, None] * b + (s * r2)[:, None] * c
+    nr = np.cross(b - a, c - a)
+    nr /= np.maximum(np.linalg.norm(nr, axis=1), 1e-300)[:, None]
+    return pts, nr
+
+
+def _vertices(mesh: Mesh, n: int | None, rng: np.random.Generator) -> PointCloud:
+    used = np.flatnonzero(mesh.referenced())
+    if n is not None:
+        if n > len(used):
+            raise SpecdescError(f"asked for {n} of the mesh's vertices, it has {len(used)}", mesh.name)
+        used = np.sort(rng.choice(used, size=n, replace=False))
+    return PointCloud._from_arrays(mesh.verts[used], vertex_normals(mesh)[used], mesh.name)
+
+
+def vertex_normals(mesh: Mesh) -> np.ndarray:
+    """(n_verts, 3) area-weighted unit vertex normals (zero at vertices no face uses)."""
+    t, v = mesh.triangles, mesh.verts
+    fn = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])  # length: twice the area
+    out = np.zeros_like(v)
+    for j in range(3):
+        np.add.at(out, t[:, j], fn)
+    norm = np.linalg.norm(out, axis=1)
+    return out / np.where(norm > 0, norm, 1.0)[:, None]
+
+
+def _poisson(mesh: Mesh, n: int, rng: np.random.Generator) -> PointCloud:
+    pool, pool_normals = _uniform(mesh, POISSON_POOL * n, rng)
+    priority = rng.permutation(len(pool))
+    r0 = float(np.sqrt(POISSON_DENSITY * mesh.area / n))
+    # every pair closer than the largest radius tried, once; smaller radii filter it
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(pool).query_pairs(1.25 * r0, output_type="ndarray")
+    dist = np.linalg.norm(pool[pairs[:, 0]] - pool[pairs[:, 1]], axis=1)
+    radius, best = r0, None
+    for _ in range(8):  # the count goes as 1 / r^2: a few secant steps reach it
+        got = dart_throwing(len(pool), pairs[dist < radius], priority)
+        if len(got) >= n and (best is None or len(got) < len(best)):
+            best = got
+        if n <= len(got) <= 1.01 * n + 1:
+            break
+        radius = min(radius * np.sqrt(len(got) / n) * (0.995 if len(got) < n else 1.0), 1.25 * r0)
+    if best is None:
+        raise SpecdescError(f"Poisson-disk sampling found fewer than {n} points on the surface", mesh.name)
+    keep = np.sort(rng.choice(best, size=n, replace=False))
+    return PointCloud._from_arrays(pool[keep], pool_normals[keep], mesh.name)
+
+
+def dart_throwing(n: int, pairs: np.ndarray, priority: np.ndarray) -> np.ndarray:
+    """Indices of the points that dart throwing in ``priority`` order keeps (highest first): a point
+    is kept unless a kept point is among its ``pairs`` neighbours.
+
+    This is the greedy maximal independent set of the pair graph; it is computed in parallel
+    rounds (a point whose priority beats every undecided neighbour's is kept, its neighbours
+    dropped), which give exactly the sequential result.
+    """
+    import scipy.sparse as sp
+
+    g = sp.coo_matrix((np.ones(len(pairs), dtype=np.int8), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    g = (g + g.T).tocsr()
+    indptr, nbr = g.indptr, g.indices
+    has = np.diff(indptr) > 0
+    starts = indptr[:-1][has]
+    undecided = np.ones(n, dtype=bool)
+    kept = np.zeros(n, dtype=bool)
+    while undecided.any():
+        vals = np.where(undecided[nbr], priority[nbr], -1)
+        best = np.full(n, -1, dtype=np.int64)
+        if len(vals):
+            best[has] = np.maximum.reduceat(vals, starts)
+        win = undecided & (priority > best)
+        kept |= win
+        undecided &= ~win
+        lost = np.repeat(win, np.diff(indptr))  # every neighbour of a new winner is out
+        undecided[nbr[lost]] = False
+    return np.flatnonzero(kept)
