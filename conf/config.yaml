@@ -1,10 +1,12 @@
 # python run.py [descriptor=NAME] [descriptor.operator=cotangent|graph|robust] [dataset=NAME]
+#               [representation=mesh|pointcloud]
 #               [task=retrieval|classification|robustness [perturbation=noise|scale|downsample]]
-#               [compute=...] [experiment=paper|paper_quick]
+#               [compute=...] [experiment=paper|paper_quick|pointclouds|pointclouds_quick]
 defaults:
   - _self_                   # first, so that presets (experiment=...) can set hydra's run folder
   - descriptor: lesi
   - dataset: synthetic
+  - representation: mesh     # representation=pointcloud samples every shape (representation.n_points=5000)
   - task: retrieval          # task=robustness brings the perturbation group (default noise)
   - compute: default
   - paths: default

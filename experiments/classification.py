@@ -9,11 +9,22 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from specdesc import SpecdescError, build_descriptor, plotting
+from specdesc import SpecdescError, plotting
 from specdesc.compute import FeatureSet, align
 from specdesc.evaluation import cross_validate, paired_ttest
 
-from .common import compute, dataset_from_cfg, descriptor_from_cfg, run_info, title, write_features, write_json
+from .common import (
+    compute,
+    dataset_from_cfg,
+    descriptor_for,
+    descriptor_from_cfg,
+    represent,
+    representation_cfg,
+    run_info,
+    title,
+    write_features,
+    write_json,
+)
 
 
 def _svm(t) -> dict:
@@ -46,20 +57,21 @@ def compare(a: FeatureSet, b: FeatureSet, t) -> dict:
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
-    ds = dataset_from_cfg(cfg)
+    rep = representation_cfg(cfg)
+    ds = represent(cfg, dataset_from_cfg(cfg), rep)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)
     descs = {label: d}
     other = cfg.task.get("compare_to")
     if other and other != label:
-        descs[other] = build_descriptor(other)
+        descs[other] = descriptor_for(other, rep)
     check_folds(ds, cfg.task)  # before any work
     feats = compute(cfg, descs, dataset=ds)
     fs = feats[label]
     write_features(fs, outdir)
     t = cfg.task
     res = classify(fs, t)
-    metrics = {**run_info("classification", label, d, cfg.dataset.name),
+    metrics = {**run_info("classification", label, d, cfg.dataset.name, rep),
                "n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
                **{k: res[k] for k in ("accuracy_mean", "accuracy_std", "fold_accuracies", "n_splits", "n_repeats",
                                       "confusion", "classes")}}

@@ -1,4 +1,5 @@
-"""Shared steps of the tasks: build datasets and descriptors from a config, compute, write outputs."""
+"""Shared steps of the tasks: build datasets (in their representation) and descriptors from a config,
+compute, write outputs."""
 
 from __future__ import annotations
 
@@ -14,9 +15,14 @@ from omegaconf import DictConfig, OmegaConf
 from specdesc import Descriptor, SpecdescError, build_descriptor
 from specdesc.compute import FeatureSet, compute_features
 from specdesc.datasets import build_dataset
+from specdesc.operators import get_operator
+from specdesc.perturbations import PerturbedDataset
 from specdesc.spectrum import SpectrumCache
 
 log = logging.getLogger(__name__)
+
+#: the config tree (``conf/``), where a representation named by a task option is read
+CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 
 
 def plain(node) -> Any:
@@ -29,10 +35,51 @@ def dataset_from_cfg(cfg: DictConfig, node=None):
     return build_dataset(node.name, **(plain(node.get("params", {})) or {}))
 
 
-def descriptor_from_cfg(dcfg) -> Descriptor:
-    """The descriptor of a ``conf/descriptor/*.yaml`` node: ``name``, ``params``, ``operator``, ``operator_params``."""
+def representation_cfg(cfg: DictConfig, name: str | None = None) -> DictConfig:
+    """The run's ``representation`` node, or (``name`` given) ``conf/representation/<name>.yaml``."""
+    if name is None:
+        rep = cfg.get("representation")
+        return rep if rep is not None else OmegaConf.create({"name": "mesh", "surface_operator": "cotangent"})
+    path = CONF_DIR / "representation" / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in (CONF_DIR / "representation").glob("*.yaml"))
+        raise SpecdescError(f"unknown representation {name!r}; known: {', '.join(known)}")
+    return OmegaConf.load(path)
+
+
+def represent(cfg: DictConfig, ds, rep: DictConfig | None = None):
+    """``ds`` in the representation ``rep`` (default the run's): as it is (``mesh``), or every shape
+    sampled as a point cloud (``pointcloud``), the clouds cached beside the perturbed meshes."""
+    rep = representation_cfg(cfg) if rep is None else rep
+    if rep.name == "mesh":
+        return ds
+    if rep.name == "pointcloud":
+        out = PerturbedDataset(ds, "sample_points", {"n_points": rep.n_points, "method": rep.method},
+                               seed=int(rep.seed), cache=mesh_cache_from_cfg(cfg))
+        out.name = f"{ds.name} ({rep.n_points} {rep.method} points)"
+        return out
+    raise SpecdescError(f"unknown representation {rep.name!r}; known: mesh, pointcloud")
+
+
+def representation_info(rep: DictConfig) -> dict:
+    """What ``metrics.json`` records of a representation."""
+    out = {"representation": rep.name}
+    if rep.name == "pointcloud":
+        out.update(n_points=rep.n_points, sampling=rep.method, sampling_seed=int(rep.seed))
+    return out
+
+
+def descriptor_from_cfg(dcfg, operator: str | None = None) -> Descriptor:
+    """The descriptor of a ``conf/descriptor/*.yaml`` node: ``name``, ``params``, ``operator``, ``operator_params``.
+
+    ``operator`` replaces the node's where the node keeps its yaml default (the representation's
+    ``surface_operator``, an interpolation), not where the user set one: the query side of a
+    cross-representation run reads its own representation's operator that way.
+    """
     params = dict(plain(dcfg.get("params", {})) or {})
-    if dcfg.get("operator") is not None:
+    if operator is not None and OmegaConf.is_interpolation(dcfg, "operator"):
+        params["operator"] = operator
+    elif dcfg.get("operator") is not None:
         params["operator"] = dcfg.operator
     given = {k: v for k, v in (plain(dcfg.get("operator_params")) or {}).items() if v is not None}
     if given:  # the yaml lists every operator's parameters as null: keep the ones set
@@ -40,10 +87,22 @@ def descriptor_from_cfg(dcfg) -> Descriptor:
     return build_descriptor(dcfg.name, **params)
 
 
-def run_info(task: str, label: str, d: Descriptor, dataset: str) -> dict:
+def descriptor_for(name: str, rep: DictConfig | None = None, **params) -> Descriptor:
+    """The registered descriptor ``name`` with ``params``; in a point-cloud representation, one whose
+    default operator takes no point cloud (cotangent) reads the representation's
+    ``surface_operator`` instead (robust), as the descriptor yamls do."""
+    d = build_descriptor(name, **params)
+    if rep is not None and rep.name == "pointcloud" and "operator" not in params \
+            and "pointcloud" not in get_operator(d.operator).kinds:
+        d = build_descriptor(name, **params, operator=rep.surface_operator)
+    return d
+
+
+def run_info(task: str, label: str, d: Descriptor, dataset: str, rep: DictConfig | None = None) -> dict:
     """The fields every task's ``metrics.json`` starts with (``experiments.collect`` tables them)."""
     return {"task": task, "descriptor": label, "operator": d.operator,
-            "operator_params": d.request().operator_params, "dataset": dataset}
+            "operator_params": d.request().operator_params, "dataset": dataset,
+            **representation_info(rep if rep is not None else OmegaConf.create({"name": "mesh"}))}
 
 
 def cache_dir_from_cfg(cfg: DictConfig, sub: str):

@@ -32,6 +32,9 @@ from specdesc.datasets import build_dataset
 from specdesc.evaluation import METRIC_NAMES
 
 from .classification import classify, compare
+from .report import Report
+from .report import diff as _diff
+from .report import fmt as _fmt
 from .common import cache_from_cfg, compute, dataset_from_cfg, plain, write_json
 from .retrieval import evaluate
 from .robustness import sweep
@@ -63,42 +66,6 @@ PAPER_DATASET = {"tosca": ("tosca", "TOSCA"), "mcgill": ("mcgill", "McGill"),
 PAPER_TABLE2 = {"shapedna": 21.02, "shapedna_normalized": 90.60, "cshapedna": 71.37, "gps": 50.11, "lesi": 95.69}
 
 
-class Report:
-    """A Markdown report assembled section by section, figures saved beside it."""
-
-    def __init__(self, outdir: Path):
-        self.outdir = outdir
-        self.parts: list[str] = []
-
-    def h(self, text: str, level: int = 2):
-        self.parts.append("#" * level + " " + text + "\n")
-
-    def p(self, text: str):
-        self.parts.append(text.strip() + "\n")
-
-    def table(self, cols: list[str], rows: list[list[str]]):
-        s = "| " + " | ".join(cols) + " |\n|" + "|".join("---" for _ in cols) + "|\n"
-        s += "".join("| " + " | ".join(r) + " |\n" for r in rows)
-        self.parts.append(s)
-
-    def figure(self, fig, name: str, caption: str):
-        plotting.save(fig, self.outdir / "figures" / name)
-        self.parts.append(f"![{caption}](figures/{name})\n\n*{caption}*\n")
-
-    def write(self) -> Path:
-        path = self.outdir / "report.md"
-        path.write_text("\n".join(self.parts))
-        return path
-
-
-def _fmt(x, nd=4):
-    return "" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{nd}f}"
-
-
-def _diff(a, b, nd=4):
-    return "" if a is None or b is None else f"{a - b:+.{nd}f}"
-
-
 def _refuse_single_groups(cfg: DictConfig) -> None:
     """The paper runs several descriptors and datasets: a single ``descriptor=`` or ``dataset=`` (or
     ``+perturbation=``) given with it would be silently ignored, so it is refused."""
@@ -106,6 +73,10 @@ def _refuse_single_groups(cfg: DictConfig) -> None:
              "dataset": "task.datasets (e.g. ~task.datasets.shrec07) and task.robustness.dataset",
              "perturbation": "task.robustness.perturbations (composed from conf/perturbation)"}
     given = [g for g in fixes if cfg.get(g) is not None]
+    rep = cfg.get("representation")
+    if rep is not None and rep.name != "mesh":
+        raise SpecdescError(f"the paper report runs on meshes, not representation={rep.name}: "
+                            f"experiment=pointclouds is the point-cloud report")
     if given:
         raise SpecdescError(
             f"the paper report does not use the {' or '.join(given)} group (it runs several): choose with "

@@ -1,4 +1,5 @@
-"""Retrieval task: the PSB metrics of one descriptor on one dataset (the paper's Table 1)."""
+"""Retrieval task: the PSB metrics of one descriptor on one dataset (the paper's Table 1), and, with
+``task.query_representation``, of one representation's shapes queried against another's."""
 
 from __future__ import annotations
 
@@ -6,13 +7,25 @@ import time
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from specdesc import plotting
 from specdesc.compute import FeatureSet
-from specdesc.evaluation import METRIC_NAMES, evaluate_retrieval
+from specdesc.evaluation import METRIC_NAMES, evaluate_cross_retrieval, evaluate_retrieval
 
-from .common import compute, dataset_from_cfg, descriptor_from_cfg, run_info, title, write_features, write_json
+from .common import (
+    compute,
+    dataset_from_cfg,
+    descriptor_from_cfg,
+    plain,
+    represent,
+    representation_cfg,
+    representation_info,
+    run_info,
+    title,
+    write_features,
+    write_json,
+)
 
 
 def evaluate(fs: FeatureSet, distance: str = "euclidean") -> tuple[dict, np.ndarray | None]:
@@ -25,6 +38,19 @@ def evaluate(fs: FeatureSet, distance: str = "euclidean") -> tuple[dict, np.ndar
     return entry, D
 
 
+def evaluate_cross(queries: FeatureSet, database: FeatureSet, distance: str = "euclidean") -> tuple[dict, np.ndarray]:
+    """PSB metrics of ``queries`` ranked against ``database`` (class-level relevance, every database
+    shape ranked, the query's own among them) and the self-match rate: how often the nearest database
+    shape is the query's own (matched by name)."""
+    row = {n: j for j, n in enumerate(database.names)}
+    own = np.array([row.get(n, -1) for n in queries.names], dtype=np.int64)
+    m, D = evaluate_cross_retrieval(queries.X, queries.labels, database.X, database.labels, distance, own=own)
+    entry = {"n_queries": queries.n_shapes, "n_database": database.n_shapes,
+             "n_failed": queries.n_failed + database.n_failed, **{k: m[k] for k in METRIC_NAMES},
+             "self_match": m["self_match"]}
+    return entry, D
+
+
 def draw(fs: FeatureSet, D: np.ndarray, classes, name: str, outdir: Path, suffix: str = "") -> None:
     """The 2-D PCA scatter and the class-ordered distance matrix of one feature set."""
     plotting.save(plotting.pca_scatter(fs.X, fs.labels, title=f"2-D PCA: {name}", classes=classes),
@@ -34,22 +60,48 @@ def draw(fs: FeatureSet, D: np.ndarray, classes, name: str, outdir: Path, suffix
 
 
 def scores(entry: dict) -> str:
-    return " ".join(f"{k} {entry[k]:.4f}" for k in METRIC_NAMES if k in entry)
+    return " ".join(f"{k} {entry[k]:.4f}" for k in (*METRIC_NAMES, "self_match") if k in entry)
+
+
+def query_representation(cfg: DictConfig) -> DictConfig | None:
+    """``task.query_representation`` (a ``conf/representation`` name) with ``task.query`` over it."""
+    name = cfg.task.get("query_representation")
+    if not name:
+        return None
+    rep = representation_cfg(cfg, name)
+    over = {k: v for k, v in (plain(cfg.task.get("query")) or {}).items() if v is not None}
+    return OmegaConf.merge(rep, over)
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
-    ds = dataset_from_cfg(cfg)
+    base = dataset_from_cfg(cfg)
+    rep = representation_cfg(cfg)
+    ds = represent(cfg, base, rep)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)
     fs = compute(cfg, {label: d}, dataset=ds)[label]
     write_features(fs, outdir)
-    entry, D = evaluate(fs, cfg.task.distance)
-    metrics = {**run_info("retrieval", label, d, cfg.dataset.name), "distance": cfg.task.distance, **entry}
-    if D is not None and cfg.task.figures:
-        draw(fs, D, ds.classes, title(label, cfg.dataset.name, d.operator), outdir)
+    metrics = {**run_info("retrieval", label, d, cfg.dataset.name, rep), "distance": cfg.task.distance}
+    qrep = query_representation(cfg)
+    if qrep is None:
+        entry, D = evaluate(fs, cfg.task.distance)
+        if D is not None and cfg.task.figures:
+            draw(fs, D, ds.classes, title(label, cfg.dataset.name, d.operator), outdir)
+        what = f"retrieval {label} ({d.operator}) on {cfg.dataset.name}"
+        count = f"{fs.n_shapes} shapes, {fs.n_failed} failed"
+    else:  # queries in one representation, the database in the run's
+        dq = descriptor_from_cfg(cfg.descriptor, operator=qrep.surface_operator)
+        fq = compute(cfg, {label: dq}, dataset=represent(cfg, base, qrep))[label]
+        write_features(fq, outdir, stem="features_query")
+        entry, _ = evaluate_cross(fq, fs, cfg.task.distance)
+        metrics["query"] = {**representation_info(qrep), "operator": dq.operator,
+                            "operator_params": dq.request().operator_params}
+        what = (f"cross retrieval {label}: {qrep.name} queries ({dq.operator}) against the {rep.name} database "
+                f"({d.operator}) of {cfg.dataset.name}")
+        count = f"{fq.n_shapes} queries, {fs.n_shapes} in the database, {entry['n_failed']} failed"
+    metrics.update(entry)
     metrics["wall_time_s"] = round(time.perf_counter() - t0, 2)
     write_json(metrics, outdir / "metrics.json")
-    print(f"retrieval {label} ({d.operator}) on {cfg.dataset.name}: {scores(metrics)} ({fs.n_shapes} shapes, "
-          f"{fs.n_failed} failed, {metrics['wall_time_s']:.1f} s) -> {outdir}")
+    print(f"{what}: {scores(metrics)} ({count}, {metrics['wall_time_s']:.1f} s) -> {outdir}")
     return metrics

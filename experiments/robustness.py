@@ -11,7 +11,17 @@ from omegaconf import DictConfig
 from specdesc.compute import FeatureSet
 from specdesc.perturbations import PerturbedDataset
 
-from .common import compute, dataset_from_cfg, descriptor_from_cfg, mesh_cache_from_cfg, plain, run_info, write_json
+from .common import (
+    compute,
+    dataset_from_cfg,
+    descriptor_from_cfg,
+    mesh_cache_from_cfg,
+    plain,
+    represent,
+    representation_cfg,
+    run_info,
+    write_json,
+)
 from .retrieval import draw, evaluate, scores
 
 
@@ -29,17 +39,20 @@ def slug(tag: str) -> str:
 
 
 def perturbed_datasets(cfg: DictConfig, ds, pcfg) -> list[tuple[str, object]]:
-    """(tag, dataset) for every setting of the perturbation config ``pcfg`` (a ``conf/perturbation`` node)."""
+    """(tag, dataset) for every setting of the perturbation config ``pcfg`` (a ``conf/perturbation`` node),
+    in the run's representation: the meshes are perturbed first, then (``representation=pointcloud``)
+    sampled."""
     return [(setting_tag(pcfg.name, setting),
-             PerturbedDataset(ds, pcfg.name, setting, seed=int(pcfg.seed), cache=mesh_cache_from_cfg(cfg)))
+             represent(cfg, PerturbedDataset(ds, pcfg.name, setting, seed=int(pcfg.seed),
+                                             cache=mesh_cache_from_cfg(cfg))))
             for setting in plain(pcfg.settings) or [{}]]
 
 
 def sweep(cfg: DictConfig, base, descriptors: dict, pcfg,
           clean: dict | None = None) -> dict[str, dict[str, FeatureSet]]:
     """``{tag: {label: FeatureSet}}`` for the clean dataset (or the given ``clean`` features) and
-    every setting of ``pcfg``."""
-    out = {"clean": clean if clean is not None else compute(cfg, descriptors, dataset=base)}
+    every setting of ``pcfg``, all in the run's representation."""
+    out = {"clean": clean if clean is not None else compute(cfg, descriptors, dataset=represent(cfg, base))}
     for tag, ds in perturbed_datasets(cfg, base, pcfg):
         out[tag] = compute(cfg, descriptors, dataset=ds)
     return out
@@ -50,7 +63,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     base = dataset_from_cfg(cfg)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)
-    results = {**run_info("robustness", label, d, cfg.dataset.name), "perturbation": cfg.perturbation.name,
+    results = {**run_info("robustness", label, d, cfg.dataset.name, representation_cfg(cfg)), "perturbation": cfg.perturbation.name,
                "settings": {}}
     lines = []
     for tag, feats in sweep(cfg, base, {label: d}, cfg.perturbation).items():

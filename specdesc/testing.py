@@ -4,10 +4,11 @@
     from specdesc.testing import check_descriptor
     check_descriptor(MyDescriptor)          # raises AssertionError naming the broken promise
 
-It builds the descriptor from its defaults and, on every registered operator it accepts, checks:
+It builds the descriptor from its defaults and, on every registered operator it accepts (and again on
+a point cloud for every operator that takes one), checks:
 parameters stored verbatim, ``repr``, equality, hashing and pickling; a finite float vector of the
 documented length (:meth:`~specdesc.Descriptor.n_features`); the same vector twice; invariance to
-a rigid motion and to a renumbering of the vertices (to the class's ``rtol``); and a clear
+a rigid motion and to a renumbering of the vertices or points (to the class's ``rtol``); and a clear
 :class:`~specdesc.SpecdescError` for a bad ``n_eigs`` and for a spectrum holding too few
 eigenpairs. It needs no configuration file and nothing from this repository: a descriptor
 registered by entry point is checked the same way.
@@ -25,7 +26,10 @@ import numpy as np
 from .descriptors.base import Descriptor
 from .errors import SpecdescError
 from .mesh.core import Mesh
+from .mesh.pointcloud import PointCloud
+from .mesh.sampling import sample_points
 from .mesh.shapes import blob
+from .operators import get_operator
 from .spectrum.compute import compute_spectrum
 
 
@@ -38,21 +42,28 @@ def random_rotation(seed: int) -> np.ndarray:
     return q
 
 
-def moved(mesh: Mesh, seed: int = 1) -> Mesh:
-    """``mesh`` under a random rotation and translation."""
-    return mesh.with_verts(mesh.verts @ random_rotation(seed).T + np.array([3.0, -2.0, 0.5]))
+def moved(mesh: Mesh | PointCloud, seed: int = 1) -> Mesh | PointCloud:
+    """``mesh`` (or a point cloud, its normals turned too) under a random rotation and translation."""
+    R = random_rotation(seed)
+    if isinstance(mesh, PointCloud):
+        nr = None if mesh.normals is None else mesh.normals @ R.T
+        return PointCloud(mesh.points @ R.T + np.array([3.0, -2.0, 0.5]), nr, name=mesh.name)
+    return mesh.with_verts(mesh.verts @ R.T + np.array([3.0, -2.0, 0.5]))
 
 
-def renumbered(mesh: Mesh, seed: int = 2) -> Mesh:
-    """``mesh`` with its vertices and faces in a random order and each face's corners rotated."""
+def renumbered(mesh: Mesh | PointCloud, seed: int = 2) -> Mesh | PointCloud:
+    """``mesh`` with its vertices and faces in a random order and each face's corners rotated (a point
+    cloud: its points in a random order)."""
     rng = np.random.default_rng(seed)
     perm = rng.permutation(mesh.n_verts)
+    if isinstance(mesh, PointCloud):
+        return mesh.select(perm)
     inv = np.argsort(perm)
     faces = inv[np.asarray(mesh.faces)][:, [1, 2, 0]]
     return Mesh(mesh.verts[perm], faces[rng.permutation(len(faces))], name=mesh.name)
 
 
-def _spectrum(mesh: Mesh, d: Descriptor):
+def _spectrum(mesh: Mesh | PointCloud, d: Descriptor):
     req = d.request()
     return compute_spectrum(mesh, req.operator, n_nonzero=req.n_nonzero, vectors=req.n_vectors, cache=False,
                             **req.operator_params)
@@ -65,7 +76,7 @@ def _difference(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh: Mesh | None = None,
-                     params: dict | None = None) -> dict[str, np.ndarray]:
+                     params: dict | None = None, pointcloud: PointCloud | bool | None = True) -> dict[str, np.ndarray]:
     """Check that the Descriptor subclass ``cls`` keeps the contract; raise AssertionError if not.
 
     Parameters
@@ -78,10 +89,14 @@ def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh:
         The test shape; default a closed, asymmetric 642-vertex blob.
     params : dict, optional
         Non-default parameters to check the descriptor with.
+    pointcloud : PointCloud or bool, default True
+        Also check on a point cloud, with every operator of ``operators`` that accepts one: the
+        cloud given, or (True) 1,500 uniform samples of ``mesh``; False: meshes only.
 
     Returns
     -------
-    dict operator -> the descriptor vector of ``mesh``.
+    dict operator -> the descriptor vector of ``mesh``, and ``"operator@pointcloud"`` -> that of the
+    point cloud.
     """
     if not (isinstance(cls, type) and issubclass(cls, Descriptor)):
         raise AssertionError(f"{cls!r} is not a specdesc.Descriptor subclass")
@@ -93,7 +108,14 @@ def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh:
     operators = list(operators)
     if not operators:
         raise AssertionError(f"{cls.__name__} accepts no registered operator with parameters {params}")
-    return {op: _check_on(cls, op, params, mesh) for op in operators}
+    out = {op: _check_on(cls, op, params, mesh) for op in operators}
+    if pointcloud is not False and pointcloud is not None:
+        cloud = pointcloud if isinstance(pointcloud, PointCloud) else \
+            sample_points(mesh, 1500, seed=0).renamed(f"{mesh.name or 'mesh'} (1500 points)")
+        for op in operators:
+            if "pointcloud" in get_operator(op).kinds:
+                out[f"{op}@pointcloud"] = _check_on(cls, op, params, cloud)
+    return out
 
 
 def _accepts(cls, op, params) -> bool:
@@ -143,9 +165,9 @@ def _check_parameters(cls, params) -> None:
         raise AssertionError(f"{name}(n_eigs={bad!r}).request() must raise SpecdescError")
 
 
-def _check_on(cls, op: str, params: dict, mesh: Mesh) -> np.ndarray:
+def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray:
     d = cls(**{**params, "operator": op})
-    where = f"{cls.__name__} on {op!r}"
+    where = f"{cls.__name__} on {op!r}" + (" (a point cloud)" if mesh.kind == "pointcloud" else "")
     spec = _spectrum(mesh, d)
     evals = spec.evals.copy()
     x = d(spec)
@@ -161,6 +183,7 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh) -> np.ndarray:
     if not np.array_equal(d(spec), x) or not np.array_equal(d(_spectrum(mesh, d)), x):
         raise AssertionError(f"{where}: not deterministic")
     for what, other in (("a rigid motion", moved(mesh)), ("a renumbering of the vertices", renumbered(mesh))):
+        what = what.replace("vertices", "points") if mesh.kind == "pointcloud" else what
         y = d(_spectrum(other, d))
         err = _difference(y, x)
         if not err <= d.rtol:

@@ -3,7 +3,7 @@ defaults:
   - operator_params: default   # descriptor.operator_params.mass=barycentric, ...
   - _self_
 name: cshapedna
-operator: cotangent             # any registered operator: cotangent | graph | robust
+operator: ${representation.surface_operator}  # cotangent on meshes, robust on point clouds; or any registered operator
 params:
   n_eigs: 66
   n_coeffs: 33

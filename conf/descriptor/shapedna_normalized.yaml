@@ -3,6 +3,6 @@ defaults:
   - operator_params: default   # descriptor.operator_params.mass=barycentric, ...
   - _self_
 name: shapedna_normalized
-operator: cotangent             # any registered operator: cotangent | graph | robust
+operator: ${representation.surface_operator}  # cotangent on meshes, robust on point clouds; or any registered operator
 params:
   n_eigs: 33

@@ -2,7 +2,13 @@
 
 from .classification import cross_validate, make_classifier, paired_ttest
 from .distances import pairwise_distances
-from .retrieval import METRIC_NAMES, evaluate_retrieval, retrieval_metrics
+from .retrieval import (
+    METRIC_NAMES,
+    cross_retrieval_metrics,
+    evaluate_cross_retrieval,
+    evaluate_retrieval,
+    retrieval_metrics,
+)
 
-__all__ = ["METRIC_NAMES", "cross_validate", "evaluate_retrieval", "make_classifier", "paired_ttest",
-           "pairwise_distances", "retrieval_metrics"]
+__all__ = ["METRIC_NAMES", "cross_retrieval_metrics", "cross_validate", "evaluate_cross_retrieval",
+           "evaluate_retrieval", "make_classifier", "paired_ttest", "pairwise_distances", "retrieval_metrics"]

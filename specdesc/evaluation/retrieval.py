@@ -13,6 +13,11 @@ index), and with ``r = class size - 1``:
 
 Each is averaged over all queries. Shapes alone in their class (``r = 0``) have nothing to
 retrieve; they are left out of the averages, and the count is reported.
+
+:func:`cross_retrieval_metrics` scores queries against a separate database (point clouds against
+meshes, transformed shapes against clean ones): nothing is excluded, ``r`` is the number of
+database shapes of the query's class, and the self-match rate says how often the nearest database
+shape is the query's own.
 """
 
 from __future__ import annotations
@@ -49,16 +54,68 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
             continue
         others = np.delete(np.arange(n), q)
         order = others[np.argsort(D[q, others], kind="stable")]
-        rel = (lab[order] == lab[q]).astype(np.float64)
-        per["NN"].append(rel[0])
-        per["FT"].append(rel[:r].sum() / r)
-        per["ST"].append(rel[: 2 * r].sum() / r)
-        hits = rel[:m_e].sum()
-        p, rc = hits / m_e, hits / r
-        per["E"].append(0.0 if hits == 0 else 2 * p * rc / (p + rc))
-        disc = np.ones(n - 1)
-        disc[1:] = 1.0 / np.log2(np.arange(2, n))
-        per["DCG"].append(float((rel * disc).sum() / disc[:r].sum()))
+        _score((lab[order] == lab[q]).astype(np.float64), r, m_e, per)
+    return _averages(per)
+
+
+def cross_retrieval_metrics(D: np.ndarray, query_labels, db_labels, *, own=None,
+                            e_count: int = 32) -> dict[str, float]:
+    """NN, FT, ST, E and DCG of queries against a separate database.
+
+    Parameters
+    ----------
+    D : (n_queries, n_db) distances
+    query_labels : (n_queries,) classes; db_labels : (n_db,) classes
+    own : (n_queries,) int, optional
+        The database row of each query's own shape (-1: none); adds ``self_match``, the fraction
+        of queries whose nearest database shape is their own.
+
+    Returns
+    -------
+    dict with the metric names, ``n_queries`` and, with ``own``, ``self_match``. Every database
+    shape is ranked (the query's own counts as relevant); ``r`` is the number of database shapes
+    of the query's class; queries of a class the database lacks are left out.
+    """
+    D = np.asarray(D, dtype=np.float64)
+    ql, dl = np.asarray(query_labels), np.asarray(db_labels)
+    if D.shape != (len(ql), len(dl)):
+        raise SpecdescError(f"distance matrix has shape {D.shape}, expected ({len(ql)}, {len(dl)})")
+    if len(dl) < 1 or len(ql) < 1:
+        raise SpecdescError("cross retrieval needs at least one query and one database shape")
+    if not np.isfinite(D).all():
+        raise SpecdescError("distance matrix has non-finite entries")
+    per = {k: [] for k in METRIC_NAMES}
+    m_e = min(e_count, len(dl))
+    nearest_own = []
+    for q in range(len(ql)):
+        rel_all = (dl == ql[q]).astype(np.float64)
+        r = int(rel_all.sum())
+        if r == 0:
+            continue
+        order = np.argsort(D[q], kind="stable")
+        _score(rel_all[order], r, m_e, per)
+        if own is not None and own[q] >= 0:
+            nearest_own.append(float(order[0] == own[q]))
+    out = _averages(per)
+    if own is not None:
+        out["self_match"] = float(np.mean(nearest_own)) if nearest_own else float("nan")
+    return out
+
+
+def _score(rel: np.ndarray, r: int, m_e: int, per: dict) -> None:
+    """One query's metrics from its ranked relevance vector ``rel`` and ``r`` relevant shapes."""
+    per["NN"].append(rel[0])
+    per["FT"].append(rel[:r].sum() / r)
+    per["ST"].append(rel[: 2 * r].sum() / r)
+    hits = rel[:m_e].sum()
+    p, rc = hits / m_e, hits / r
+    per["E"].append(0.0 if hits == 0 else 2 * p * rc / (p + rc))
+    disc = np.ones(len(rel))
+    disc[1:] = 1.0 / np.log2(np.arange(2, len(rel) + 1))
+    per["DCG"].append(float((rel * disc).sum() / disc[:r].sum()))
+
+
+def _averages(per: dict) -> dict[str, float]:
     if not per["NN"]:
         raise SpecdescError("every class has a single shape: nothing to retrieve")
     out = {k: float(np.mean(v)) for k, v in per.items()}
@@ -70,3 +127,10 @@ def evaluate_retrieval(X: np.ndarray, labels, distance: str = "euclidean") -> tu
     """Distances between the rows of ``X``, then :func:`retrieval_metrics`: ``(metrics, D)``."""
     D = pairwise_distances(X, distance)
     return retrieval_metrics(D, labels), D
+
+
+def evaluate_cross_retrieval(Xq: np.ndarray, query_labels, Xdb: np.ndarray, db_labels, distance: str = "euclidean",
+                             own=None) -> tuple[dict[str, float], np.ndarray]:
+    """Distances from the rows of ``Xq`` to those of ``Xdb``, then :func:`cross_retrieval_metrics`."""
+    D = pairwise_distances(Xq, distance, Y=Xdb)
+    return cross_retrieval_metrics(D, query_labels, db_labels, own=own), D

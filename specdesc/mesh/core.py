@@ -279,6 +279,18 @@ class Mesh:
         return f"Mesh(n_verts={self.n_verts}, n_faces={self.n_faces} {kind}{nm})"
 
 
+def vertex_normals(mesh: Mesh) -> np.ndarray:
+    """(n_verts, 3) unit area-weighted vertex normals (the sum of the incident triangles' normals
+    times their areas), zero at vertices no face uses."""
+    v, t = mesh.verts, mesh.triangles
+    fn = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])  # length = 2 * area: area weighting
+    n = np.zeros_like(v)
+    for j in range(3):
+        np.add.at(n, t[:, j], fn)
+    norm = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
+
+
 def unique_rows(rows: np.ndarray, n: int, return_index: bool = False):
     """Unique rows of a non-negative int array with entries < ``n``, in lexicographic order.
 

@@ -148,7 +148,7 @@ def write_mesh(mesh: Mesh, path: PathLike) -> Path:
     return p
 
 
-def _read_off(p: Path):  # noqa: C901 (one pass over the lines, one message per fault)
+def _read_off(p: Path):
     """OFF and its variants: (verts, faces or None when there are none, normals of an NOFF or None)."""
     src = str(p)
     text = _text(p, "OFF")

@@ -67,7 +67,7 @@ class PointCloud:
         self._normals = None if n is None else _readonly(n)
 
     @classmethod
-    def _from_arrays(cls, points: np.ndarray, normals: np.ndarray | None, name: str | None) -> "PointCloud":
+    def _from_arrays(cls, points: np.ndarray, normals: np.ndarray | None, name: str | None) -> PointCloud:
         """Internal constructor for already-validated arrays (no checks)."""
         c = cls.__new__(cls)
         c.name = name
@@ -110,12 +110,12 @@ class PointCloud:
         return int((s > rtol * max(s[0], 1e-300)).sum()) if s[0] > 0 else 0
 
     # --- derived clouds -------------------------------------------------------------------------
-    def select(self, keep) -> "PointCloud":
+    def select(self, keep) -> PointCloud:
         """The points where the boolean mask (or the index array) ``keep`` selects."""
         n = None if self._normals is None else self._normals[keep]
         return PointCloud._from_arrays(self._points[keep], n, self.name)
 
-    def with_points(self, points) -> "PointCloud":
+    def with_points(self, points) -> PointCloud:
         """The same cloud (normals kept) at new positions (validated)."""
         p = _coords(points, "points", self.name or "point cloud")
         if p.shape != self._points.shape:
@@ -124,7 +124,7 @@ class PointCloud:
 
     with_verts = with_points
 
-    def renamed(self, name: str | None) -> "PointCloud":
+    def renamed(self, name: str | None) -> PointCloud:
         return PointCloud._from_arrays(self._points, self._normals, name)
 
     # --- identity -------------------------------------------------------------------------------

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .core import Mesh
+from .core import Mesh, vertex_normals
 from .pointcloud import PointCloud
 
 METHODS = ("uniform", "poisson", "vertices")
@@ -95,17 +95,6 @@ def _vertices(mesh: Mesh, n: int | None, rng: np.random.Generator) -> PointCloud
             raise SpecdescError(f"asked for {n} of the mesh's vertices, it has {len(used)}", mesh.name)
         used = np.sort(rng.choice(used, size=n, replace=False))
     return PointCloud._from_arrays(mesh.verts[used], vertex_normals(mesh)[used], mesh.name)
-
-
-def vertex_normals(mesh: Mesh) -> np.ndarray:
-    """(n_verts, 3) area-weighted unit vertex normals (zero at vertices no face uses)."""
-    t, v = mesh.triangles, mesh.verts
-    fn = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])  # length: twice the area
-    out = np.zeros_like(v)
-    for j in range(3):
-        np.add.at(out, t[:, j], fn)
-    norm = np.linalg.norm(out, axis=1)
-    return out / np.where(norm > 0, norm, 1.0)[:, None]
 
 
 def _poisson(mesh: Mesh, n: int, rng: np.random.Generator) -> PointCloud:

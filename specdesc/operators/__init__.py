@@ -11,10 +11,9 @@ functions' signatures and nowhere else; a parameter two kinds share has one defa
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, field
 from typing import Any, Callable
-
-import inspect
 
 import numpy as np
 import scipy.sparse as sp

@@ -1,7 +1,9 @@
-"""Perturbations: pure functions ``Mesh -> Mesh`` with an explicit seed (the paper's robustness tests).
+"""Perturbations: pure functions ``Mesh -> Mesh`` (or ``-> PointCloud``) with an explicit seed (the
+paper's robustness tests, and the change of representation).
 
 ``noise`` moves vertices along their normals, ``scale`` multiplies a shape by a factor drawn from a
-set, ``downsample`` collapses edges to a fraction of the vertices (pymeshlab). Each is registered by
+set, ``downsample`` collapses edges to a fraction of the vertices (pymeshlab), ``sample_points``
+turns a mesh into a point cloud. Each is registered by
 name; :func:`perturb` applies one by name; :func:`shape_seed` derives a per-shape seed from a run
 seed and the shape's name, so that every shape of a dataset gets its own, repeatable draw.
 """
@@ -14,7 +16,7 @@ from typing import Any
 from ..mesh.core import Mesh
 from ..registry import Registry
 
-#: ``func(mesh, *, seed, **params) -> Mesh``; the mesh and the seed are inputs, not parameters
+#: ``func(mesh, *, seed, **params) -> Mesh | PointCloud``; the mesh and the seed are inputs, not parameters
 PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"))
 
 
@@ -40,7 +42,7 @@ def shape_seed(seed: int, name: str) -> int:
     return int.from_bytes(h[:4], "little")
 
 
-from . import downsample, noise, scale  # noqa: E402,F401  (registration)
+from . import downsample, noise, sampling, scale  # noqa: E402,F401  (registration)
 from .dataset import PerturbedDataset  # noqa: E402
 
 __all__ = ["PERTURBATIONS", "PerturbedDataset", "perturb", "perturbation_defaults", "register_perturbation",

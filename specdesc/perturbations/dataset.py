@@ -1,4 +1,4 @@
-"""A dataset seen through a perturbation, with perturbed meshes cached on disk."""
+"""A dataset seen through a perturbation, with perturbed shapes (meshes or point clouds) cached on disk."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ..datasets.base import Dataset, ShapeRecord
 from ..mesh.core import Mesh
+from ..mesh.pointcloud import PointCloud
 from ..store import NpzStore, cache_root, store_key
 from . import PERTURBATIONS, perturb, shape_seed
 
@@ -40,17 +41,27 @@ class PerturbedDataset(Dataset):
     def cache_dir(self) -> Path | None:
         return None if self.store is None else self.store.root
 
-    def load(self, record: ShapeRecord) -> Mesh:
+    def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         mesh = self.base.load(record)
         seed = shape_seed(self.seed, record.name)
         if self.store is None:
             return perturb(mesh, self.perturbation, seed=seed, **self.params)
         key = store_key(MESH_CACHE_VERSION, mesh=mesh.fingerprint(), p=self.perturbation, params=self.params, seed=seed)
-        hit = self.store.read(key, lambda meta, z: Mesh._from_csr(z["verts"], z["face_data"], z["face_offsets"],
-                                                                  mesh.name))
+        hit = self.store.read(key, lambda meta, z: _shape_from(z, mesh.name))
         if hit is not None:
             return hit
         out = perturb(mesh, self.perturbation, seed=seed, **self.params)
-        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name},
-                         verts=out.verts, face_data=out.face_data, face_offsets=out.face_offsets)
+        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name}, **_arrays_of(out))
         return out
+
+
+def _arrays_of(shape: Mesh | PointCloud) -> dict:
+    if isinstance(shape, PointCloud):
+        return {"points": shape.points, **({} if shape.normals is None else {"normals": shape.normals})}
+    return {"verts": shape.verts, "face_data": shape.face_data, "face_offsets": shape.face_offsets}
+
+
+def _shape_from(z, name: str | None) -> Mesh | PointCloud:
+    if "points" in z:
+        return PointCloud._from_arrays(z["points"], z["normals"] if "normals" in z else None, name)
+    return Mesh._from_csr(z["verts"], z["face_data"], z["face_offsets"], name)

@@ -5,19 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from ..mesh.core import Mesh
+from ..mesh.core import Mesh, vertex_normals
 from . import register_perturbation
-
-
-def vertex_normals(mesh: Mesh) -> np.ndarray:
-    """(n_verts, 3) unit area-weighted vertex normals (sum of incident triangle normals times area)."""
-    v, t = mesh.verts, mesh.triangles
-    fn = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])  # length = 2 * area: area weighting
-    n = np.zeros_like(v)
-    for j in range(3):
-        np.add.at(n, t[:, j], fn)
-    norm = np.linalg.norm(n, axis=1, keepdims=True)
-    return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
 
 
 @register_perturbation("noise")

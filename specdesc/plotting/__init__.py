@@ -185,6 +185,35 @@ def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | N
     return fig
 
 
+def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: bool = False,
+           references: dict | None = None, ncols: int | None = None):
+    """One panel per entry ``title -> {line: (x, y)}``; ``references`` (``title -> {line: y}``) draws
+    each line's reference value as a dashed horizontal line of the same colour."""
+    plt = _plt()
+    fig, axes = _grid(len(panels), ncols, size=(4.6, 3.6))
+    names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
+    cmap = plt.get_cmap("tab10")
+    color = {k: cmap(i % 10) for i, k in enumerate(names)}
+    for ax, (name, lines) in zip(axes, panels.items()):
+        for k, (x, y) in lines.items():
+            ax.plot(x, y, marker="o", color=color[k], label=k)
+            ref = (references or {}).get(name, {}).get(k)
+            if ref is not None and np.isfinite(ref):
+                ax.axhline(ref, color=color[k], ls="--", lw=0.9, alpha=0.8)
+        if logx:
+            ax.set_xscale("log")
+        ax.set_title(name, fontsize=10)
+        ax.set_xlabel(xlabel, fontsize=9)
+        ax.set_ylabel(ylabel, fontsize=9)
+        ax.tick_params(labelsize=8)
+        ax.grid(alpha=0.3)
+    handles = [plt.Line2D([], [], marker="o", color=color[k], label=k) for k in names]
+    fig.legend(handles=handles, loc="center right", fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 0.82, 0.93))
+    return fig
+
+
 def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
     their logarithms, and the normalized spectra ``log l_i - log l_1``.

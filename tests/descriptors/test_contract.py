@@ -35,7 +35,7 @@ def test_every_descriptor_reads_every_operator_but_where_it_cannot():
 @pytest.mark.parametrize("name,operator", PAIRS, ids=[f"{n}-{op}" for n, op in PAIRS])
 def test_public_contract_check(name, operator):
     out = check_descriptor(DESCRIPTORS.get(name), operators=[operator])
-    assert set(out) == {operator}
+    assert operator in out and (f"{operator}@pointcloud" in out) == ("pointcloud" in OPERATORS.get(operator).kinds)
 
 
 def test_default_operator_reproduces_the_class_constant_it_replaced(small_blob):

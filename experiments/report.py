@@ -1,0 +1,46 @@
+"""A Markdown report assembled section by section, its figures saved beside it (the paper and
+point-cloud reports)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from specdesc import plotting
+
+
+class Report:
+    """A Markdown report assembled section by section, figures saved beside it."""
+
+    def __init__(self, outdir: Path):
+        self.outdir = outdir
+        self.parts: list[str] = []
+
+    def h(self, text: str, level: int = 2):
+        self.parts.append("#" * level + " " + text + "\n")
+
+    def p(self, text: str):
+        self.parts.append(text.strip() + "\n")
+
+    def table(self, cols: list[str], rows: list[list[str]]):
+        s = "| " + " | ".join(cols) + " |\n|" + "|".join("---" for _ in cols) + "|\n"
+        s += "".join("| " + " | ".join(r) + " |\n" for r in rows)
+        self.parts.append(s)
+
+    def figure(self, fig, name: str, caption: str):
+        plotting.save(fig, self.outdir / "figures" / name)
+        self.parts.append(f"![{caption}](figures/{name})\n\n*{caption}*\n")
+
+    def write(self) -> Path:
+        path = self.outdir / "report.md"
+        path.write_text("\n".join(self.parts))
+        return path
+
+
+def fmt(x, nd=4):
+    return "" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{nd}f}"
+
+
+def diff(a, b, nd=4):
+    return "" if a is None or b is None else f"{a - b:+.{nd}f}"
