@@ -59,3 +59,19 @@ def test_distances():
     assert pairwise_distances(np.array([[1.0, 0.0], [0.0, 2.0]]), "cosine")[0, 1] == pytest.approx(1.0)
     with pytest.raises(SpecdescError, match="unknown distance"):
         pairwise_distances(X, "hamming")
+
+
+def test_cross_retrieval_by_hand():
+    """Database [a a b] at 0, 1, 2; queries a at 0.1 (own: row 0) and b at 1.2 (own: row 2).
+
+    Query a ranks rows 0 1 2, relevance 1 1 0 (r = 2): NN 1, FT 1, ST 1, E over 3 results
+    (P = 2/3, R = 1) 0.8, DCG 1, its own first. Query b ranks 1 2 0, relevance 0 1 0 (r = 1):
+    NN 0, FT 0, ST 1, E (P = 1/3, R = 1) 0.5, DCG 1 / 1 = 1 (1/log2 2 = 1), its own second."""
+    from specdesc.evaluation import cross_retrieval_metrics
+
+    D = pairwise_distances(np.array([[0.1], [1.2]]), Y=np.array([[0.0], [1.0], [2.0]]))
+    m = cross_retrieval_metrics(D, ["a", "b"], ["a", "a", "b"], own=np.array([0, 2]))
+    want = {"NN": 0.5, "FT": 0.5, "ST": 1.0, "E": 0.65, "DCG": 1.0, "self_match": 0.5, "n_queries": 2}
+    assert m == pytest.approx(want, rel=1e-12)
+    with pytest.raises(SpecdescError, match="queries have 2 features, the database 1"):
+        pairwise_distances(np.zeros((2, 2)), Y=np.zeros((3, 1)))
