@@ -32,9 +32,13 @@ def cmd_list(args) -> int:
     print("\noperators (descriptor parameter operator=NAME, operator_params={...}):")
     for name in OPERATORS.names():
         op = OPERATORS.get(name)
-        doc = (op.func.__doc__ or "").strip().splitlines()[0]
-        print(f"{name:20s} {describe_parameters(op.defaults()) or '(no parameters)'}")
-        print(f"{'':20s} {doc}")
+        for kind in op.kinds:
+            doc = (op.funcs[kind].__doc__ or "").strip().splitlines()[0]
+            print(f"{name if kind == op.kinds[0] else '':20s} on a {'point cloud' if kind == 'pointcloud' else kind}: "
+                  f"{describe_parameters(op.parameters(kind)) or '(no parameters)'}")
+            print(f"{'':20s}   {doc}")
+        for kind, alt in op.instead.items():
+            print(f"{'':20s} on a {'point cloud' if kind == 'pointcloud' else kind}: refused (use {alt})")
     return 0
 
 

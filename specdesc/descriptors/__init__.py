@@ -1,12 +1,16 @@
 """Descriptors: the registry and the built-ins, one file each."""
 
 from .base import DESCRIPTORS, Descriptor, build_descriptor, descriptor_labels, register_descriptor
-from . import cshapedna, gps, lesi, shapedna, shapedna_normalized  # noqa: F401  (registration)
+from . import cshapedna, gps, heat_trace, hks, lesi, shapedna, shapedna_normalized, sihks, wks  # noqa: F401
 from .cshapedna import CShapeDNA
 from .gps import GPS
+from .heat_trace import HeatTrace
+from .hks import HKS
 from .lesi import LESI
 from .shapedna import ShapeDNA
 from .shapedna_normalized import ShapeDNANormalized
+from .sihks import SIHKS
+from .wks import WKS
 
 __all__ = ["DESCRIPTORS", "Descriptor", "build_descriptor", "descriptor_labels", "register_descriptor",
-           "CShapeDNA", "GPS", "LESI", "ShapeDNA", "ShapeDNANormalized"]
+           "CShapeDNA", "GPS", "HKS", "HeatTrace", "LESI", "SIHKS", "ShapeDNA", "ShapeDNANormalized", "WKS"]

@@ -82,10 +82,13 @@ def test_unknown_parameter_rejected_with_the_known_ones(name, small_blob):
 def test_yaml_states_the_defaults(name):
     cls = DESCRIPTORS.get(name)
     conf = yaml.safe_load((CONF / f"{name}.yaml").read_text())
-    assert conf["name"] == name and conf["operator"] == cls.default_operator
+    # the cotangent descriptors' operator is the representation's (cotangent on meshes, robust on clouds)
+    op = "${representation.surface_operator}" if cls.default_operator == "cotangent" else cls.default_operator
+    assert conf["name"] == name and conf["operator"] == op
     assert {"operator_params": "default"} in conf["defaults"]
     shared = ("operator", "operator_params")
-    assert conf["params"] == {k: v for k, v in cls.defaults().items() if k not in shared}
+    listed = {k: list(v) if isinstance(v, tuple) else v for k, v in cls.defaults().items() if k not in shared}
+    assert conf["params"] == listed
 
 
 def test_yaml_operator_params_list_every_operators_parameters():
@@ -141,7 +144,8 @@ class Padded(FirstEigenvalues):
 
 def test_a_correct_plugin_passes():
     out = check_descriptor(FirstEigenvalues)
-    assert set(out) == set(OPERATORS.names()) and all(v.shape == (5,) for v in out.values())
+    clouds = {f"{op}@pointcloud" for op in OPERATORS.names() if "pointcloud" in OPERATORS.get(op).kinds}
+    assert set(out) == set(OPERATORS.names()) | clouds and all(v.shape == (5,) for v in out.values())
 
 
 @pytest.mark.parametrize("cls,fault", [

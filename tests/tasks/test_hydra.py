@@ -37,7 +37,7 @@ def test_every_option_composes(group, option, tmp_path):
         extra.append("task=robustness")
     cfg = cfg_with([f"{group}={option}"] + extra)
     if group == "experiment":  # presets write into the global config
-        assert cfg.task.name == "paper"
+        assert cfg.task.name == option.removesuffix("_quick")
     else:
         assert cfg[group] is not None
     if group == "descriptor":

@@ -1,0 +1,65 @@
+"""The heat kernel signature made global (Sun, Ovsjanikov, Guibas 2009)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Descriptor, register_descriptor
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
+    weighted_quantiles
+
+
+def heat_kernel_signature(lam: np.ndarray, phi2: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """(n_points, n_times) ``HKS(x, t) = sum_i exp(-t l_i) phi_i(x)^2`` (nonzero eigenpairs only)."""
+    return phi2 @ np.exp(-np.outer(lam, times))
+
+
+@register_descriptor("hks")
+class HKS(Descriptor):
+    """Mass-weighted quantiles over the surface of the heat kernel signature at fixed times.
+
+    ``HKS(x, t) = sum_i exp(-t l_i) phi_i(x)^2`` over the first ``n_eigs`` nonzero eigenpairs (the
+    constant zero mode would add ``1/A`` everywhere), on area-normalized eigenpairs
+    (``A l_i``, ``phi_i^2 A``: unchanged by a uniform scaling). For each of the ``n_times``
+    log-spaced times in ``[t_min, t_max]``, the same for every shape, the descriptor keeps the
+    mass-weighted ``quantiles`` of ``HKS(., t)`` over the surface: ``n_times * len(quantiles)``
+    values, time-major. (The mass-weighted mean is the heat trace over the area, which
+    ``heat_trace`` is; the quantiles say how the heat is spread.)
+
+    Parameters
+    ----------
+    n_eigs : int, default 100
+    n_times : int, default 8
+    t_min, t_max : float, default 0.01, 1.0
+        Times of a unit-area shape (Sun et al.'s range, ``4 ln 10 / l_max`` to ``4 ln 10 / l_1``,
+        is about 0.007 to 0.3-2 on area-normalized spectra of 100 eigenvalues).
+    quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
+    operator : str, default "cotangent"
+    operator_params : dict, optional
+
+    References
+    ----------
+    Sun, J., Ovsjanikov, M., Guibas, L. "A concise and provably informative multi-scale signature
+    based on heat diffusion." Computer Graphics Forum 28(5), 1383-1392 (SGP 2009).
+    """
+
+    needs_vectors = True
+    n_eigs: int = 100
+    n_times: int = 8
+    t_min: float = 0.01
+    t_max: float = 1.0
+    quantiles: tuple = QUANTILES
+
+    def check_params(self) -> None:
+        check_grid(self, "t_min", "t_max", "n_times")
+        check_quantiles(self)
+
+    def n_features(self) -> int:
+        return int(self.n_times) * len(self.quantiles)
+
+    def compute(self, spectrum) -> np.ndarray:
+        lam = scale_free_eigenvalues(spectrum, self.n_eigs)
+        h = heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                  np.geomspace(self.t_min, self.t_max, int(self.n_times)))
+        q = weighted_quantiles(h, spectrum.mass, [float(x) for x in self.quantiles])
+        return q.T.ravel()

@@ -1,0 +1,84 @@
+"""The scale-invariant heat kernel signature made global (Bronstein and Kokkinos 2010)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .base import Descriptor, check_positive_int, register_descriptor
+from .hks import heat_kernel_signature
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
+    weighted_quantiles
+
+
+def si_hks(lam: np.ndarray, phi2: np.ndarray, alpha: float, taus: np.ndarray, n_freqs: int) -> np.ndarray:
+    """(n_points, n_freqs) ``|DFT_w(d/dtau log HKS(x, alpha^tau))|`` for ``w = 0..n_freqs-1``."""
+    h = heat_kernel_signature(lam, phi2, alpha**taus)
+    logh = np.log(np.maximum(h, np.finfo(float).tiny))
+    return np.abs(np.fft.rfft(np.diff(logh, axis=1), axis=1))[:, :n_freqs]
+
+
+@register_descriptor("sihks")
+class SIHKS(Descriptor):
+    """Mass-weighted mean and quantiles of the scale-invariant HKS.
+
+    Bronstein and Kokkinos sample the HKS at ``t = alpha^tau`` on a regular grid of ``tau``: a
+    scaling of the shape by ``s`` multiplies the HKS by ``s^-2`` and shifts it in ``tau`` by
+    ``log_alpha s^2``; the logarithm turns the factor into a constant, the derivative in ``tau``
+    removes it, and the magnitude of the discrete Fourier transform removes the shift (for a shift
+    by whole samples of a signal that has decayed at both ends). Here the eigenpairs are also area-
+    normalized, as for every descriptor of the family, so a uniform scaling changes nothing at all
+    and the construction's invariance serves local, non-uniform scalings. The first ``n_freqs``
+    magnitudes at every point are made global by their mass-weighted mean and ``quantiles``:
+    ``n_freqs * (1 + len(quantiles))`` values, frequency-major.
+
+    Parameters
+    ----------
+    n_eigs : int, default 100
+    alpha : float, default 2.0
+    tau_min, tau_max : float, default -7.0, 1.0
+        ``t`` from ``2^-7 = 0.008`` to 2 (times of a unit-area shape).
+    n_tau : int, default 33
+        Samples of ``tau`` (steps of 1/4 with the defaults).
+    n_freqs : int, default 6
+        Fourier magnitudes kept (Bronstein and Kokkinos keep the first 6).
+    quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
+    operator : str, default "cotangent"
+    operator_params : dict, optional
+
+    References
+    ----------
+    Bronstein, M. M., Kokkinos, I. "Scale-invariant heat kernel signatures for non-rigid shape
+    recognition." CVPR, 1704-1711 (2010).
+    """
+
+    needs_vectors = True
+    n_eigs: int = 100
+    alpha: float = 2.0
+    tau_min: float = -7.0
+    tau_max: float = 1.0
+    n_tau: int = 33
+    n_freqs: int = 6
+    quantiles: tuple = QUANTILES
+
+    def check_params(self) -> None:
+        check_grid(self, "tau_min", "tau_max", "n_tau", positive=False)
+        if not (isinstance(self.alpha, (int, float)) and self.alpha > 1):
+            raise SpecdescError(f"SIHKS: alpha must be a number > 1, got {self.alpha!r}")
+        check_positive_int(self, "n_freqs")
+        if self.n_freqs > int(self.n_tau) // 2:  # the DFT of n_tau - 1 differences has n_tau // 2 distinct terms
+            raise SpecdescError(f"SIHKS: n_freqs={self.n_freqs} exceeds the {int(self.n_tau) // 2} distinct "
+                                f"Fourier terms of {self.n_tau} samples")
+        check_quantiles(self)
+
+    def n_features(self) -> int:
+        return int(self.n_freqs) * (1 + len(self.quantiles))
+
+    def compute(self, spectrum) -> np.ndarray:
+        lam = scale_free_eigenvalues(spectrum, self.n_eigs)
+        taus = np.linspace(self.tau_min, self.tau_max, int(self.n_tau))
+        f = si_hks(lam, scale_free_squares(spectrum, self.n_eigs), float(self.alpha), taus, int(self.n_freqs))
+        w = np.asarray(spectrum.mass, dtype=np.float64)
+        mean = (w @ f) / w.sum()
+        q = weighted_quantiles(f, w, [float(x) for x in self.quantiles])
+        return np.vstack([mean[None, :], q]).T.ravel()

@@ -1,0 +1,78 @@
+"""The wave kernel signature made global (Aubry, Schlickewei, Cremers 2011)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from .base import Descriptor, register_descriptor
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
+    weighted_quantiles
+
+
+def wave_kernel_signature(lam: np.ndarray, phi2: np.ndarray, energies: np.ndarray, sigma: float) -> np.ndarray:
+    """(n_points, n_energies) ``WKS(x, e) = sum_i phi_i(x)^2 g_i(e) / sum_i g_i(e)`` with
+    ``g_i(e) = exp(-(e - log l_i)^2 / (2 sigma^2))``, the Gaussians normalized in log space so that
+    none underflows (an energy far from every eigenvalue gets the nearest ones' weights)."""
+    if not (lam > 0).all():
+        raise SpecdescError("the wave kernel signature needs positive eigenvalues")
+    a = -((energies[None, :] - np.log(lam)[:, None]) ** 2) / (2.0 * sigma**2)  # (n_eigs, n_energies)
+    g = np.exp(a - a.max(axis=0, keepdims=True))
+    return phi2 @ (g / g.sum(axis=0, keepdims=True))
+
+
+@register_descriptor("wks")
+class WKS(Descriptor):
+    """Mass-weighted quantiles over the surface of the wave kernel signature at fixed energies.
+
+    The WKS is the probability of a quantum particle of log-energy ``e`` to be measured at ``x``:
+    ``sum_i phi_i(x)^2 g_i(e) / sum_i g_i(e)``, ``g_i`` a Gaussian of width ``sigma`` around
+    ``log l_i``. The eigenpairs are area-normalized (``A l_i``, ``phi_i^2 A``), so the fixed grid
+    of ``n_energies`` log-energies in ``[e_min, e_max]`` means the same on every shape and the
+    signature is unchanged by a uniform scaling. Area-normalized eigenvalues follow Weyl's law,
+    ``A l_i ~ 4 pi i``: the default range, ``e^1.5 = 4.5`` to ``e^7 = 1100``, spans the first 100.
+    The descriptor keeps the mass-weighted ``quantiles`` of ``WKS(., e)`` for every energy:
+    ``n_energies * len(quantiles)`` values, energy-major.
+
+    Parameters
+    ----------
+    n_eigs : int, default 100
+    n_energies : int, default 8
+    e_min, e_max : float, default 1.5, 7.0
+        Natural logarithms of area-normalized eigenvalues.
+    sigma : float, default 0.4
+        The Gaussians' width in log-energy (Aubry et al. take 7 times the spacing of 100 energies
+        over the spectrum's log range, about 0.4 here).
+    quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
+    operator : str, default "cotangent"
+    operator_params : dict, optional
+
+    References
+    ----------
+    Aubry, M., Schlickewei, U., Cremers, D. "The wave kernel signature: a quantum mechanical
+    approach to shape analysis." ICCV Workshops, 1626-1633 (2011).
+    """
+
+    needs_vectors = True
+    n_eigs: int = 100
+    n_energies: int = 8
+    e_min: float = 1.5
+    e_max: float = 7.0
+    sigma: float = 0.4
+    quantiles: tuple = QUANTILES
+
+    def check_params(self) -> None:
+        check_grid(self, "e_min", "e_max", "n_energies", positive=False)
+        if not (isinstance(self.sigma, (int, float)) and self.sigma > 0):
+            raise SpecdescError(f"WKS: sigma must be a positive number, got {self.sigma!r}")
+        check_quantiles(self)
+
+    def n_features(self) -> int:
+        return int(self.n_energies) * len(self.quantiles)
+
+    def compute(self, spectrum) -> np.ndarray:
+        lam = scale_free_eigenvalues(spectrum, self.n_eigs)
+        w = wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                  np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))
+        q = weighted_quantiles(w, spectrum.mass, [float(x) for x in self.quantiles])
+        return q.T.ravel()
