@@ -14,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-RETRIEVAL = ["NN", "FT", "ST", "E", "DCG"]
+RETRIEVAL = ["NN", "FT", "ST", "E", "DCG", "mAP"]
 CLASSIFICATION = ["accuracy_mean", "accuracy_std"]
 
 

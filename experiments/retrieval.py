@@ -34,7 +34,7 @@ def evaluate(fs: FeatureSet, distance: str = "euclidean") -> tuple[dict, np.ndar
     if fs.n_shapes < 2:
         return entry, None
     m, D = evaluate_retrieval(fs.X, fs.labels, distance)
-    entry.update({k: m[k] for k in METRIC_NAMES})
+    entry.update({k: m[k] for k in (*METRIC_NAMES, "mAP", "pr", "per_class")})
     return entry, D
 
 
@@ -46,8 +46,8 @@ def evaluate_cross(queries: FeatureSet, database: FeatureSet, distance: str = "e
     own = np.array([row.get(n, -1) for n in queries.names], dtype=np.int64)
     m, D = evaluate_cross_retrieval(queries.X, queries.labels, database.X, database.labels, distance, own=own)
     entry = {"n_queries": queries.n_shapes, "n_database": database.n_shapes,
-             "n_failed": queries.n_failed + database.n_failed, **{k: m[k] for k in METRIC_NAMES},
-             "self_match": m["self_match"]}
+             "n_failed": queries.n_failed + database.n_failed,
+             **{k: m[k] for k in (*METRIC_NAMES, "mAP", "self_match", "pr", "per_class")}}
     return entry, D
 
 
@@ -60,7 +60,7 @@ def draw(fs: FeatureSet, D: np.ndarray, classes, name: str, outdir: Path, suffix
 
 
 def scores(entry: dict) -> str:
-    return " ".join(f"{k} {entry[k]:.4f}" for k in (*METRIC_NAMES, "self_match") if k in entry)
+    return " ".join(f"{k} {entry[k]:.4f}" for k in (*METRIC_NAMES, "mAP", "self_match") if k in entry)
 
 
 def query_representation(cfg: DictConfig) -> DictConfig | None:

@@ -1,6 +1,6 @@
 # Retrieval metrics as the Princeton Shape Benchmark computes them (the paper's Table 1).
 name: retrieval
-distance: euclidean        # euclidean | l1 | cosine
+distance: euclidean        # euclidean | l1 | cosine | chi2 (histograms: gps) | wesd | nwesd (eigenvalues: shapedna)
 figures: true              # 2-D PCA scatter and the distance matrix
 # Cross representation: the shapes in this representation (conf/representation) as queries against the
 # run's representation as the database, e.g. task.query_representation=pointcloud: does a descriptor

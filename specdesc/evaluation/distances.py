@@ -1,4 +1,14 @@
-"""Pairwise distances between descriptor vectors."""
+"""Pairwise distances between descriptor vectors.
+
+``euclidean`` (default), ``l1`` and ``cosine`` (scipy), ``chi2`` for histograms (GPS), and ``wesd`` /
+``nwesd`` for descriptors whose values are eigenvalues (Shape-DNA): the weighted spectral distance
+of Konukoglu, Glocker, Criminisi and Pohl (2013),
+
+    rho_p(lambda, xi) = ( sum_n ( |lambda_n - xi_n| / (lambda_n xi_n) )^p )^(1/p),  p = 2,
+
+which weighs a difference in the n-th eigenvalues by how much that eigenvalue says about the shape
+(``|1/xi_n - 1/lambda_n|``), so that the high, noisy ones count less.
+"""
 
 from __future__ import annotations
 
@@ -7,14 +17,24 @@ from scipy.spatial.distance import cdist
 
 from ..errors import SpecdescError
 
-METRICS = {"euclidean": "euclidean", "l2": "euclidean", "l1": "cityblock", "cityblock": "cityblock", "cosine": "cosine"}
+SCIPY = {"euclidean": "euclidean", "l2": "euclidean", "l1": "cityblock", "cityblock": "cityblock", "cosine": "cosine"}
+METRICS = (*SCIPY, "chi2", "wesd", "nwesd")
+#: WESD's exponent (Konukoglu et al. take p = 2; the series converges for p > d/2 = 1 on surfaces)
+WESD_P = 2.0
 
 
 def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray | None = None) -> np.ndarray:
-    """(n, n) distances between the rows of ``X`` (or (n, m) from them to those of ``Y``):
-    ``euclidean`` (default), ``l1`` or ``cosine``."""
+    """(n, n) distances between the rows of ``X`` (or (n, m) from them to those of ``Y``).
+
+    Parameters
+    ----------
+    metric : {"euclidean", "l1", "cosine", "chi2", "wesd", "nwesd"}
+        ``chi2``: ``1/2 sum (x - y)^2 / (x + y)`` (terms with ``x + y = 0`` count 0), for
+        non-negative histograms. ``wesd``: :func:`wesd` with ``p = 2``, for positive eigenvalues;
+        ``nwesd`` its normalized form, in [0, 1).
+    """
     if metric not in METRICS:
-        raise SpecdescError(f"unknown distance {metric!r}; choose one of euclidean, l1, cosine")
+        raise SpecdescError(f"unknown distance {metric!r}; choose one of euclidean, l1, cosine, chi2, wesd, nwesd")
     X = np.asarray(X, dtype=np.float64)
     Z = X if Y is None else np.asarray(Y, dtype=np.float64)
     for A in (X, Z):
@@ -22,7 +42,48 @@ def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray |
             raise SpecdescError(f"features must be a 2-D array (n_shapes, d), got shape {A.shape}")
     if X.shape[1] != Z.shape[1]:
         raise SpecdescError(f"queries have {X.shape[1]} features, the database {Z.shape[1]}")
-    D = cdist(X, Z, metric=METRICS[metric])
+    if metric in SCIPY:
+        D = cdist(X, Z, metric=SCIPY[metric])
+    elif metric == "chi2":
+        if (X < 0).any() or (Z < 0).any():
+            raise SpecdescError("the chi2 distance is for non-negative histograms; the features have negative values")
+        D = _rows(X, Z, _chi2)
+    else:
+        if not ((X > 0).all() and (Z > 0).all()):
+            raise SpecdescError(f"{metric} is a distance between spectra: it needs positive eigenvalues (Shape-DNA's, "
+                                f"not log-normalized or DFT features); the features have values <= 0")
+        D = _rows(X, Z, lambda a, b: wesd(a, b, WESD_P, normalized=metric == "nwesd"))
     if Y is None:
         np.fill_diagonal(D, 0.0)
     return D
+
+
+def _rows(X, Z, f, chunk: int = 64) -> np.ndarray:
+    """``f(X[i:j, None, :], Z[None, :, :])`` in chunks of rows: (n, m)."""
+    out = np.empty((len(X), len(Z)))
+    for i in range(0, len(X), chunk):
+        out[i : i + chunk] = f(X[i : i + chunk, None, :], Z[None, :, :])
+    return out
+
+
+def _chi2(a, b):
+    s = a + b
+    d2 = (a - b) ** 2
+    return 0.5 * np.divide(d2, s, out=np.zeros(np.broadcast_shapes(a.shape, b.shape)), where=s > 0).sum(axis=-1)
+
+
+def wesd(lam, xi, p: float = WESD_P, *, normalized: bool = False):
+    """WESD ``rho_p`` between eigenvalue sequences (broadcast over leading axes; the last is ``n``).
+
+    ``normalized=True`` divides by the largest value the sum could take for these eigenvalues,
+    ``(sum_n max(1/lambda_n, 1/xi_n)^p)^(1/p)`` (each term ``|1/xi_n - 1/lambda_n|`` is at most
+    ``max(1/lambda_n, 1/xi_n)``), so that it lies in [0, 1); Konukoglu et al.'s nWESD divides
+    by a bound from Weyl's law and the shapes' volumes instead, which this does not reproduce.
+    """
+    lam, xi = np.asarray(lam, dtype=np.float64), np.asarray(xi, dtype=np.float64)
+    terms = np.abs(1.0 / xi - 1.0 / lam)  # = |lambda - xi| / (lambda xi)
+    rho = (terms**p).sum(axis=-1) ** (1.0 / p)
+    if not normalized:
+        return rho
+    bound = (np.maximum(1.0 / lam, 1.0 / xi) ** p).sum(axis=-1) ** (1.0 / p)
+    return rho / bound

@@ -9,7 +9,12 @@ index), and with ``r = class size - 1``:
 * E (e-measure): the F-measure of the first ``min(32, n - 1)`` results, ``P = hits / that count``,
   ``R = hits / r``, ``E = 2PR / (P + R)``;
 * DCG: ``G_1 + sum_{i>=2} G_i / log2(i)`` with ``G_i = 1`` for a relevant i-th result, over the
-  same sum for an ideal ranking.
+  same sum for an ideal ranking;
+* mAP: the mean over queries of the average precision, ``(1/r) sum_k P@k`` over the ranks ``k`` of
+  the ``r`` relevant results;
+* the precision-recall curve as the Princeton Shape Benchmark draws it: at each recall level
+  ``0.1, 0.2, ..., 1`` (:data:`RECALL_LEVELS`), a query's precision is the best precision at that
+  recall or beyond (interpolated), and the curve is its mean over the queries.
 
 Each is averaged over all queries. Shapes alone in their class (``r = 0``) have nothing to
 retrieve; they are left out of the averages, and the count is reported.
@@ -28,12 +33,16 @@ from ..errors import SpecdescError
 from .distances import pairwise_distances
 
 METRIC_NAMES = ("NN", "FT", "ST", "E", "DCG")
+#: the recall levels of the precision-recall curve
+RECALL_LEVELS = tuple(np.round(np.arange(1, 11) / 10, 1))
 
 
 def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, float]:
-    """NN, FT, ST, E and DCG of a distance matrix ``D`` (n, n) and class ``labels`` (n,).
+    """NN, FT, ST, E, DCG and mAP of a distance matrix ``D`` (n, n) and class ``labels`` (n,).
 
-    Returns a dict with those keys plus ``n_queries`` (queries averaged over).
+    Returns a dict with those keys plus ``n_queries`` (queries averaged over), ``pr`` (the mean
+    interpolated precision at :data:`RECALL_LEVELS`) and ``per_class`` (class -> NN, FT and the
+    number of queries of that class).
     """
     D = np.asarray(D, dtype=np.float64)
     labels = np.asarray(labels)
@@ -46,7 +55,7 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
         raise SpecdescError("distance matrix has non-finite entries")
     _, lab = np.unique(labels, return_inverse=True)
     sizes = np.bincount(lab)
-    per = {k: [] for k in METRIC_NAMES}
+    per = _empty()
     m_e = min(e_count, n - 1)
     for q in range(n):
         r = int(sizes[lab[q]] - 1)
@@ -55,6 +64,7 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
         others = np.delete(np.arange(n), q)
         order = others[np.argsort(D[q, others], kind="stable")]
         _score((lab[order] == lab[q]).astype(np.float64), r, m_e, per)
+        per["_class"].append(labels[q])
     return _averages(per)
 
 
@@ -84,7 +94,7 @@ def cross_retrieval_metrics(D: np.ndarray, query_labels, db_labels, *, own=None,
         raise SpecdescError("cross retrieval needs at least one query and one database shape")
     if not np.isfinite(D).all():
         raise SpecdescError("distance matrix has non-finite entries")
-    per = {k: [] for k in METRIC_NAMES}
+    per = _empty()
     m_e = min(e_count, len(dl))
     nearest_own = []
     for q in range(len(ql)):
@@ -94,12 +104,17 @@ def cross_retrieval_metrics(D: np.ndarray, query_labels, db_labels, *, own=None,
             continue
         order = np.argsort(D[q], kind="stable")
         _score(rel_all[order], r, m_e, per)
+        per["_class"].append(ql[q])
         if own is not None and own[q] >= 0:
             nearest_own.append(float(order[0] == own[q]))
     out = _averages(per)
     if own is not None:
         out["self_match"] = float(np.mean(nearest_own)) if nearest_own else float("nan")
     return out
+
+
+def _empty() -> dict:
+    return {k: [] for k in (*METRIC_NAMES, "mAP", "pr", "_class")}
 
 
 def _score(rel: np.ndarray, r: int, m_e: int, per: dict) -> None:
@@ -113,13 +128,25 @@ def _score(rel: np.ndarray, r: int, m_e: int, per: dict) -> None:
     disc = np.ones(len(rel))
     disc[1:] = 1.0 / np.log2(np.arange(2, len(rel) + 1))
     per["DCG"].append(float((rel * disc).sum() / disc[:r].sum()))
+    hits = np.cumsum(rel)
+    precision = hits / np.arange(1, len(rel) + 1)
+    per["mAP"].append(float((precision * rel).sum() / r))
+    recall = hits / r
+    best = np.maximum.accumulate(precision[::-1])[::-1]  # the best precision at this rank or later
+    at = np.searchsorted(recall, np.asarray(RECALL_LEVELS) - 1e-12)  # the first rank reaching each level
+    per["pr"].append(best[np.minimum(at, len(rel) - 1)])
 
 
-def _averages(per: dict) -> dict[str, float]:
+def _averages(per: dict) -> dict:
     if not per["NN"]:
         raise SpecdescError("every class has a single shape: nothing to retrieve")
-    out = {k: float(np.mean(v)) for k, v in per.items()}
+    out = {k: float(np.mean(per[k])) for k in (*METRIC_NAMES, "mAP")}
     out["n_queries"] = len(per["NN"])
+    out["pr"] = [float(x) for x in np.mean(per["pr"], axis=0)]
+    cls = np.asarray(per["_class"])
+    out["per_class"] = {str(c): {"NN": float(np.mean(np.asarray(per["NN"])[cls == c])),
+                                 "FT": float(np.mean(np.asarray(per["FT"])[cls == c])), "n": int((cls == c).sum())}
+                        for c in dict.fromkeys(per["_class"])}
     return out
 
 

@@ -25,16 +25,22 @@ def test_one_query_by_hand():
     D = pairwise_distances(x)
     labels = np.array(["a", "a", "b", "a", "b"])
     sub = retrieval_metrics(D, labels)
-    q0 = {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0}
+    q0 = {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0, "mAP": (1 + 2 / 3) / 2}
     per = {
         0: q0,
-        1: {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0},  # 0 and 2 tie: 0 first
-        2: {"NN": 0.0, "FT": 0.0, "ST": 0.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": (1 / np.log2(4)) / 1.0},
-        3: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 / 3, "DCG": (1 / np.log2(3) + 1 / np.log2(4)) / 2.0},
-        4: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": 1.0},
+        1: {"NN": 1.0, "FT": 0.5, "ST": 1.0, "E": 2 / 3, "DCG": (1 + 1 / np.log2(3)) / 2.0,  # 0 and 2 tie: 0 first
+            "mAP": (1 + 2 / 3) / 2},
+        2: {"NN": 0.0, "FT": 0.0, "ST": 0.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": (1 / np.log2(4)) / 1.0,
+            "mAP": 1 / 4},
+        3: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 / 3, "DCG": (1 / np.log2(3) + 1 / np.log2(4)) / 2.0,
+            "mAP": (1 / 3 + 2 / 4) / 2},
+        4: {"NN": 0.0, "FT": 0.0, "ST": 1.0, "E": 2 * (1 / 4) * 1 / (1 / 4 + 1), "DCG": 1.0, "mAP": 1 / 2},
     }
-    for k in ("NN", "FT", "ST", "E", "DCG"):
+    for k in ("NN", "FT", "ST", "E", "DCG", "mAP"):
         assert sub[k] == pytest.approx(np.mean([per[q][k] for q in per]), rel=1e-12), k
+    # precision-recall, interpolated: query 2's one relevant result at rank 4 gives 1/4 at every recall
+    assert sub["pr"][0] == pytest.approx(np.mean([1.0, 1.0, 1 / 4, 1 / 2, 1 / 2]))  # recall 0.1: the first hit
+    assert sub["per_class"]["a"]["n"] == 3 and sub["per_class"]["b"]["NN"] == 0.0
 
 
 def test_perfect_separation_scores_one():
@@ -71,7 +77,26 @@ def test_cross_retrieval_by_hand():
 
     D = pairwise_distances(np.array([[0.1], [1.2]]), Y=np.array([[0.0], [1.0], [2.0]]))
     m = cross_retrieval_metrics(D, ["a", "b"], ["a", "a", "b"], own=np.array([0, 2]))
-    want = {"NN": 0.5, "FT": 0.5, "ST": 1.0, "E": 0.65, "DCG": 1.0, "self_match": 0.5, "n_queries": 2}
-    assert m == pytest.approx(want, rel=1e-12)
+    want = {"NN": 0.5, "FT": 0.5, "ST": 1.0, "E": 0.65, "DCG": 1.0, "self_match": 0.5, "n_queries": 2,
+            "mAP": (1.0 + 0.5) / 2}  # AP: a (1 + 1) / 2; b precision 1/2 at its one relevant result
+    assert {k: m[k] for k in want} == pytest.approx(want, rel=1e-12)
+    assert m["pr"] == pytest.approx([0.75] * 10)  # a: precision 1 at every recall; b: 1/2
+    assert m["per_class"] == {"a": {"NN": 1.0, "FT": 1.0, "n": 1}, "b": {"NN": 0.0, "FT": 0.0, "n": 1}}
     with pytest.raises(SpecdescError, match="queries have 2 features, the database 1"):
         pairwise_distances(np.zeros((2, 2)), Y=np.zeros((3, 1)))
+
+
+def test_chi2_and_wesd_by_hand():
+    """chi2 of [1, 0, 3] and [0, 0, 1]: (1/1 + 0 + 4/4) / 2 = 1. WESD of (1, 2) and (2, 4):
+    |1/2 - 1| = 1/2 and |1/4 - 1/2| = 1/4, rho_2 = sqrt(1/4 + 1/16) = sqrt(5)/4; normalized by
+    sqrt(1^2 + (1/2)^2) = sqrt(5)/2: 1/2."""
+    h = np.array([[1.0, 0.0, 3.0], [0.0, 0.0, 1.0]])
+    assert pairwise_distances(h, "chi2")[0, 1] == pytest.approx(1.0)
+    ev = np.array([[1.0, 2.0], [2.0, 4.0]])
+    assert pairwise_distances(ev, "wesd")[0, 1] == pytest.approx(np.sqrt(5) / 4)
+    assert pairwise_distances(ev, "nwesd")[1, 0] == pytest.approx(0.5)
+    assert pairwise_distances(ev, "wesd")[0, 0] == 0.0
+    with pytest.raises(SpecdescError, match="wesd is a distance between spectra: it needs positive eigenvalues"):
+        pairwise_distances(np.array([[0.0, 1.0], [1.0, 2.0]]), "wesd")
+    with pytest.raises(SpecdescError, match="chi2 distance is for non-negative histograms"):
+        pairwise_distances(-h, "chi2")
