@@ -145,6 +145,11 @@ class Descriptor:
         """Length of the descriptor vector (``n_eigs`` unless a subclass says otherwise)."""
         return int(self.n_eigs)
 
+    def operator_defaults(self) -> dict[str, Any]:
+        """Operator parameters the descriptor sets unless ``operator_params`` does (the diffusion
+        map's ``alpha``); none by default."""
+        return {}
+
     def check_operator(self, op: Operator) -> None:
         """Refuse an operator whose spectrum :meth:`compute` cannot read (before any solve)."""
         if self.needs_area_mass and not op.area_mass:
@@ -167,7 +172,9 @@ class Descriptor:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise SpecdescError(f"{self!r}: needs a positive number of eigenvalues, got {n!r}")
         try:
-            return SpectrumRequest.make(self.operator, dict(self.operator_params or {}), n_nonzero=int(n),
+            params = {**self.operator_defaults(), **{k: v for k, v in (self.operator_params or {}).items()
+                                                     if v is not None}}
+            return SpectrumRequest.make(self.operator, params, n_nonzero=int(n),
                                         n_vectors=int(n) if self.needs_vectors else 0)
         except SpecdescError as exc:
             raise SpecdescError(f"{self._label()}: {exc}") from None

@@ -32,20 +32,27 @@ def heat_kernel_weights(verts: np.ndarray, edges: np.ndarray, t: float | None = 
     return np.exp(-d2 / t), float(t)
 
 
-def laplacian(n: int, edges: np.ndarray, w: np.ndarray, source: str | None) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-    """``(D - W, D)`` of the undirected graph with ``edges`` (each once) weighted ``w``."""
-    W = sp.coo_matrix((w, (edges[:, 0], edges[:, 1])), shape=(n, n))
-    W = (W + W.T).tocsc()
-    deg = np.asarray(W.sum(axis=1)).ravel()
+def laplacian(n: int, edges: np.ndarray, w: np.ndarray, source: str | None,
+              alpha: float = 0.0) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    """``(D - W, D)`` of the undirected graph with ``edges`` (each once) weighted ``w``; with
+    ``alpha``, of Coifman and Lafon's ``W_alpha = Q^-alpha W Q^-alpha`` (``Q`` the degrees of ``W``)."""
+    if not (isinstance(alpha, (int, float)) and not isinstance(alpha, bool) and 0.0 <= alpha <= 1.0):
+        raise SpecdescError(f"the diffusion-map alpha must be a number in [0, 1], got {alpha!r}", source)
+    deg = np.bincount(edges[:, 0], w, n) + np.bincount(edges[:, 1], w, n)
     if (deg <= 0).any():
         i = int(np.flatnonzero(deg <= 0)[0])
         raise SpecdescError(f"vertex {i} has no edge; remove isolated vertices first (clean_mesh)", source)
+    if alpha:
+        w = w / (deg[edges[:, 0]] * deg[edges[:, 1]]) ** alpha
+        deg = np.bincount(edges[:, 0], w, n) + np.bincount(edges[:, 1], w, n)
+    W = sp.coo_matrix((w, (edges[:, 0], edges[:, 1])), shape=(n, n))
+    W = (W + W.T).tocsc()
     D = sp.diags(deg, format="csc")
     return (D - W).tocsc(), D
 
 
 @register_operator("graph", area_mass=False)
-def graph(mesh, *, t: float | None = None, t_rule: str = "dmax"):
+def graph(mesh, *, t: float | None = None, t_rule: str = "dmax", alpha: float = 0.0):
     """Heat-kernel graph Laplacian ``L = D - W`` and degree matrix ``D`` (Bashiri et al.).
 
     On a mesh the graph's edges are the unique undirected sides of its faces (a quad contributes
@@ -59,6 +66,11 @@ def graph(mesh, *, t: float | None = None, t_rule: str = "dmax"):
         Heat-kernel width; default from ``t_rule``.
     t_rule : {"dmax", "median"}, default "dmax"
         ``2 * dmax**2`` (the paper's) or ``2 * median**2`` of the edge lengths.
+    alpha : float in [0, 1], default 0
+        The diffusion-map normalization (Coifman and Lafon 2006): the problem becomes
+        ``(D_a - W_a) y = mu D_a y`` with ``W_a = Q^-a W Q^-a``, ``Q`` the degrees of ``W`` and
+        ``D_a`` those of ``W_a``. 0 is LESI's operator exactly; 1 removes, in the limit of a
+        kernel narrow against the shape, the dependence on the density of the samples.
 
     Returns
     -------
@@ -69,7 +81,7 @@ def graph(mesh, *, t: float | None = None, t_rule: str = "dmax"):
     """
     e = mesh.edges
     w, _ = heat_kernel_weights(mesh.verts, e, t, t_rule)
-    return laplacian(mesh.n_verts, e, w, mesh.name)
+    return laplacian(mesh.n_verts, e, w, mesh.name, alpha)
 
 
 def knn_edges(points: np.ndarray, k: int) -> np.ndarray:
@@ -90,7 +102,7 @@ def knn_edges(points: np.ndarray, k: int) -> np.ndarray:
 
 
 @register_operator("graph", kind="pointcloud", area_mass=False)
-def graph_knn(cloud, *, n_neighbors: int = 10, t: float | None = None, t_rule: str = "dmax"):
+def graph_knn(cloud, *, n_neighbors: int = 10, t: float | None = None, t_rule: str = "dmax", alpha: float = 0.0):
     """The Laplacian Eigenmap graph of a point cloud (Belkin and Niyogi 2003): ``L = D - W``, ``D``.
 
     The graph joins each point to its ``k = n_neighbors`` nearest neighbours, symmetrized (an edge
@@ -109,6 +121,8 @@ def graph_knn(cloud, *, n_neighbors: int = 10, t: float | None = None, t_rule: s
         Heat-kernel width; default from ``t_rule``.
     t_rule : {"dmax", "median"}, default "dmax"
         ``2 * dmax**2`` or ``2 * median**2`` of the kNN edge lengths.
+    alpha : float in [0, 1], default 0
+        The diffusion-map normalization, as on meshes (:func:`graph`).
     """
     k = n_neighbors
     if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
@@ -118,4 +132,4 @@ def graph_knn(cloud, *, n_neighbors: int = 10, t: float | None = None, t_rule: s
                             cloud.name)
     e = knn_edges(cloud.points, int(k))
     w, _ = heat_kernel_weights(cloud.points, e, t, t_rule)
-    return laplacian(cloud.n_points, e, w, cloud.name)
+    return laplacian(cloud.n_points, e, w, cloud.name, alpha)

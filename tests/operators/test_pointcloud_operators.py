@@ -22,10 +22,10 @@ def test_operators_declare_the_kinds_they_take_and_each_kinds_parameters():
     assert get_operator("cotangent").kinds == ("mesh",)
     assert get_operator("graph").kinds == get_operator("robust").kinds == ("mesh", "pointcloud")
     g = get_operator("graph")
-    assert g.parameters("mesh") == {"t": None, "t_rule": "dmax"}
-    assert g.parameters("pointcloud") == {"n_neighbors": 10, "t": None, "t_rule": "dmax"}
+    assert g.parameters("mesh") == {"t": None, "t_rule": "dmax", "alpha": 0.0}
+    assert g.parameters("pointcloud") == {"n_neighbors": 10, "t": None, "t_rule": "dmax", "alpha": 0.0}
     assert get_operator("robust").parameters("pointcloud") == {"mollify_factor": 1e-5, "n_neighbors": 30}
-    assert OPERATORS.parameters("graph") == {"t": None, "t_rule": "dmax", "n_neighbors": 10}  # the union
+    assert OPERATORS.parameters("graph") == {"t": None, "t_rule": "dmax", "alpha": 0.0, "n_neighbors": 10}  # union
     with pytest.raises(SpecdescError, match="operator 'graph' has no parameter k;"):
         g.resolve({"k": 5})
 
@@ -34,7 +34,7 @@ def test_a_point_cloud_parameter_is_ignored_on_a_mesh(small_blob):
     a = compute_spectrum(small_blob, "graph", n_nonzero=8, cache=False)
     b = compute_spectrum(small_blob, "graph", n_nonzero=8, cache=False, n_neighbors=25)
     np.testing.assert_array_equal(a.evals, b.evals)
-    assert b.params == {"t": None, "t_rule": "dmax"}
+    assert b.params == {"t": None, "t_rule": "dmax", "alpha": 0.0}
 
 
 def test_knn_graph_is_the_symmetrized_neighbour_graph_and_counts_components():
@@ -167,6 +167,6 @@ def test_registering_a_second_kind_must_agree_with_the_first():
 def test_every_descriptor_runs_on_a_point_cloud_file(tmp_path):
     path = specdesc.write_shape(sample_points(blob(3, seed=2), 1500, seed=1), tmp_path / "b.xyz")
     for name in specdesc.DESCRIPTORS.names():
-        op = "graph" if name == "lesi" else "robust"
+        op = "graph" if specdesc.DESCRIPTORS.get(name).default_operator == "graph" else "robust"
         x = describe(path, name, operator=op, cache=False)
         assert np.isfinite(x).all()

@@ -18,7 +18,7 @@ def test_make_fills_the_operators_defaults_and_checks_them():
     assert SpectrumRequest.make("cotangent", {"mass": "voronoi"}, n_nonzero=10).group == r.group
     assert SpectrumRequest.make("cotangent", {"mass": "barycentric"}, n_nonzero=10).group != r.group
     assert SpectrumRequest.make("graph", {"mass": None}, n_nonzero=3).operator_params == {
-        "t": None, "t_rule": "dmax", "n_neighbors": 10}  # every kind's parameters; a mesh's solve reads its own
+        "t": None, "t_rule": "dmax", "alpha": 0.0, "n_neighbors": 10}  # every kind's parameters; a mesh's solve reads its own
     with pytest.raises(SpecdescError, match="operator 'graph' has no parameter mass"):
         SpectrumRequest.make("graph", {"mass": "voronoi"}, n_nonzero=3)
     for bad in ({"n_nonzero": 0}, {"n_nonzero": 2.0}, {"n_nonzero": 3, "n_vectors": 4}, {"n_nonzero": True}):

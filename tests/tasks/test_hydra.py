@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir())
 OPTIONS = [(g, p.stem) for g in GROUPS for p in sorted((CONF / g).glob("*.yaml"))]
-GRAPH = {"t_rule": "dmax", "n_neighbors": 10}
+GRAPH = {"t_rule": "dmax", "alpha": 0.0, "n_neighbors": 10}
 TINY = ["dataset.params.n_classes=3", "dataset.params.per_class=4", "compute.n_jobs=1", "compute.prefetch=[]"]
 
 
