@@ -3,8 +3,8 @@
 ``A`` is symmetric positive semidefinite (stiffness), ``B`` symmetric positive definite (mass).
 Registered operators: ``cotangent`` (libigl cotmatrix + mass; meshes only), ``robust`` (Sharp and
 Crane's intrinsic-Delaunay Laplacian on meshes, their tufted point-cloud Laplacian on point clouds)
-and ``graph`` (LESI's heat-kernel graph Laplacian, ``B = D``, on the mesh's edges or a point
-cloud's k-nearest-neighbour graph). One name, one function per kind of shape it accepts: the kind
+``graph`` (LESI's heat-kernel graph Laplacian, ``B = D``, on the mesh's edges or a point
+cloud's k-nearest-neighbour graph) and ``lle`` (locally linear embedding's ``(I - W)^T (I - W)``). One name, one function per kind of shape it accepts: the kind
 of the shape picks the function. An operator's parameters and their defaults live in its
 functions' signatures and nowhere else; a parameter two kinds share has one default.
 """
@@ -171,6 +171,6 @@ def get_operator(name: str) -> Operator:
     return OPERATORS.get(name)
 
 
-from . import cotangent, graph, robust  # noqa: E402,F401  (registration)
+from . import cotangent, graph, lle, robust  # noqa: E402,F401  (registration)
 
 __all__ = ["KINDS", "OPERATORS", "Operator", "register_operator", "get_operator"]

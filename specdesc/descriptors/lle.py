@@ -1,0 +1,39 @@
+"""The spectrum of locally linear embedding (Roweis and Saul 2000), log-normalized as LESI."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Descriptor, register_descriptor
+from .lesi import log_normalize
+
+
+@register_descriptor("lle")
+class LLE(Descriptor):
+    """The first ``n_eigs`` nonzero eigenvalues of LLE's ``M = (I - W)^T (I - W)``, log-normalized.
+
+    ``W`` holds the weights that best rebuild each vertex from its 1-ring (a point from its
+    ``n_neighbors`` nearest on a point cloud), regularized as scikit-learn does; see the ``lle``
+    operator. The eigenvalues are dimensionless; ``log(m_i) - log(m_1)`` as LESI.
+
+    Parameters
+    ----------
+    n_eigs : int, default 33
+    normalize : bool, default True
+    operator : str, default "lle"
+    operator_params : dict, optional
+        ``{"reg": ...}``; ``{"n_neighbors": ...}`` on point clouds.
+
+    References
+    ----------
+    Roweis, S. T., Saul, L. K. "Nonlinear dimensionality reduction by locally linear embedding."
+    Science 290(5500), 2323-2326 (2000).
+    """
+
+    default_operator = "lle"
+    n_eigs: int = 33
+    normalize: bool = True
+
+    def compute(self, spectrum) -> np.ndarray:
+        m = spectrum.nonzero(self.n_eigs)
+        return log_normalize(m) if self.normalize else m.copy()
