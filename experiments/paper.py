@@ -42,7 +42,8 @@ from .robustness import sweep
 log = logging.getLogger(__name__)
 
 NAMES = {"shapedna": "Shape-DNA", "shapedna_normalized": "Shape-DNA (normalized)", "cshapedna": "cShape-DNA",
-         "gps": "GPS", "lesi": "LESI"}
+         "gps": "GPS", "lesi": "LESI", "heat_trace": "heat trace", "hks": "HKS", "sihks": "SI-HKS", "wks": "WKS",
+         "diffusion_map": "diffusion map", "lle": "LLE", "isomap": "Isomap"}
 
 #: Bashiri et al., Table 1 (retrieval), per dataset and descriptor
 PAPER_TABLE1 = {

@@ -4,11 +4,12 @@ from .classification import cross_validate, make_classifier, paired_ttest
 from .distances import pairwise_distances
 from .retrieval import (
     METRIC_NAMES,
+    RECALL_LEVELS,
     cross_retrieval_metrics,
     evaluate_cross_retrieval,
     evaluate_retrieval,
     retrieval_metrics,
 )
 
-__all__ = ["METRIC_NAMES", "cross_retrieval_metrics", "cross_validate", "evaluate_cross_retrieval",
+__all__ = ["METRIC_NAMES", "RECALL_LEVELS", "cross_retrieval_metrics", "cross_validate", "evaluate_cross_retrieval",
            "evaluate_retrieval", "make_classifier", "paired_ttest", "pairwise_distances", "retrieval_metrics"]

@@ -1,0 +1,167 @@
+"""Every registered descriptor side by side: retrieval, SVM, precision-recall and time per shape.
+
+    python run.py experiment=descriptors          # TOSCA and SHREC'07
+    python run.py experiment=descriptors_quick    # synthetic, a smoke test
+
+For every dataset of ``task.datasets``: the retrieval table (NN, FT, ST, E, DCG, mAP) of every
+descriptor (``task.descriptors``, default every registered one) with the distance each reads best
+beside Euclidean (``task.distances``: WESD for eigenvalue sequences, chi2 for histograms), the
+linear-SVM accuracy with a paired t-test against ``task.reference`` (LESI) on one set of folds, the
+precision-recall curves, and the cold time per shape of each descriptor alone on a fixed sample of
+shapes. All descriptors of a dataset are computed in one pass, so each (shape, operator) spectrum
+is solved once, for the largest need among the descriptors that read it.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+from omegaconf import DictConfig
+
+from specdesc import DESCRIPTORS, SpecdescError, plotting
+from specdesc.compute import align, compute_features
+from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS
+
+from .classification import check_folds, classify, compare
+from .common import compute, descriptor_for, plain, write_json
+from .paper import NAMES, _load_datasets
+from .report import Report, fmt
+from .retrieval import evaluate
+
+log = logging.getLogger(__name__)
+
+COLUMNS = (*METRIC_NAMES, "mAP")
+
+
+def _refuse(cfg: DictConfig) -> None:
+    given = [g for g in ("descriptor", "dataset", "perturbation") if cfg.get(g) is not None]
+    if given:
+        raise SpecdescError(f"the descriptor report runs several descriptors and datasets; it does not use the "
+                            f"{' or '.join(given)} group: choose with task.descriptors=[...] and ~task.datasets.NAME")
+    rep = cfg.get("representation")
+    if rep is not None and rep.name != "mesh":
+        raise SpecdescError("the descriptor report runs on meshes: leave representation=mesh "
+                            "(experiment=pointclouds is the point-cloud report)")
+
+
+def _label(name: str) -> str:
+    return NAMES.get(name, name)
+
+
+def run(cfg: DictConfig, outdir: Path) -> dict:
+    _refuse(cfg)
+    t0 = time.perf_counter()
+    task = cfg.task
+    names = list(task.descriptors or DESCRIPTORS.names())
+    ref = task.reference if task.reference in names else names[0]
+    descs = {n: descriptor_for(n) for n in names}
+    for d in descs.values():
+        d.request()  # bad parameters fail before any work
+    extra = {n: dist for n, dist in (plain(task.get("distances")) or {}).items() if n in names}
+    results: dict = {"task": "descriptors", "descriptors": names, "reference": ref, "datasets": {}, "notes": []}
+    datasets = _load_datasets(cfg, results["notes"])
+    if not datasets:
+        raise SpecdescError("no dataset available for the descriptor report: " + "; ".join(results["notes"]))
+    rep = Report(outdir)
+    rep.h("Spectral descriptors compared", 1)
+    rep.p(f"`python run.py experiment=descriptors`: {len(names)} descriptors, each with its defaults "
+          f"(`python -m specdesc list`), on {', '.join(datasets)}. Retrieval with Euclidean distances"
+          + (", and " + ", ".join(f"{_label(n)} also with {d}" for n, d in extra.items()) if extra else "")
+          + f"; linear SVM, {task.n_repeats} x {task.n_splits}-fold stratified cross-validation, with a "
+          f"two-tailed paired t-test against {_label(ref)} on one set of folds.")
+    pr_panels = {}
+    for dname, ds in datasets.items():
+        res = results["datasets"][dname] = {"retrieval": {}, "svm": {}, "seconds_per_shape": {}}
+        t1 = time.perf_counter()
+        feats = compute(cfg, descs, dataset=ds)
+        res["wall_time_s"] = round(time.perf_counter() - t1, 1)
+        rows, lines = [], {}
+        for n in names:
+            entry, _ = evaluate(feats[n], "euclidean")
+            res["retrieval"][n] = {"euclidean": entry}
+            rows.append([_label(n), "euclidean", *[fmt(entry.get(k)) for k in COLUMNS],
+                         f"{feats[n].n_shapes} ({feats[n].n_failed} failed)"])
+            if n in extra:
+                e2, _ = evaluate(feats[n], extra[n])
+                res["retrieval"][n][extra[n]] = e2
+                rows.append([_label(n), extra[n], *[fmt(e2.get(k)) for k in COLUMNS], ""])
+            if "pr" in entry:
+                lines[_label(n)] = (list(RECALL_LEVELS), entry["pr"])
+        pr_panels[dname] = lines
+        rep.h(f"{dname}: retrieval")
+        rep.p(f"{(ds.description or dname).rstrip('.')}. All {len(names)} descriptors in one pass: {res['wall_time_s']:.0f} s "
+              f"({cfg.compute.n_jobs} processes, the spectrum cache as it was).")
+        rep.table(["descriptor", "distance", *COLUMNS, "shapes"], rows)
+        best = max(names, key=lambda n: max(e.get("mAP", -1) for e in res["retrieval"][n].values()))
+        res["best_retrieval"] = best
+        rep.p(f"Highest mAP on {dname}: {_label(best)}.")
+        _svm_section(task, ds, dname, names, ref, feats, rep, res)
+        _timing(cfg, task, ds, dname, names, descs, rep, res)
+    if task.figures and pr_panels:
+        rep.figure(plotting.curves(pr_panels, xlabel="recall", ylabel="precision", title="Precision-recall"),
+                   "precision_recall.png", "Precision against recall (interpolated, averaged over queries), "
+                                           "one panel per dataset, one line per descriptor (Euclidean).")
+    _summary(names, rep, results)
+    results["wall_time_s"] = round(time.perf_counter() - t0, 1)
+    rep.p(f"Report made in {results['wall_time_s']:.0f} s.")
+    path = rep.write()
+    write_json(results, outdir / "results.json")
+    print(f"descriptor report ({results['wall_time_s']:.0f} s) -> {path}")
+    return results
+
+
+def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
+    try:
+        check_folds(ds, task)
+    except SpecdescError as exc:
+        rep.p(f"No SVM table for {dname}: {exc}")
+        return
+    fsets = dict(zip(names, align(*(feats[n] for n in names))))  # the same shapes in every row
+    rows = []
+    for n in names:
+        cv = classify(fsets[n], task)
+        tt = compare(fsets[ref], fsets[n], task) if n != ref else None
+        res["svm"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
+                         f"ttest_vs_{ref}": tt}
+        rows.append([_label(n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
+                     "" if tt is None else f"{tt['p']:.3g}"])
+    rep.h(f"{dname}: linear-SVM classification", 3)
+    rep.p(f"{fsets[names[0]].n_shapes} shapes held by every descriptor.")
+    rep.table(["descriptor", "accuracy", f"p vs {_label(ref)}"], rows)
+    res["best_svm"] = max(res["svm"], key=lambda n: res["svm"][n]["accuracy_mean"])
+
+
+def _timing(cfg, task, ds, dname, names, descs, rep: Report, res) -> None:
+    """Each descriptor alone, cold (no cache), on one shape per class, the first of each."""
+    n = int(task.get("timing_shapes_per_class") or 0)
+    if n < 1:
+        return
+    sample = ds.subset(n_per_class=n)
+    rows = []
+    for name in names:
+        t0 = time.perf_counter()
+        fs = compute_features(sample, {name: descs[name]}, n_jobs=int(cfg.compute.n_jobs), cache=False,
+                              progress=False)[name]
+        per = (time.perf_counter() - t0) / max(len(sample), 1)
+        res["seconds_per_shape"][name] = round(per, 3)
+        rows.append([_label(name), f"{per:.2f}", f"{fs.n_shapes} ({fs.n_failed} failed)"])
+    verts = [sample.load(r).n_verts for r in sample]
+    rep.p(f"Time per shape, each descriptor alone and cold (spectrum solved, no cache), over {len(sample)} shapes "
+          f"({n} per class, {int(np.median(verts)):,} vertices median), {cfg.compute.n_jobs} processes:")
+    rep.table(["descriptor", "s / shape", "shapes"], rows)
+
+
+def _summary(names, rep: Report, results) -> None:
+    rep.h("Which descriptor wins where")
+    lines = []
+    for dname, res in results["datasets"].items():
+        r = res["retrieval"]
+        order = sorted(names, key=lambda n: -r[n]["euclidean"].get("mAP", -1))
+        svm = res.get("best_svm")
+        lines.append(f"- **{dname}**: by mAP (Euclidean) "
+                     + " > ".join(f"{_label(n)} {fmt(r[n]['euclidean'].get('mAP'), 3)}" for n in order)
+                     + (f"; SVM: {_label(svm)} {100 * res['svm'][svm]['accuracy_mean']:.1f}%" if svm else "") + ".")
+    rep.p("\n".join(lines))
