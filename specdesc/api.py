@@ -64,5 +64,6 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
     mesh = as_shape(mesh_or_path)
-    spectra = solve_requests(mesh, requests, cache=cache, check=check)
-    return OrderedDict((label, d(spec)) for (label, d), spec in zip(items, spectra))
+    spectra = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check))
+    # a descriptor without a request reads the shape itself (Isomap)
+    return OrderedDict((label, d(next(spectra) if r is not None else mesh)) for (label, d), r in zip(items, requests))

@@ -117,7 +117,9 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
         f = _failure(record.name, "*", "load", exc)
         return record.name, {label: f for label, _ in items}
     requests = [d.request() for _, d in items]
-    spectra = solve_requests(mesh, requests, cache=cache, check=check, prefetch=prefetch, errors="return")
+    solved = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check,
+                                 prefetch=prefetch, errors="return"))
+    spectra = [next(solved) if r is not None else mesh for r in requests]  # no request: reads the shape
     for (label, d), spec in zip(items, spectra):
         if isinstance(spec, BaseException):
             out[label] = _failure(record.name, label, "spectrum", spec)
@@ -214,7 +216,7 @@ def compute_features(
     dict label -> FeatureSet, in the order given.
     """
     items = descriptor_labels(descriptors)
-    pre = [d.request() for _, d in descriptor_labels(list(prefetch))] if prefetch else None
+    pre = [r for _, d in descriptor_labels(list(prefetch)) if (r := d.request()) is not None] if prefetch else None
     for _, d in items:
         d.request()  # fail on bad parameters before any work
     records = dataset.records()

@@ -65,6 +65,8 @@ def renumbered(mesh: Mesh | PointCloud, seed: int = 2) -> Mesh | PointCloud:
 
 def _spectrum(mesh: Mesh | PointCloud, d: Descriptor):
     req = d.request()
+    if req is None:  # the descriptor reads the shape itself
+        return mesh
     return compute_spectrum(mesh, req.operator, n_nonzero=req.n_nonzero, vectors=req.n_vectors, cache=False,
                             **req.operator_params)
 
@@ -169,7 +171,7 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray
     d = cls(**{**params, "operator": op})
     where = f"{cls.__name__} on {op!r}" + (" (a point cloud)" if mesh.kind == "pointcloud" else "")
     spec = _spectrum(mesh, d)
-    evals = spec.evals.copy()
+    evals = None if d.needs_shape else spec.evals.copy()
     x = d(spec)
     if not (isinstance(x, np.ndarray) and x.ndim == 1 and x.dtype == np.float64):
         raise AssertionError(f"{where}: must return a 1-D float64 array, got {type(x).__name__} "
@@ -178,7 +180,7 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray
         raise AssertionError(f"{where}: returned {x.shape[0]} values, n_features() says {d.n_features()}")
     if not np.isfinite(x).all():
         raise AssertionError(f"{where}: non-finite values {x}")
-    if not np.array_equal(spec.evals, evals):
+    if evals is not None and not np.array_equal(spec.evals, evals):
         raise AssertionError(f"{where}: compute() must not modify the spectrum")
     if not np.array_equal(d(spec), x) or not np.array_equal(d(_spectrum(mesh, d)), x):
         raise AssertionError(f"{where}: not deterministic")
@@ -188,6 +190,8 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray
         err = _difference(y, x)
         if not err <= d.rtol:
             raise AssertionError(f"{where}: not invariant to {what}: relative difference {err:.2e} > rtol {d.rtol:g}")
+    if d.needs_shape:
+        return x
     keep = spec.n_components + d.n_eigs_required() - 1  # one eigenpair fewer than it reads
     short = replace(spec, evals=spec.evals[:keep], evecs=None if spec.evecs is None else spec.evecs[:, :keep])
     try:

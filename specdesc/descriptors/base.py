@@ -71,6 +71,10 @@ class Descriptor:
     rtol : float
         Relative tolerance to which the descriptor is reproducible under rigid motion and vertex
         renumbering (used by the contract check; sampling-based descriptors need more).
+    needs_shape : bool
+        The descriptor reads the shape itself (:meth:`compute_shape`), not a spectrum of an
+        operator: Isomap, whose eigenproblem is a dense MDS of geodesic distances. Its
+        :meth:`request` checks the parameters and returns None; the pipeline hands it the shape.
     """
 
     name: ClassVar[str] = ""
@@ -78,6 +82,7 @@ class Descriptor:
     needs_vectors: ClassVar[bool] = False
     needs_area_mass: ClassVar[bool] = False
     rtol: ClassVar[float] = 1e-6
+    needs_shape: ClassVar[bool] = False
 
     # defaults of the shared parameters (a subclass's constructor states its own)
     n_eigs: int = 33
@@ -160,8 +165,9 @@ class Descriptor:
                 f"{', '.join(takers)}"
             )
 
-    def request(self) -> SpectrumRequest:
-        """The spectrum this descriptor reads, every parameter checked first."""
+    def request(self) -> SpectrumRequest | None:
+        """The spectrum this descriptor reads, every parameter checked first (None for a descriptor
+        that reads the shape itself, :attr:`needs_shape`)."""
         check_positive_int(self, "n_eigs")
         if not isinstance(self.operator_params, (Mapping, type(None))):
             raise SpecdescError(f"{self._label()}: operator_params must be a mapping, got {self.operator_params!r}")
@@ -174,10 +180,11 @@ class Descriptor:
         try:
             params = {**self.operator_defaults(), **{k: v for k, v in (self.operator_params or {}).items()
                                                      if v is not None}}
-            return SpectrumRequest.make(self.operator, params, n_nonzero=int(n),
-                                        n_vectors=int(n) if self.needs_vectors else 0)
+            req = SpectrumRequest.make(self.operator, params, n_nonzero=int(n),
+                                       n_vectors=int(n) if self.needs_vectors else 0)
         except SpecdescError as exc:
             raise SpecdescError(f"{self._label()}: {exc}") from None
+        return None if self.needs_shape else req
 
     @classmethod
     def operators(cls) -> list[str]:
@@ -195,7 +202,18 @@ class Descriptor:
         """The descriptor of one spectrum: a (d,) float64 array."""
         raise NotImplementedError
 
+    def compute_shape(self, shape) -> np.ndarray:
+        """The descriptor of one shape (:attr:`needs_shape` descriptors): a (d,) float64 array."""
+        raise NotImplementedError
+
     def __call__(self, spectrum) -> np.ndarray:
+        """The descriptor of a spectrum (of a shape, for a :attr:`needs_shape` descriptor)."""
+        if self.needs_shape:
+            self.request()
+            if getattr(spectrum, "kind", None) not in ("mesh", "pointcloud"):
+                raise SpecdescError(f"{self._label()} reads a shape (a Mesh or PointCloud), not a "
+                                    f"{type(spectrum).__name__}")
+            return np.asarray(self.compute_shape(spectrum), dtype=np.float64)
         req = self.request()
         if not req.matches(spectrum):
             raise SpecdescError(f"{self._label()} reads the {req} spectrum, got a {spectrum.operator!r} one "

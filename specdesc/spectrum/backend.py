@@ -216,6 +216,22 @@ def eigensolve(
     return evals, evecs
 
 
+def dense_eigenvalues(M: np.ndarray, k: int, *, largest: bool = False) -> np.ndarray:
+    """The ``k`` smallest (ascending) or largest (descending) eigenvalues of a dense symmetric
+    matrix, by LAPACK: the dense path, for problems that are small and full by nature (the
+    landmark MDS of Isomap)."""
+    M = np.asarray(M, dtype=np.float64)
+    n = M.shape[0]
+    if M.ndim != 2 or M.shape != (n, n):
+        raise SpecdescError(f"a dense eigenproblem needs a square matrix, got shape {M.shape}")
+    if not 1 <= k <= n:
+        raise SpecdescError(f"asked for {k} eigenvalues of a {n} x {n} matrix")
+    with _thread_limit(1):
+        if largest:
+            return sla.eigh(M, eigvals_only=True, subset_by_index=[n - k, n - 1])[::-1].copy()
+        return sla.eigh(M, eigvals_only=True, subset_by_index=[0, k - 1])
+
+
 def _dense(A, B, k, vectors):
     a, b = A.toarray(), B.toarray()
     if vectors:

@@ -42,7 +42,7 @@ def test_default_operator_reproduces_the_class_constant_it_replaced(small_blob):
     for name in NAMES:
         cls = DESCRIPTORS.get(name)
         d = cls()
-        assert d.operator == cls.default_operator == {"lesi": "graph", "diffusion_map": "graph", "lle": "lle"}.get(
+        assert d.operator == cls.default_operator == {"lesi": "graph", "diffusion_map": "graph", "isomap": "graph", "lle": "lle"}.get(
             name, "cotangent")
         np.testing.assert_array_equal(describe(small_blob, name, cache=False),
                                       describe(small_blob, name, operator=cls.default_operator, cache=False))

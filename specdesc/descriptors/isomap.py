@@ -1,0 +1,122 @@
+"""Landmark Isomap's spectrum (de Silva and Tenenbaum 2003): classical MDS of geodesic distances."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from ..errors import SpecdescError
+from ..mesh.clean import clean_shape
+from ..operators import get_operator
+from ..spectrum.backend import dense_eigenvalues
+from .base import Descriptor, check_positive_int, register_descriptor
+
+
+def geodesic_graph(shape, n_neighbors: int) -> sp.csr_matrix:
+    """The graph geodesics run over, weighted by Euclidean edge lengths: the mesh's edges, or the
+    symmetrized kNN graph of a point cloud (the ``graph`` operator's)."""
+    from ..operators.graph import knn_edges
+
+    if shape.kind == "pointcloud":
+        if shape.n_points <= n_neighbors:
+            raise SpecdescError(f"{shape.n_points} points: a {n_neighbors}-nearest-neighbour graph needs at least "
+                                f"{n_neighbors + 1}", shape.name)
+        e = knn_edges(shape.points, int(n_neighbors))
+    else:
+        e = shape.edges
+    x = shape.verts
+    w = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1)
+    n = len(x)
+    G = sp.coo_matrix((w, (e[:, 0], e[:, 1])), shape=(n, n))
+    return (G + G.T).tocsr()
+
+
+def farthest_point_geodesics(G: sp.csr_matrix, x: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """``m`` landmarks by geodesic farthest-point sampling and their (m, n) geodesic distances.
+
+    The start is the vertex farthest (in space) from the centroid, so that the landmarks do not
+    depend on the numbering or placement of the shape; each next landmark is the vertex farthest
+    from those chosen. One Dijkstra run per landmark (``scipy.sparse.csgraph``)."""
+    start = int(np.argmax(np.einsum("ij,ij->i", x - x.mean(axis=0), x - x.mean(axis=0))))
+    rows = np.empty((m, G.shape[0]))
+    chosen = np.empty(m, dtype=np.int64)
+    nearest = np.full(G.shape[0], np.inf)
+    nxt = start
+    for i in range(m):
+        chosen[i] = nxt
+        rows[i] = dijkstra(G, directed=False, indices=nxt)
+        nearest = np.minimum(nearest, rows[i])
+        nxt = int(np.argmax(nearest))
+    return chosen, rows
+
+
+@register_descriptor("isomap")
+class Isomap(Descriptor):
+    """The leading eigenvalues of landmark Isomap's MDS, divided by the first.
+
+    ``n_landmarks`` vertices are chosen by geodesic farthest-point sampling from a fixed start (the
+    vertex farthest from the centroid); geodesic distances run over the mesh's edges, or over the
+    ``graph`` operator's kNN graph on a point cloud (``operator_params={"n_neighbors": k}``),
+    weighted by edge length (Dijkstra). Classical MDS of the landmarks' squared distances,
+    ``K = -1/2 J D^2 J`` with ``J`` the centring matrix, is a dense ``m x m`` eigenproblem, solved
+    by the eigen-backend's dense path; the descriptor is ``(k_1, ..., k_d) / k_1`` for its ``d =
+    n_eigs`` largest eigenvalues (the first entry is 1): scale invariant, and unchanged by an
+    isometric bending as far as the geodesics are. A shape in several pieces is described by its
+    largest piece (geodesics between pieces are infinite). The descriptor reads the shape itself,
+    not a Laplacian's spectrum (:attr:`needs_shape`), so it accepts only the ``graph`` operator,
+    whose neighbourhood it uses.
+
+    Parameters
+    ----------
+    n_eigs : int, default 33
+    n_landmarks : int, default 100
+        At least ``n_eigs + 1``, at most the vertices of the shape.
+    operator : str, default "graph"
+    operator_params : dict, optional
+        ``{"n_neighbors": 10}`` on point clouds.
+
+    References
+    ----------
+    de Silva, V., Tenenbaum, J. B. "Global versus local methods in nonlinear dimensionality
+    reduction." NIPS 15, 705-712 (2003). Tenenbaum, J. B., de Silva, V., Langford, J. C. "A global
+    geometric framework for nonlinear dimensionality reduction." Science 290, 2319-2323 (2000).
+    """
+
+    default_operator = "graph"
+    needs_shape = True
+    n_eigs: int = 33
+    n_landmarks: int = 100
+
+    def check_params(self) -> None:
+        m = check_positive_int(self, "n_landmarks", 2)
+        if m <= int(self.n_eigs):
+            raise SpecdescError(f"Isomap: n_landmarks={m} must exceed n_eigs={self.n_eigs}")
+
+    def check_operator(self, op) -> None:
+        if op.name != "graph":
+            raise SpecdescError(f"isomap on {op.name!r}: Isomap's geodesics run over the graph operator's "
+                                f"neighbourhood (mesh edges or kNN), so it reads operator 'graph' only")
+
+    def compute_shape(self, shape) -> np.ndarray:
+        cleaned, _ = clean_shape(shape)
+        k = get_operator("graph").resolve(dict(self.operator_params or {}), "pointcloud")["n_neighbors"]
+        G = geodesic_graph(cleaned, int(k))
+        n_comp, label = connected_components(G, directed=False)
+        x = cleaned.verts
+        if n_comp > 1:  # the largest piece
+            big = label == np.bincount(label).argmax()
+            idx = np.flatnonzero(big)
+            G, x = G[idx][:, idx], x[idx]
+        m = int(self.n_landmarks)
+        if m > len(x):
+            raise SpecdescError(f"Isomap: {m} landmarks asked (for {self.n_eigs} eigenvalues), the shape has {len(x)} vertices"
+                                + (" in its largest piece" if n_comp > 1 else ""), shape.name)
+        chosen, rows = farthest_point_geodesics(G, x, m)
+        D = rows[:, chosen]
+        D2 = (0.5 * (D + D.T)) ** 2
+        J = np.eye(m) - 1.0 / m
+        ev = dense_eigenvalues(-0.5 * J @ D2 @ J, int(self.n_eigs), largest=True)
+        if not ev[0] > 0:
+            raise SpecdescError("Isomap: the landmarks' MDS has no positive eigenvalue", shape.name)
+        return ev / ev[0]
