@@ -7,5 +7,5 @@ operator: graph                 # the operator needs the alpha parameter: graph
 params:
   n_eigs: 33
   alpha: 1.0        # 0 is LESI's operator; 1 removes the sampling density (with a kernel that decays)
-  t_rule: median    # dmax (the paper's) is too flat a kernel for the normalization to act
+  t_rule: dmax      # median lets alpha act (point clouds) but nearly disconnects meshes with long edges
   normalize: true
