@@ -75,9 +75,9 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, seed: int = 0, scale: bool = 
     if len(X1) != len(X2) or len(X1) != len(y):
         raise SpecdescError("paired t-test needs both descriptors on the same shapes")
     _check(X1, y, n_splits)
-    splits = list(StratifiedKFold(n_splits=n_splits, shuffle=True, random_state=seed).split(X1, y))
-    with warnings.catch_warnings():
+    with warnings.catch_warnings():  # a class smaller than n_splits is fine: its shapes spread over fewer folds
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
+        splits = list(StratifiedKFold(n_splits=n_splits, shuffle=True, random_state=seed).split(X1, y))
         a1, _, _ = _fold_accuracies(X1, y, splits, scale, C)
         a2, _, _ = _fold_accuracies(X2, y, splits, scale, C)
     with np.errstate(invalid="ignore", divide="ignore"):
