@@ -160,8 +160,13 @@ def _summary(names, rep: Report, results) -> None:
     for dname, res in results["datasets"].items():
         r = res["retrieval"]
         order = sorted(names, key=lambda n: -r[n]["euclidean"].get("mAP", -1))
-        svm = res.get("best_svm")
-        lines.append(f"- **{dname}**: by mAP (Euclidean) "
-                     + " > ".join(f"{_label(n)} {fmt(r[n]['euclidean'].get('mAP'), 3)}" for n in order)
-                     + (f"; SVM: {_label(svm)} {100 * res['svm'][svm]['accuracy_mean']:.1f}%" if svm else "") + ".")
+        best = max(((n, dist, e.get("mAP", -1)) for n in names for dist, e in r[n].items()), key=lambda t: t[2])
+        text = (f"- **{dname}**: by mAP (Euclidean) "
+                + " > ".join(f"{_label(n)} {fmt(r[n]['euclidean'].get('mAP'), 3)}" for n in order)
+                + f"; with its own distance, {_label(best[0])} ({best[1]}) {fmt(best[2], 3)}")
+        if res["svm"]:
+            top = max(v["accuracy_mean"] for v in res["svm"].values())
+            tied = [n for n in names if n in res["svm"] and res["svm"][n]["accuracy_mean"] == top]
+            text += f"; SVM: {', '.join(map(_label, tied))} {100 * top:.1f}%"
+        lines.append(text + ".")
     rep.p("\n".join(lines))
