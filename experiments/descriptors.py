@@ -27,8 +27,8 @@ from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS
 
 from .classification import check_folds, classify, compare
 from .common import compute, descriptor_for, plain, write_json
-from .paper import NAMES, _load_datasets
-from .report import Report, fmt
+from .paper import NAMES
+from .report import Report, fmt, refuse_single_groups, report_datasets
 from .retrieval import evaluate
 
 log = logging.getLogger(__name__)
@@ -36,23 +36,12 @@ log = logging.getLogger(__name__)
 COLUMNS = (*METRIC_NAMES, "mAP")
 
 
-def _refuse(cfg: DictConfig) -> None:
-    given = [g for g in ("descriptor", "dataset", "perturbation") if cfg.get(g) is not None]
-    if given:
-        raise SpecdescError(f"the descriptor report runs several descriptors and datasets; it does not use the "
-                            f"{' or '.join(given)} group: choose with task.descriptors=[...] and ~task.datasets.NAME")
-    rep = cfg.get("representation")
-    if rep is not None and rep.name != "mesh":
-        raise SpecdescError("the descriptor report runs on meshes: leave representation=mesh "
-                            "(experiment=pointclouds is the point-cloud report)")
-
-
 def _label(name: str) -> str:
     return NAMES.get(name, name)
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
-    _refuse(cfg)
+    refuse_single_groups(cfg, "descriptor report", "runs on meshes (experiment=pointclouds is the point-cloud report)")
     t0 = time.perf_counter()
     task = cfg.task
     names = list(task.descriptors or DESCRIPTORS.names())
@@ -62,9 +51,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         d.request()  # bad parameters fail before any work
     extra = {n: dist for n, dist in (plain(task.get("distances")) or {}).items() if n in names}
     results: dict = {"task": "descriptors", "descriptors": names, "reference": ref, "datasets": {}, "notes": []}
-    datasets = _load_datasets(cfg, results["notes"])
-    if not datasets:
-        raise SpecdescError("no dataset available for the descriptor report: " + "; ".join(results["notes"]))
+    datasets = report_datasets(cfg, results, "descriptor report")
     rep = Report(outdir)
     rep.h("Spectral descriptors compared", 1)
     rep.p(f"`python run.py experiment=descriptors`: {len(names)} descriptors, each with its defaults "

@@ -25,29 +25,17 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from specdesc import SpecdescError, build_descriptor, plotting
+from specdesc import build_descriptor, plotting
 from specdesc.evaluation import METRIC_NAMES
 
 from .common import compute, descriptor_for, represent, write_json
-from .paper import NAMES, _load_datasets
-from .report import Report, fmt
+from .paper import NAMES
+from .report import Report, fmt, refuse_single_groups, report_datasets
 from .retrieval import evaluate, evaluate_cross
 
 log = logging.getLogger(__name__)
 
 MESH = OmegaConf.create({"name": "mesh", "surface_operator": "cotangent"})
-
-
-def _refuse(cfg: DictConfig) -> None:
-    given = [g for g in ("descriptor", "dataset", "perturbation") if cfg.get(g) is not None]
-    rep = cfg.get("representation")
-    if given:
-        raise SpecdescError(f"the point-cloud report runs several descriptors and datasets; it does not use the "
-                            f"{' or '.join(given)} group: choose with task.descriptors=[...] and "
-                            f"~task.datasets.NAME")
-    if rep is not None and rep.name != "mesh":
-        raise SpecdescError("the point-cloud report makes its own point clouds (task.n_points, task.method); "
-                            "leave representation=mesh")
 
 
 def cloud_rep(task, n_points: int) -> DictConfig:
@@ -62,7 +50,7 @@ def _timed(cfg, descs, ds):
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
-    _refuse(cfg)
+    refuse_single_groups(cfg, "point-cloud report", "makes its own point clouds (task.n_points, task.method)")
     t0 = time.perf_counter()
     task = cfg.task
     names = list(task.descriptors)
@@ -73,9 +61,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             descriptor_for(n, rp).request()  # bad parameters fail before any work
     results: dict = {"task": "pointclouds", "method": task.method, "seed": int(task.seed), "datasets": {},
                      "knn_sweep": {}, "notes": []}
-    datasets = _load_datasets(cfg, results["notes"])
-    if not datasets:
-        raise SpecdescError("no dataset available for the point-cloud report: " + "; ".join(results["notes"]))
+    datasets = report_datasets(cfg, results, "point-cloud report")
     rep = Report(outdir)
     rep.h("Point clouds as first-class shapes", 1)
     rep.p(f"`python run.py experiment=pointclouds`. Every shape is also sampled as a point cloud of "

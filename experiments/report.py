@@ -44,3 +44,30 @@ def fmt(x, nd=4):
 
 def diff(a, b, nd=4):
     return "" if a is None or b is None else f"{a - b:+.{nd}f}"
+
+
+def refuse_single_groups(cfg, report: str, representation: str) -> None:
+    """A report that runs several descriptors and datasets refuses the single ``descriptor``,
+    ``dataset`` and ``perturbation`` groups (they would be silently ignored) and a representation
+    other than ``mesh`` (``representation`` says why), before any work."""
+    from specdesc import SpecdescError
+
+    given = [g for g in ("descriptor", "dataset", "perturbation") if cfg.get(g) is not None]
+    if given:
+        raise SpecdescError(f"the {report} runs several descriptors and datasets; it does not use the "
+                            f"{' or '.join(given)} group: choose with task.descriptors=[...] and ~task.datasets.NAME")
+    rep = cfg.get("representation")
+    if rep is not None and rep.name != "mesh":
+        raise SpecdescError(f"the {report} {representation}: leave representation=mesh")
+
+
+def report_datasets(cfg, results: dict, report: str) -> dict:
+    """The report's datasets (``task.datasets``); one that cannot be loaded is noted in ``results``."""
+    from specdesc import SpecdescError
+
+    from .paper import _load_datasets
+
+    datasets = _load_datasets(cfg, results["notes"])
+    if not datasets:
+        raise SpecdescError(f"no dataset available for the {report}: " + "; ".join(results["notes"]))
+    return datasets

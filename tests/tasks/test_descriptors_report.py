@@ -38,5 +38,5 @@ def test_the_descriptor_report_refuses_the_single_groups(tmp_path):
     for extra in (["descriptor=gps"], ["dataset=tosca"]):
         with pytest.raises(SpecdescError, match="does not use the .* group: choose with task.descriptors"):
             run(cfg_with(["experiment=descriptors_quick"] + extra), tmp_path)
-    with pytest.raises(SpecdescError, match="runs on meshes: leave representation=mesh"):
+    with pytest.raises(SpecdescError, match="runs on meshes .*: leave representation=mesh"):
         run(cfg_with(["experiment=descriptors_quick", "representation=pointcloud"]), tmp_path)

@@ -112,7 +112,7 @@ def test_the_quick_point_cloud_report_end_to_end(tmp_path):
 def test_the_point_cloud_report_refuses_the_single_groups(tmp_path):
     with pytest.raises(SpecdescError, match="does not use the descriptor group"):
         run(cfg_with(["experiment=pointclouds_quick", "descriptor=gps"]), tmp_path)
-    with pytest.raises(SpecdescError, match="leave representation=mesh"):
+    with pytest.raises(SpecdescError, match="makes its own point clouds .*: leave representation=mesh"):
         run(cfg_with(["experiment=pointclouds_quick", "representation=pointcloud"]), tmp_path)
     with pytest.raises(SpecdescError, match="experiment=pointclouds is the point-cloud report"):
         run(cfg_with(["experiment=paper_quick", "representation=pointcloud"]), tmp_path)
