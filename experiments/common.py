@@ -168,3 +168,19 @@ def _json_default(x):
 
 def title(descriptor: str, dataset: str, extra: str = "") -> str:
     return f"{descriptor} on {dataset}" + (f" ({extra})" if extra else "")
+
+
+def load_task_datasets(cfg: DictConfig, notes: list[str]) -> dict:
+    """The task's datasets (``conf/dataset`` nodes under ``task.datasets``), plus McGill when
+    ``task.mcgill_root`` is set; one that cannot be loaded is noted and skipped."""
+    nodes = dict(cfg.task.get("datasets") or {})
+    names = list(nodes) + (["mcgill"] if cfg.task.get("mcgill_root") else [])
+    out = {}
+    for dname in names:
+        try:
+            out[dname] = (dataset_from_cfg(cfg, nodes[dname]) if dname in nodes
+                          else build_dataset("mcgill", root=cfg.task.mcgill_root))
+        except SpecdescError as exc:
+            notes.append(f"{dname} skipped: {exc}")
+            log.warning("%s skipped: %s", dname, exc)
+    return out

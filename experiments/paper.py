@@ -28,14 +28,13 @@ from omegaconf import DictConfig
 
 from specdesc import SpecdescError, build_descriptor, describe, plotting
 from specdesc.compute import align
-from specdesc.datasets import build_dataset
 from specdesc.evaluation import METRIC_NAMES
 
 from .classification import classify, compare
 from .report import Report
 from .report import diff as _diff
 from .report import fmt as _fmt
-from .common import cache_from_cfg, compute, dataset_from_cfg, plain, write_json
+from .common import cache_from_cfg, compute, load_task_datasets, plain, write_json
 from .retrieval import evaluate
 from .robustness import sweep
 
@@ -85,22 +84,6 @@ def _refuse_single_groups(cfg: DictConfig) -> None:
         )
 
 
-def _load_datasets(cfg: DictConfig, notes: list[str]) -> dict:
-    """The task's datasets (``conf/dataset`` nodes under ``task.datasets``), plus McGill when
-    ``task.mcgill_root`` is set; one that cannot be loaded is noted and skipped."""
-    nodes = dict(cfg.task.get("datasets") or {})
-    names = list(nodes) + (["mcgill"] if cfg.task.get("mcgill_root") else [])
-    out = {}
-    for dname in names:
-        try:
-            out[dname] = (dataset_from_cfg(cfg, nodes[dname]) if dname in nodes
-                          else build_dataset("mcgill", root=cfg.task.mcgill_root))
-        except SpecdescError as exc:
-            notes.append(f"{dname} skipped: {exc}")
-            log.warning("%s skipped: %s", dname, exc)
-    return out
-
-
 def _describe_perturbation(pname: str, settings: list[dict]) -> str:
     if pname == "noise":
         return "noise along normals (rows: levels " + ", ".join(f"{100 * s['level']:g}%" for s in settings) + ")"
@@ -124,7 +107,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     rep.p("Every table and figure below was computed by specdesc from the meshes (`python run.py "
           "experiment=paper`). Published values stand beside ours with the difference (ours minus paper).")
     results: dict = {"task": "paper", "table1": {}, "table2": {}, "robustness": {}, "notes": []}
-    datasets = _load_datasets(cfg, results["notes"])
+    datasets = load_task_datasets(cfg, results["notes"])
     if not datasets:
         raise SpecdescError("no dataset available for the paper report: " + "; ".join(results["notes"]))
 

@@ -65,9 +65,9 @@ def report_datasets(cfg, results: dict, report: str) -> dict:
     """The report's datasets (``task.datasets``); one that cannot be loaded is noted in ``results``."""
     from specdesc import SpecdescError
 
-    from .paper import _load_datasets
+    from .common import load_task_datasets
 
-    datasets = _load_datasets(cfg, results["notes"])
+    datasets = load_task_datasets(cfg, results["notes"])
     if not datasets:
         raise SpecdescError(f"no dataset available for the {report}: " + "; ".join(results["notes"]))
     return datasets
