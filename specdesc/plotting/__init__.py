@@ -192,11 +192,12 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
     plt = _plt()
     fig, axes = _grid(len(panels), ncols, size=(4.6, 3.6))
     names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
-    cmap = plt.get_cmap("tab10")
-    color = {k: cmap(i % 10) for i, k in enumerate(names)}
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    color = {k: cmap(i % cmap.N) for i, k in enumerate(names)}
+    marker = {k: "osD^v<>px*hH"[i % 12] for i, k in enumerate(names)}  # no two lines alike in print either
     for ax, (name, lines) in zip(axes, panels.items()):
         for k, (x, y) in lines.items():
-            ax.plot(x, y, marker="o", color=color[k], label=k)
+            ax.plot(x, y, marker=marker[k], ms=4, color=color[k], label=k)
             ref = (references or {}).get(name, {}).get(k)
             if ref is not None and np.isfinite(ref):
                 ax.axhline(ref, color=color[k], ls="--", lw=0.9, alpha=0.8)
@@ -207,10 +208,10 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
         ax.set_ylabel(ylabel, fontsize=9)
         ax.tick_params(labelsize=8)
         ax.grid(alpha=0.3)
-    handles = [plt.Line2D([], [], marker="o", color=color[k], label=k) for k in names]
-    fig.legend(handles=handles, loc="center right", fontsize=8)
+    handles = [plt.Line2D([], [], marker=marker[k], color=color[k], label=k) for k in names]
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 0.82, 0.93))
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8)  # outside: saved tight
     return fig
 
 
