@@ -26,7 +26,7 @@ from specdesc.compute import align, compute_features
 from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS
 
 from .classification import check_folds, classify, compare
-from .common import compute, descriptor_for, plain, write_json
+from .common import compute, descriptor_for, plain
 from .paper import NAMES
 from .report import Report, fmt, refuse_single_groups, report_datasets
 from .retrieval import evaluate
@@ -92,12 +92,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                    "precision_recall.png", "Precision against recall (interpolated, averaged over queries), "
                                            "one panel per dataset, one line per descriptor (Euclidean).")
     _summary(names, rep, results)
-    results["wall_time_s"] = round(time.perf_counter() - t0, 1)
-    rep.p(f"Report made in {results['wall_time_s']:.0f} s.")
-    path = rep.write()
-    write_json(results, outdir / "results.json")
-    print(f"descriptor report ({results['wall_time_s']:.0f} s) -> {path}")
-    return results
+    return rep.finish(results, "descriptor report", t0)
 
 
 def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:

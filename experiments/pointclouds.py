@@ -28,7 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from specdesc import build_descriptor, plotting
 from specdesc.evaluation import METRIC_NAMES
 
-from .common import compute, descriptor_for, represent, write_json
+from .common import compute, descriptor_for, represent
 from .paper import NAMES
 from .report import Report, fmt, refuse_single_groups, report_datasets
 from .retrieval import evaluate, evaluate_cross
@@ -126,15 +126,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                        f"2-D PCA of each descriptor on {dname}'s point clouds of {mid} (colour: class).")
     _knn_sweep(cfg, task, datasets, mesh_feats, rep, results)
     _verdict(task, names, sizes, rep, results)
-    if results["notes"]:
-        rep.h("Notes")
-        rep.p("\n".join(f"- {n}" for n in results["notes"]))
-    results["wall_time_s"] = round(time.perf_counter() - t0, 1)
-    rep.p(f"Report made in {results['wall_time_s']:.0f} s.")
-    path = rep.write()
-    write_json(results, outdir / "results.json")
-    print(f"point-cloud report ({results['wall_time_s']:.0f} s) -> {path}")
-    return results
+    return rep.finish(results, "point-cloud report", t0)
 
 
 def _graph_defaults() -> str:

@@ -37,6 +37,22 @@ class Report:
         path.write_text("\n".join(self.parts))
         return path
 
+    def finish(self, results: dict, what: str, t0: float) -> dict:
+        """Close the report: its notes, the time it took, ``report.md`` and ``results.json``."""
+        import time
+
+        from .common import write_json
+
+        if results.get("notes"):
+            self.h("Notes")
+            self.p("\n".join(f"- {n}" for n in results["notes"]))
+        results["wall_time_s"] = round(time.perf_counter() - t0, 1)
+        self.p(f"Report made in {results['wall_time_s']:.0f} s.")
+        path = self.write()
+        write_json(results, self.outdir / "results.json")
+        print(f"{what} ({results['wall_time_s']:.0f} s) -> {path}")
+        return results
+
 
 def fmt(x, nd=4):
     return "" if x is None or (isinstance(x, float) and np.isnan(x)) else f"{x:.{nd}f}"
