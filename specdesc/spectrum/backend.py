@@ -6,7 +6,9 @@ order (and B-orthonormal eigenvectors when asked), for ``A`` symmetric positive 
 
 Method
 ------
-* Small problems (``n <= DENSE_MAX``) go to LAPACK (``scipy.linalg.eigh``), exact and fast there.
+* Small problems go to LAPACK (``scipy.linalg.eigh``), exact and fast there: up to
+  :data:`DENSE_MIN` vertices always, up to :data:`DENSE_MAX` while ``n <= DENSE_PER_EIGENVALUE * k``
+  (:func:`dense_wins`).
 * Larger ones use shift-invert with the shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below
   zero relative to the matrices' own scale, over a sparse Cholesky factorization of
   ``A - sigma B``: cholespy (a wheel bundling CHOLMOD) first, scikit-sparse's CHOLMOD when it
@@ -48,8 +50,16 @@ from .lanczos import LanczosInfo, block_lanczos
 
 log = logging.getLogger(__name__)
 
-#: problems up to this size are solved densely
+#: problems up to this size are solved densely whatever k
+DENSE_MIN = 200
+#: and none above this size
 DENSE_MAX = 1200
+#: between the two, densely while n <= this times k: LAPACK's cost grows as n^3 whatever k, the sparse
+#: solver's with k. Measured (single-threaded, synthetic tubes and blobs, 400-1,200 vertices): the two
+#: cost the same near n = 750 for k = 67 (cShape-DNA's cotangent solve) and n = 420 for k = 34 (LESI's
+#: graph solve); at 1,202 vertices the sparse path took 109 ms against LAPACK's 307 ms (k = 67) and
+#: 24 ms against 207 ms (k = 34)
+DENSE_PER_EIGENVALUE = 11
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
 FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
@@ -174,7 +184,7 @@ def eigensolve(
     n_zero = min(int(n_zero), k)
 
     with _thread_limit(threads):
-        if n <= DENSE_MAX:
+        if dense_wins(n, k):
             evals, evecs = _dense(A, B, k, vectors)
             evecs = None if evecs is None else evecs[:, :n_vec]
             info.method = "dense"
@@ -214,6 +224,12 @@ def eigensolve(
             )
         evals[n_zero:][neg] = 0.0
     return evals, evecs
+
+
+def dense_wins(n: int, k: int) -> bool:
+    """Whether LAPACK solves an ``n``-vertex problem for ``k`` eigenvalues faster than the sparse
+    path (or the sparse path cannot: ``k > n - 2``)."""
+    return n <= DENSE_MIN or k > n - 2 or (n <= DENSE_MAX and n <= DENSE_PER_EIGENVALUE * k)
 
 
 def dense_eigenvalues(M: np.ndarray, k: int, *, largest: bool = False) -> np.ndarray:
