@@ -75,7 +75,7 @@ def compute_spectrum(
     mesh : Mesh, PointCloud or path
         A shape, or a file (OFF, PLY, OBJ, STL; point clouds also XYZ, PTS, TXT).
     operator : str, default "cotangent"
-        A registered operator: "cotangent" (meshes), "graph", "robust".
+        A registered operator: "cotangent" (meshes), "graph", "lle", "robust".
     k, n_nonzero : int
     vectors : bool or int, default False
         Also compute B-orthonormal eigenvectors: True for every eigenvalue, or an int for that
@@ -88,7 +88,8 @@ def compute_spectrum(
         Extra keyword arguments for :func:`specdesc.spectrum.backend.eigensolve`.
     **operator_params
         The operator's parameters (``mass=`` for cotangent, ``t=``, ``t_rule=`` and on point clouds
-        ``n_neighbors=`` for graph, ``mollify_factor=`` and on point clouds ``n_neighbors=`` for robust);
+        ``n_neighbors=`` for graph, ``mollify_factor=`` and on point clouds ``n_neighbors=`` for robust,
+        ``reg=`` for lle);
         None takes the operator's default; a parameter of the other kind of shape is ignored.
 
     Examples
