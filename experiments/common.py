@@ -54,9 +54,14 @@ def represent(cfg: DictConfig, ds, rep: DictConfig | None = None):
     if rep.name == "mesh":
         return ds
     if rep.name == "pointcloud":
+        from specdesc.mesh.sampling import METHODS
+
+        if rep.method not in METHODS:
+            raise SpecdescError(f"unknown representation.method {rep.method!r}; choose one of {', '.join(METHODS)}")
         out = PerturbedDataset(ds, "sample_points", {"n_points": rep.n_points, "method": rep.method},
                                seed=int(rep.seed), cache=mesh_cache_from_cfg(cfg))
-        out.name = f"{ds.name} ({rep.n_points} {rep.method} points)"
+        out.name = f"{ds.name} ({'all' if rep.n_points is None else rep.n_points} {rep.method} points)"
+        out.shape_kind = "pointcloud"  # what its shapes are: checked against the descriptors before any work
         return out
     raise SpecdescError(f"unknown representation {rep.name!r}; known: mesh, pointcloud")
 
@@ -129,6 +134,14 @@ def mesh_cache_from_cfg(cfg: DictConfig):
 def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[str, FeatureSet]:
     """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset."""
     ds = dataset if dataset is not None else dataset_from_cfg(cfg)
+    kind = getattr(ds, "shape_kind", None)
+    for label, d in descriptors.items():  # an operator that refuses the dataset's shapes fails before any work
+        if kind is not None and not isinstance(d, str):
+            try:
+                get_operator(d.operator).check_kind(kind)
+            except SpecdescError as exc:
+                raise SpecdescError(f"{label} on {ds.name}: {exc} (Hydra: descriptor.operator=NAME, or leave the "
+                                    f"descriptor's operator unset under representation=pointcloud)") from None
     c = cfg.compute
     feats = compute_features(
         ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),

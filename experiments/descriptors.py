@@ -54,7 +54,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     datasets = report_datasets(cfg, results, "descriptor report")
     rep = Report(outdir)
     rep.h("Spectral descriptors compared", 1)
-    rep.p(f"`python run.py experiment=descriptors`: {len(names)} descriptors, each with its defaults "
+    rep.p(f"`{task.command}`: {len(names)} descriptors, each with its defaults "
           f"(`python -m specdesc list`), on {', '.join(datasets)}. Retrieval with Euclidean distances"
           + (", and " + ", ".join(f"{_label(n)} also with {d}" for n, d in extra.items()) if extra else "")
           + f"; linear SVM, {task.n_repeats} x {task.n_splits}-fold stratified cross-validation, with a "

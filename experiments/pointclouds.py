@@ -23,6 +23,7 @@ import logging
 import time
 from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from specdesc import build_descriptor, plotting
@@ -64,7 +65,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     datasets = report_datasets(cfg, results, "point-cloud report")
     rep = Report(outdir)
     rep.h("Point clouds as first-class shapes", 1)
-    rep.p(f"`python run.py experiment=pointclouds`. Every shape is also sampled as a point cloud of "
+    rep.p(f"`{task.command}`. Every shape is also sampled as a point cloud of "
           f"{', '.join(map(str, sizes))} points ({task.method} sampling, seed {task.seed}; "
           f"`specdesc.sample_points`). On point clouds LESI reads the kNN graph (`graph` operator, "
           f"{_graph_defaults()}) and the cotangent descriptors read `{task.surface_operator}`, robust-laplacian's "
@@ -103,11 +104,15 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                     res["cross"].setdefault(n, {})[key] = entry
                     crows.append([NAMES.get(n, n), key, *[fmt(entry[k]) for k in METRIC_NAMES],
                                   fmt(entry["self_match"]), f"{entry['n_queries']} / {entry['n_database']}"])
+            labels = feats["mesh"][names[0]].labels
+            chance = float(np.mean([np.mean(labels == c) for c in labels]))
+            res["cross_chance_FT"] = chance
             rep.h(f"{dname}: point-cloud queries against the mesh database", 3)
             rep.p("Each point cloud is a query; the database is every mesh, its own among them (class-level "
                   "relevance, r = the class size). *Own first*: how often the nearest mesh is the one the cloud "
                   "was sampled from. A descriptor that means the same thing on both representations scores here "
-                  "as it does within one.")
+                  f"as it does within one; a random ranking scores FT {chance:.3f} (and own first "
+                  f"{1 / len(labels):.3f}): a descriptor near that does not compare across representations.")
             rep.table(["descriptor", "queries", *METRIC_NAMES, "own first", "queries / database"], crows)
         if task.figures:
             panels = {NAMES.get(n, n): (sizes, [res["retrieval"][n][f"{s} points"].get("FT") for s in sizes])

@@ -11,7 +11,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from specdesc import plotting
 from specdesc.compute import FeatureSet
-from specdesc.evaluation import METRIC_NAMES, evaluate_cross_retrieval, evaluate_retrieval
+from specdesc.evaluation import METRIC_NAMES, check_distance, evaluate_cross_retrieval, evaluate_retrieval
 
 from .common import (
     compute,
@@ -75,6 +75,7 @@ def query_representation(cfg: DictConfig) -> DictConfig | None:
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
+    check_distance(cfg.task.distance)  # before any work
     base = dataset_from_cfg(cfg)
     rep = representation_cfg(cfg)
     ds = represent(cfg, base, rep)

@@ -9,6 +9,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from specdesc.compute import FeatureSet
+from specdesc.evaluation import check_distance
 from specdesc.perturbations import PerturbedDataset
 
 from .common import (
@@ -60,6 +61,7 @@ def sweep(cfg: DictConfig, base, descriptors: dict, pcfg,
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
+    check_distance(cfg.task.distance)  # before any work
     base = dataset_from_cfg(cfg)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)

@@ -19,11 +19,16 @@ def _parse_value(s: str):
         return s
 
 
+def _first_sentence(doc: str | None) -> str:
+    """A docstring's first paragraph on one line (a summary that wraps is not cut mid-sentence)."""
+    return " ".join((doc or "").strip().split("\n\n")[0].split())
+
+
 def cmd_list(args) -> int:
     for name in DESCRIPTORS.names():
         cls = DESCRIPTORS.get(name)
         params = ", ".join(f"{k}={v!r}" for k, v in cls.defaults().items())
-        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        doc = _first_sentence(cls.__doc__)
         vec = ", eigenvectors" if cls.needs_vectors else ""
         ops = ", ".join(cls.operators())
         print(f"{name:20s} [{cls.default_operator}{vec}; operators: {ops}]  {params}")
@@ -33,7 +38,7 @@ def cmd_list(args) -> int:
     for name in OPERATORS.names():
         op = OPERATORS.get(name)
         for kind in op.kinds:
-            doc = (op.funcs[kind].__doc__ or "").strip().splitlines()[0]
+            doc = _first_sentence(op.funcs[kind].__doc__)
             print(f"{name if kind == op.kinds[0] else '':20s} on a {'point cloud' if kind == 'pointcloud' else kind}: "
                   f"{describe_parameters(op.parameters(kind)) or '(no parameters)'}")
             print(f"{'':20s}   {doc}")
@@ -85,9 +90,11 @@ def main(argv=None) -> int:
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("list", help="list every registered descriptor with its parameters").set_defaults(func=cmd_list)
     p = sub.add_parser("describe", help="print one descriptor of each mesh file")
-    p.add_argument("paths", nargs="+", metavar="FILE")
-    p.add_argument("-d", "--descriptor", default="lesi")
-    p.add_argument("-p", "--param", action="append", default=[], help="descriptor parameter NAME=VALUE (repeatable)")
+    p.add_argument("paths", nargs="+", metavar="FILE", help="mesh or point-cloud files (OFF, PLY, OBJ, STL, XYZ, PTS, TXT)")
+    p.add_argument("-d", "--descriptor", default="lesi", help="a registered descriptor (default: lesi)")
+    p.add_argument("-p", "--param", action="append", default=[],
+                   help="descriptor parameter NAME=VALUE (repeatable), e.g. -p n_eigs=50 -p operator=robust; "
+                        "the operator's parameters as JSON: -p 'operator_params={\"n_neighbors\": 6}'")
     p.add_argument("--no-cache", action="store_true", help="do not read or write the spectrum cache")
     p.set_defaults(func=cmd_describe)
     p = sub.add_parser("demo", help="the five paper descriptors of one generated mesh")

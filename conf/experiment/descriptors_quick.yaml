@@ -6,6 +6,7 @@ defaults:
   - override /dataset@task.datasets.tosca: null
   - override /dataset@task.datasets.shrec07: null
 task:
+  command: python run.py experiment=descriptors_quick
   n_splits: 4
   n_repeats: 2
 hydra:

@@ -6,6 +6,7 @@ defaults:
   - override /dataset@task.datasets.tosca: null
   - override /dataset@task.datasets.shrec07: null
 task:
+  command: python run.py experiment=pointclouds_quick
   n_points: [500, 1000]
   knn_sweep: {dataset: synthetic, n_points: 1000, n_neighbors: [6, 10], t_rules: [dmax, median]}
 hydra:

@@ -7,6 +7,7 @@ defaults:
   - override /dataset@_global_.dataset: null
   - _self_
 name: descriptors
+command: python run.py experiment=descriptors   # how the report says it was made
 descriptors: null               # null: every registered descriptor (python -m specdesc list)
 reference: lesi                 # the paired t-tests are against it
 distances: {shapedna: wesd, gps: chi2}   # a second retrieval row with the distance each reads best

@@ -9,6 +9,7 @@ defaults:
   - override /dataset@_global_.dataset: null
   - _self_
 name: pointclouds
+command: python run.py experiment=pointclouds   # how the report says it was made
 descriptors: [shapedna, shapedna_normalized, cshapedna, gps, lesi]
 n_points: [2000, 5000, 10000]   # point clouds of this many points per shape
 method: uniform                 # uniform | poisson | vertices (see specdesc.sample_points)

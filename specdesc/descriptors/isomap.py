@@ -110,8 +110,9 @@ class Isomap(Descriptor):
             G, x = G[idx][:, idx], x[idx]
         m = int(self.n_landmarks)
         if m > len(x):
-            raise SpecdescError(f"Isomap: {m} landmarks asked (for {self.n_eigs} eigenvalues), the shape has {len(x)} vertices"
-                                + (" in its largest piece" if n_comp > 1 else ""), shape.name)
+            what = "points" if cleaned.kind == "pointcloud" else "vertices"
+            raise SpecdescError(f"Isomap: {m} landmarks asked (for {self.n_eigs} eigenvalues), the shape has {len(x)} "
+                                f"{what}" + (" in its largest piece" if n_comp > 1 else ""), shape.name)
         chosen, rows = farthest_point_geodesics(G, x, m)
         D = rows[:, chosen]
         D2 = (0.5 * (D + D.T)) ** 2

@@ -1,7 +1,7 @@
 """Evaluation on feature matrices and labels: distances, retrieval metrics, classification."""
 
 from .classification import cross_validate, make_classifier, paired_ttest
-from .distances import pairwise_distances
+from .distances import check_distance, pairwise_distances
 from .retrieval import (
     METRIC_NAMES,
     RECALL_LEVELS,
@@ -11,5 +11,5 @@ from .retrieval import (
     retrieval_metrics,
 )
 
-__all__ = ["METRIC_NAMES", "RECALL_LEVELS", "cross_retrieval_metrics", "cross_validate", "evaluate_cross_retrieval",
+__all__ = ["METRIC_NAMES", "RECALL_LEVELS", "check_distance", "cross_retrieval_metrics", "cross_validate", "evaluate_cross_retrieval",
            "evaluate_retrieval", "make_classifier", "paired_ttest", "pairwise_distances", "retrieval_metrics"]

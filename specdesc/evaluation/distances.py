@@ -23,6 +23,17 @@ METRICS = (*SCIPY, "chi2", "wesd", "nwesd")
 WESD_P = 2.0
 
 
+def check_distance(metric: str) -> str:
+    """``metric`` if it is a known distance, else an error listing them (with the closest)."""
+    if metric not in METRICS:
+        import difflib
+
+        close = difflib.get_close_matches(str(metric), list(METRICS), n=1)
+        raise SpecdescError(f"unknown distance {metric!r}; choose one of euclidean, l1, cosine, chi2, wesd, nwesd"
+                            + (f". Did you mean {close[0]!r}?" if close else ""))
+    return metric
+
+
 def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray | None = None) -> np.ndarray:
     """(n, n) distances between the rows of ``X`` (or (n, m) from them to those of ``Y``).
 
@@ -33,8 +44,7 @@ def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray |
         non-negative histograms. ``wesd``: :func:`wesd` with ``p = 2``, for positive eigenvalues;
         ``nwesd`` its normalized form, in [0, 1).
     """
-    if metric not in METRICS:
-        raise SpecdescError(f"unknown distance {metric!r}; choose one of euclidean, l1, cosine, chi2, wesd, nwesd")
+    check_distance(metric)
     X = np.asarray(X, dtype=np.float64)
     Z = X if Y is None else np.asarray(Y, dtype=np.float64)
     for A in (X, Z):
@@ -51,7 +61,9 @@ def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray |
     else:
         if not ((X > 0).all() and (Z > 0).all()):
             raise SpecdescError(f"{metric} is a distance between spectra: it needs positive eigenvalues (Shape-DNA's, "
-                                f"not log-normalized or DFT features); the features have values <= 0")
+                                f"not log-normalized or DFT features); the features have values <= 0 (LESI's "
+                                f"and the other log-normalized descriptors' first value is 0: use their "
+                                f"normalize=false)")
         D = _rows(X, Z, lambda a, b: wesd(a, b, WESD_P, normalized=metric == "nwesd"))
     if Y is None:
         np.fill_diagonal(D, 0.0)

@@ -139,6 +139,7 @@ def write_mesh(mesh: Mesh, path: PathLike) -> Path:
     ext = p.suffix.lower()
     if ext not in WRITABLE:
         raise SpecdescError(f"cannot write mesh format {ext!r}; writable: {', '.join(WRITABLE)}", str(p))
+    _check_folder(p)
     if ext == ".off":
         _write_off(mesh, p)
     elif ext == ".ply":
@@ -444,6 +445,7 @@ def write_points(cloud: PointCloud, path: PathLike) -> Path:
     ext = p.suffix.lower()
     if ext not in WRITABLE_POINTS:
         raise SpecdescError(f"cannot write point-cloud format {ext!r}; writable: {', '.join(WRITABLE_POINTS)}", str(p))
+    _check_folder(p)
     cols = cloud.points if cloud.normals is None else np.column_stack([cloud.points, cloud.normals])
     out = io.StringIO()
     if ext == ".ply":
@@ -460,6 +462,11 @@ def write_points(cloud: PointCloud, path: PathLike) -> Path:
     np.savetxt(out, cols, fmt="%.17g")
     p.write_text(out.getvalue())
     return p
+
+
+def _check_folder(p: Path) -> None:
+    if not p.parent.is_dir():
+        raise SpecdescError(f"cannot write: the folder {p.parent} does not exist", str(p))
 
 
 def write_shape(shape: Mesh | PointCloud, path: PathLike) -> Path:

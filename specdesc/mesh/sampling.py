@@ -43,7 +43,7 @@ def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str =
     Returns
     -------
     PointCloud
-        Named after the mesh, with normals.
+        Named ``"<mesh name> (<n> <method> samples)"`` (``"(<n> vertices)"``), with normals.
 
     Raises
     ------
@@ -56,13 +56,17 @@ def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str =
         raise SpecdescError(f"the number of points must be a positive integer, got {n!r}", mesh.name)
     rng = np.random.default_rng(seed)
     if method == "vertices":
-        return _vertices(mesh, n, rng)
-    if n is None:
+        out = _vertices(mesh, n, rng)
+    elif n is None:
         raise SpecdescError(f"sampling method {method!r} needs the number of points n", mesh.name)
-    if method == "uniform":
+    elif method == "uniform":
         p, nr = _uniform(mesh, int(n), rng)
-        return PointCloud._from_arrays(p, nr, mesh.name)
-    return _poisson(mesh, int(n), rng)
+        out = PointCloud._from_arrays(p, nr, mesh.name)
+    else:
+        out = _poisson(mesh, int(n), rng)
+    # named for what it is, so that an error about the cloud does not seem to be about the mesh file
+    what = "vertices" if method == "vertices" else f"{method} samples"
+    return out.renamed(f"{mesh.name or 'mesh'} ({out.n_points} {what})")
 
 
 def _triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
@@ -92,7 +96,8 @@ def _vertices(mesh: Mesh, n: int | None, rng: np.random.Generator) -> PointCloud
     used = np.flatnonzero(mesh.referenced())
     if n is not None:
         if n > len(used):
-            raise SpecdescError(f"asked for {n} of the mesh's vertices, it has {len(used)}", mesh.name)
+            raise SpecdescError(f"asked for {n} of the mesh's vertices, it has {len(used)} (n=None keeps them all)",
+                                mesh.name)
         used = np.sort(rng.choice(used, size=n, replace=False))
     return PointCloud._from_arrays(mesh.verts[used], vertex_normals(mesh)[used], mesh.name)
 

@@ -47,11 +47,12 @@ class PerturbedDataset(Dataset):
         if self.store is None:
             return perturb(mesh, self.perturbation, seed=seed, **self.params)
         key = store_key(MESH_CACHE_VERSION, mesh=mesh.fingerprint(), p=self.perturbation, params=self.params, seed=seed)
-        hit = self.store.read(key, lambda meta, z: _shape_from(z, mesh.name))
+        hit = self.store.read(key, lambda meta, z: _shape_from(z, meta.get("name", mesh.name)))
         if hit is not None:
             return hit
         out = perturb(mesh, self.perturbation, seed=seed, **self.params)
-        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name}, **_arrays_of(out))
+        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name, "name": out.name},
+                         **_arrays_of(out))
         return out
 
 

@@ -145,6 +145,10 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     if cloud:  # the pieces are those of the operator's own neighbourhood graph
         A, B = op(cleaned, **params)
         report = replace(report, n_components=graph_components(A))
+        if report.n_components > 1:
+            log.warning("%s: the %s operator's neighbourhood graph has %d connected components (%s): one zero "
+                        "eigenvalue each is dropped; if the cloud is one surface, raise n_neighbors", mesh.name,
+                        op.name, report.n_components, ", ".join(f"{k}={v}" for k, v in params.items()))
     c = report.n_components
     total, n_vec = wanted(c, k, n_nonzero, vectors)
     _check_size(total, k, n_nonzero, c, cleaned, mesh.name)

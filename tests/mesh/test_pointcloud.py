@@ -118,3 +118,15 @@ def test_vertex_samples_are_the_mesh_vertices():
         sample_points(m, 700, method="vertices")
     with pytest.raises(SpecdescError, match="unknown sampling method 'grid'"):
         sample_points(m, 10, method="grid")
+
+
+def test_a_sampled_cloud_is_named_for_what_it_is(tmp_path):
+    m = icosphere(2).renamed("sphere.off")
+    assert sample_points(m, 100, seed=0).name == "sphere.off (100 uniform samples)"
+    assert sample_points(m, method="vertices").name == "sphere.off (162 vertices)"
+    with pytest.raises(SpecdescError, match=r"sphere.off \(100 uniform samples\): the cotangent operator needs a mesh"):
+        specdesc.describe(sample_points(m, 100, seed=0), "shapedna", cache=False)
+    with pytest.raises(SpecdescError, match="the folder .*missing does not exist"):
+        write_points(sample_points(m, 10), tmp_path / "missing" / "c.xyz")
+    with pytest.raises(SpecdescError, match="the folder .*missing does not exist"):
+        specdesc.write_mesh(m, tmp_path / "missing" / "m.off")

@@ -170,3 +170,13 @@ def test_every_descriptor_runs_on_a_point_cloud_file(tmp_path):
         op = "graph" if specdesc.DESCRIPTORS.get(name).default_operator == "graph" else "robust"
         x = describe(path, name, operator=op, cache=False)
         assert np.isfinite(x).all()
+
+
+def test_a_cloud_whose_knn_graph_falls_apart_is_reported(caplog):
+    rng = np.random.default_rng(4)
+    p = np.r_[rng.normal(size=(60, 3)), rng.normal(size=(40, 3)) + [50.0, 0, 0]]
+    with caplog.at_level("WARNING", logger="specdesc"):
+        s = compute_spectrum(PointCloud(p, name="two"), "graph", n_nonzero=3, cache=False, n_neighbors=5)
+    assert s.n_components == 2
+    assert "two: the graph operator's neighbourhood graph has 2 connected components" in caplog.text
+    assert "raise n_neighbors" in caplog.text

@@ -46,10 +46,26 @@ def test_a_run_on_point_clouds_and_its_cache(tmp_path):
 
 
 def test_an_explicit_cotangent_on_point_clouds_fails_saying_what_to_use(tmp_path):
+    """Before any shape is sampled or solved (the trial's finding: it failed shape by shape)."""
     over = TINY + ["representation=pointcloud", "representation.n_points=300", "descriptor=shapedna",
-                   "descriptor.operator=cotangent", "compute.cache=false", "task.figures=false"]
-    with pytest.raises(SpecdescError, match="needs a mesh, not a point cloud: use operator 'robust'"):
+                   "descriptor.operator=cotangent", f"paths.cache={tmp_path / 'c'}", "task.figures=false"]
+    with pytest.raises(SpecdescError, match="needs a mesh, not a point cloud: use operator 'robust'.*"
+                                            "descriptor.operator=NAME"):
         run(cfg_with(over), tmp_path)
+    assert not list((tmp_path / "c").rglob("*.npz"))
+    with pytest.raises(SpecdescError, match="unknown representation.method 'poison'"):
+        run(cfg_with(TINY + ["representation=pointcloud", "representation.method=poison"]), tmp_path)
+
+
+def test_distances_are_checked_before_any_work(tmp_path):
+    over = TINY + [f"paths.cache={tmp_path / 'c'}", "task.figures=false"]
+    with pytest.raises(SpecdescError, match="unknown distance 'wsed'.*Did you mean 'wesd'"):
+        run(cfg_with(over + ["task.distance=wsed"]), tmp_path)
+    assert not list((tmp_path / "c").rglob("*.npz"))
+    with pytest.raises(SpecdescError, match="first value is 0: use their normalize=false"):
+        run(cfg_with(over + ["task.distance=wesd"]), tmp_path)  # LESI's log-normalized values start at 0
+    m = run(cfg_with(over + ["task.distance=wesd", "descriptor.params.normalize=false"]), tmp_path / "raw")
+    assert m["distance"] == "wesd" and 0 <= m["mAP"] <= 1
 
 
 def test_sampled_dataset_is_seeded_per_shape_and_cached(tmp_path):
