@@ -6,7 +6,7 @@ import numpy as np
 
 from .base import Descriptor, register_descriptor
 from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    weighted_quantiles
+    surface_summary
 
 
 def heat_kernel_signature(lam: np.ndarray, phi2: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -61,5 +61,4 @@ class HKS(Descriptor):
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         h = heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
                                   np.geomspace(self.t_min, self.t_max, int(self.n_times)))
-        q = weighted_quantiles(h, spectrum.mass, [float(x) for x in self.quantiles])
-        return q.T.ravel()
+        return surface_summary(h, spectrum.mass, self.quantiles)

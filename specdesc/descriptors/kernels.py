@@ -55,6 +55,16 @@ def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs) -> np.ndarra
     return out
 
 
+def surface_summary(values: np.ndarray, mass: np.ndarray, quantiles, *, mean: bool = False) -> np.ndarray:
+    """A per-point signature (n_points, n_cols) made global: for each column, its mass-weighted mean
+    (with ``mean``) and ``quantiles``, column-major: ``n_cols * (mean + len(quantiles))`` values."""
+    w = np.asarray(mass, dtype=np.float64)
+    stats = [weighted_quantiles(values, w, [float(x) for x in quantiles])]
+    if mean:
+        stats.insert(0, ((w @ values) / w.sum())[None, :])
+    return np.vstack(stats).T.ravel()
+
+
 def check_grid(owner, lo: str, hi: str, n: str, positive: bool = True) -> None:
     """``lo < hi`` (both > 0 when ``positive``) and an integer ``n >= 2``."""
     from .base import check_positive_int

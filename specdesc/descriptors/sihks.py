@@ -8,7 +8,7 @@ from ..errors import SpecdescError
 from .base import Descriptor, check_positive_int, register_descriptor
 from .hks import heat_kernel_signature
 from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    weighted_quantiles
+    surface_summary
 
 
 def si_hks(lam: np.ndarray, phi2: np.ndarray, alpha: float, taus: np.ndarray, n_freqs: int) -> np.ndarray:
@@ -78,7 +78,4 @@ class SIHKS(Descriptor):
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         taus = np.linspace(self.tau_min, self.tau_max, int(self.n_tau))
         f = si_hks(lam, scale_free_squares(spectrum, self.n_eigs), float(self.alpha), taus, int(self.n_freqs))
-        w = np.asarray(spectrum.mass, dtype=np.float64)
-        mean = (w @ f) / w.sum()
-        q = weighted_quantiles(f, w, [float(x) for x in self.quantiles])
-        return np.vstack([mean[None, :], q]).T.ravel()
+        return surface_summary(f, spectrum.mass, self.quantiles, mean=True)

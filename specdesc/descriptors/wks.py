@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from .base import Descriptor, register_descriptor
 from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    weighted_quantiles
+    surface_summary
 
 
 def wave_kernel_signature(lam: np.ndarray, phi2: np.ndarray, energies: np.ndarray, sigma: float) -> np.ndarray:
@@ -74,5 +74,4 @@ class WKS(Descriptor):
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         w = wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
                                   np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))
-        q = weighted_quantiles(w, spectrum.mass, [float(x) for x in self.quantiles])
-        return q.T.ravel()
+        return surface_summary(w, spectrum.mass, self.quantiles)
