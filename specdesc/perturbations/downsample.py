@@ -7,6 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
+from .strength import at_strength
 
 
 @register_perturbation("downsample")
@@ -61,3 +62,25 @@ def _collapse(mesh: Mesh, n_faces: int) -> Mesh:
                                                 preserveboundary=True, optimalplacement=True, autoclean=True)
     m = ms.current_mesh()
     return Mesh(m.vertex_matrix(), m.face_matrix(), name=mesh.name)
+
+
+#: strength 1..5 -> the fraction of the vertices kept (SHREC'10's "sampling")
+SAMPLING_FRACTIONS = (0.5, 0.2, 0.1, 0.05, 0.025)
+
+
+@register_perturbation("sampling")
+def sampling(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
+    """:func:`downsample` at five strengths: quadric edge collapse to 50%, 20%, 10%, 5%, 2.5% of the
+    vertices (topology kept; the vertex count within 5% of the target, checked).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    strength : {1, 2, 3, 4, 5}, default 3
+    fraction : float, optional
+        Replaces ``strength``'s, in (0, 1].
+    seed : int
+        Unused (the collapse is deterministic).
+    """
+    fraction = at_strength("sampling", SAMPLING_FRACTIONS, strength) if fraction is None else fraction
+    return downsample(mesh, fraction=fraction, seed=seed)

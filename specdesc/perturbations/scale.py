@@ -1,4 +1,4 @@
-"""Random uniform scaling (the LESI paper's scale-invariance test)."""
+"""Random uniform scaling (the LESI paper's scale-invariance test, and SHREC'10's at five strengths)."""
 
 from __future__ import annotations
 
@@ -7,20 +7,29 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
+from .strength import at_strength
 
 PAPER_FACTORS = (0.5, 0.875, 1.25, 1.625, 2.0)
+#: strength 1..5 -> the factor ``f``: the shape is multiplied by ``f`` or by ``1 / f`` (a coin per shape)
+STRENGTH_FACTORS = (1.25, 1.5, 2.0, 3.0, 4.0)
 
 
 @register_perturbation("scale")
-def scale(mesh: Mesh, *, factors=PAPER_FACTORS, seed: int = 0) -> Mesh:
+def scale(mesh: Mesh, *, factors=PAPER_FACTORS, strength: int | None = None, seed: int = 0) -> Mesh:
     """Multiply the shape (about its centroid) by a factor drawn uniformly from ``factors``.
 
     Parameters
     ----------
     mesh : Mesh
     factors : sequence of float, default (0.5, 0.875, 1.25, 1.625, 2)
+    strength : {1, 2, 3, 4, 5}, optional
+        Given, it replaces ``factors``: the shape is scaled by ``f`` or ``1 / f`` (seeded coin) with
+        ``f`` = 1.25, 1.5, 2, 3, 4.
     seed : int
     """
+    if strength is not None:
+        f = at_strength("scale", STRENGTH_FACTORS, strength)
+        factors = (f, 1.0 / f)
     f = np.asarray(list(factors), dtype=np.float64)
     if f.size == 0 or not (f > 0).all():
         raise SpecdescError(f"scale factors must be positive, got {list(factors)}")

@@ -1,0 +1,42 @@
+"""What the SHREC'10 transformations share: five strengths, and the clean-up after cutting a mesh."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..mesh.core import Mesh
+
+#: the SHREC'10 robustness benchmark's strengths (Bronstein et al. 2010)
+STRENGTHS = (1, 2, 3, 4, 5)
+
+
+def at_strength(name: str, table, strength) -> float:
+    """``table[strength - 1]``: the value a transformation's ``strength`` (1..5) stands for."""
+    if isinstance(strength, bool) or not isinstance(strength, (int, np.integer)) or int(strength) not in STRENGTHS:
+        raise SpecdescError(f"{name} strength must be one of 1, 2, 3, 4, 5, got {strength!r}")
+    return table[int(strength) - 1]
+
+
+def drop_unreferenced(mesh: Mesh) -> Mesh:
+    """``mesh`` without the vertices no face uses (after faces were removed)."""
+    used = mesh.referenced()
+    return mesh if used.all() else mesh.submesh_vertices(used)[0]
+
+
+def largest_piece(mesh: Mesh) -> Mesh:
+    """The connected component of ``mesh`` with the largest area, unreferenced vertices dropped."""
+    n, label = mesh.components()
+    if n == 1:
+        return drop_unreferenced(mesh)
+    area = np.bincount(label[mesh.triangles[:, 0]], weights=mesh.triangle_areas(), minlength=n)
+    keep_v = label == int(np.argmax(area))
+    return drop_unreferenced(mesh.select_faces(keep_v[mesh.face_data[mesh.face_offsets[:-1]]]))
+
+
+def triangle_mesh(mesh: Mesh, what: str) -> Mesh:
+    """``mesh`` as triangles (a polygon mesh fan-triangulated), for transformations that edit triangles."""
+    if mesh.is_triangular:
+        return mesh
+    return Mesh._from_csr(mesh.verts, mesh.triangles.ravel(), np.arange(0, 3 * len(mesh.triangles) + 1, 3),
+                          mesh.name)
