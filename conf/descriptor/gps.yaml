@@ -9,4 +9,5 @@ params:
   n_shells: 4
   n_bins: 16
   n_samples: 1024
+  sampling: area   # area | vertex: how the distance histograms draw vertices
   seed: 0

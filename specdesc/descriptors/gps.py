@@ -17,6 +17,10 @@ def gps_embedding(evals: np.ndarray, evecs: np.ndarray) -> np.ndarray:
     return np.asarray(evecs) / np.sqrt(lam)[None, :]
 
 
+#: how GPS draws the vertices of its distance histograms
+SAMPLINGS = ("area", "vertex")
+
+
 @register_descriptor("gps")
 class GPS(Descriptor):
     """Shape distributions of the GPS embedding, by pairs of concentric shells.
@@ -47,6 +51,12 @@ class GPS(Descriptor):
     n_bins : int, default 16
     n_samples : int, default 1024
         Vertices sampled (with replacement) for the distance histograms; all pairs among them.
+    sampling : {"area", "vertex"}, default "area"
+        ``area``: vertices drawn in proportion to their mass (points uniform on the surface, as
+        Rustamov's D2 distributions); ``vertex``: every vertex equally likely. The area measure
+        makes GPS follow how a perturbation redistributes area: 0.5% noise on TOSCA doubles the
+        area of its finely meshed parts and raised GPS's FT from 0.80 to 0.92, which vertex
+        sampling does not show (0.89 clean, 0.88 noisy); see the robustness benchmark.
     seed : int, default 0
     operator : str, default "cotangent"
     operator_params : dict, optional
@@ -63,6 +73,7 @@ class GPS(Descriptor):
     n_shells: int = 4
     n_bins: int = 16
     n_samples: int = 1024
+    sampling: str = "area"
     seed: int = 0
 
     def check_params(self) -> None:
@@ -70,6 +81,8 @@ class GPS(Descriptor):
             check_positive_int(self, p)
         check_positive_int(self, "n_samples", 2)
         check_positive_int(self, "seed", 0)
+        if self.sampling not in SAMPLINGS:
+            raise SpecdescError(f"gps sampling must be one of {', '.join(SAMPLINGS)}, got {self.sampling!r}")
 
     def n_features(self) -> int:
         return self.n_shells * (self.n_shells + 1) // 2 * self.n_bins
@@ -78,7 +91,7 @@ class GPS(Descriptor):
         X = gps_embedding(spectrum.nonzero(self.n_eigs), spectrum.nonzero_vectors(self.n_eigs))
         r = np.linalg.norm(X, axis=1)
         order = np.argsort(r, kind="stable")
-        w = np.asarray(spectrum.mass, dtype=np.float64)[order]
+        w = np.asarray(spectrum.mass, dtype=np.float64)[order] if self.sampling == "area" else np.ones(len(order))
         rng = np.random.default_rng(self.seed)
         pick = order[rng.choice(len(order), size=int(self.n_samples), replace=True, p=w / w.sum())]
         P, rp = X[pick], r[pick]
