@@ -131,8 +131,10 @@ def mesh_cache_from_cfg(cfg: DictConfig):
     return cache_dir_from_cfg(cfg, "meshes")
 
 
-def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[str, FeatureSet]:
-    """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset."""
+def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow_empty: bool = False
+            ) -> dict[str, FeatureSet]:
+    """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset; a descriptor
+    that fails on every shape fails the run, unless ``allow_empty`` (a benchmark cell records it)."""
     ds = dataset if dataset is not None else dataset_from_cfg(cfg)
     kind = getattr(ds, "shape_kind", None)
     for label, d in descriptors.items():  # an operator that refuses the dataset's shapes fails before any work
@@ -149,7 +151,7 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None) -> dict[
         address=c.get("address"),
     )
     for label, fs in feats.items():
-        if len(ds) and fs.n_shapes == 0:  # nothing to evaluate: the run fails, saying why
+        if len(ds) and fs.n_shapes == 0 and not allow_empty:  # nothing to evaluate: the run fails, saying why
             reasons = "; ".join(sorted({f"{f.stage}: {f.error}" for f in fs.failures})[:3])
             raise SpecdescError(f"every one of the {len(ds)} shapes of {ds.name or 'the dataset'} failed for "
                                 f"{label} (first reasons: {reasons})")

@@ -1,15 +1,27 @@
 """Robustness task: one descriptor on the clean dataset and on perturbed copies (the paper's
-Section 4.4: noise along normals, random scale, 20% downsampling; Figures 5-10)."""
+Section 4.4: noise along normals, random scale, 20% downsampling; Figures 5-10), and the SHREC'10
+protocol: the transformed shapes queried against the database of clean ones.
+
+    python run.py task=robustness descriptor=lesi perturbation=holes   # holes at strengths 1-5
+
+For every setting ``metrics.json`` holds the retrieval within the perturbed set (as the paper
+measures it) and, under ``against_clean``, the SHREC'10 scores: NN, FT, mAP of each transformed
+shape ranked against every clean shape (class-level relevance, its own clean shape among them), how
+often its own clean shape comes first, and the normalized displacement ``|d(x') - d(x)|`` divided by
+the median distance between two clean shapes of one class (0: the descriptor did not move; 1: it
+moved as far as a typical classmate is).
+"""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig
 
 from specdesc.compute import FeatureSet
-from specdesc.evaluation import check_distance
+from specdesc.evaluation import check_distance, pairwise_distances
 from specdesc.perturbations import PerturbedDataset
 
 from .common import (
@@ -23,11 +35,13 @@ from .common import (
     run_info,
     write_json,
 )
-from .retrieval import draw, evaluate, scores
+from .retrieval import draw, evaluate, evaluate_cross, scores
 
 
 def setting_tag(name: str, params: dict) -> str:
-    """A short label for one perturbation setting, e.g. ``noise level=0.01``."""
+    """A short label for one perturbation setting, e.g. ``noise level=0.01``, ``holes 3``."""
+    if set(params) == {"strength"}:
+        return f"{name} {params['strength']}"
     if name == "scale":
         return "random scale"
     if name == "downsample":
@@ -37,6 +51,41 @@ def setting_tag(name: str, params: dict) -> str:
 
 def slug(tag: str) -> str:
     return tag.replace(" ", "_").replace("=", "").replace("%", "pct")
+
+
+def within_class_scale(clean: FeatureSet, distance: str = "euclidean") -> float:
+    """The median distance between two clean shapes of one class (what displacements are divided by)."""
+    D = pairwise_distances(clean.X, distance)
+    lab = np.asarray(clean.labels)
+    same = np.triu(lab[:, None] == lab[None, :], k=1)
+    return float(np.median(D[same])) if same.any() else float("nan")
+
+
+def displacement(clean: FeatureSet, moved: FeatureSet, distance: str = "euclidean",
+                 scale: float | None = None) -> np.ndarray:
+    """Per shape described in both, ``d(x', x)`` over the clean set's median within-class distance."""
+    row = {n: i for i, n in enumerate(clean.names)}
+    pairs = [(row[n], j) for j, n in enumerate(moved.names) if n in row]
+    if not pairs:
+        return np.zeros(0)
+    i, j = np.asarray(pairs).T
+    d = np.array([pairwise_distances(moved.X[b:b + 1], distance, Y=clean.X[a:a + 1])[0, 0] for a, b in zip(i, j)])
+    return d / (within_class_scale(clean, distance) if scale is None else scale)
+
+
+def against_clean(clean: FeatureSet, moved: FeatureSet, distance: str = "euclidean",
+                  scale: float | None = None) -> dict:
+    """The SHREC'10 scores of one transformed set: its shapes queried against the clean database
+    (NN, FT, ST, E, DCG, mAP, own first) and their normalized displacement (mean, median, max);
+    NaN scores when no transformed shape was described."""
+    out = {"n_queries": moved.n_shapes, "n_failed": moved.n_failed}
+    if moved.n_shapes == 0 or clean.n_shapes == 0:
+        return {**out, **{k: float("nan") for k in ("NN", "FT", "mAP", "self_match", "displacement")}}
+    entry, _ = evaluate_cross(moved, clean, distance)
+    disp = displacement(clean, moved, distance, scale)
+    return {**out, **{k: entry[k] for k in ("NN", "FT", "ST", "E", "DCG", "mAP", "self_match", "per_class")},
+            "displacement": float(disp.mean()), "displacement_median": float(np.median(disp)),
+            "displacement_max": float(disp.max())}
 
 
 def perturbed_datasets(cfg: DictConfig, ds, pcfg) -> list[tuple[str, object]]:
@@ -68,14 +117,22 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     results = {**run_info("robustness", label, d, cfg.dataset.name, representation_cfg(cfg)), "perturbation": cfg.perturbation.name,
                "settings": {}}
     lines = []
-    for tag, feats in sweep(cfg, base, {label: d}, cfg.perturbation).items():
+    swept = sweep(cfg, base, {label: d}, cfg.perturbation)
+    clean = swept["clean"][label]
+    scale = within_class_scale(clean, cfg.task.distance) if clean.n_shapes >= 2 else None
+    for tag, feats in swept.items():
         fs = feats[label]
         entry, D = evaluate(fs, cfg.task.distance)
         entry["failures"] = [f.as_row() for f in fs.failures]
+        if tag != "clean" and scale is not None:
+            entry["against_clean"] = against_clean(clean, fs, cfg.task.distance, scale)
         if D is not None and cfg.task.figures:
             draw(fs, D, base.classes, f"{label} on {cfg.dataset.name}, {tag}", outdir, f"_{slug(tag)}")
         results["settings"][tag] = entry
-        lines.append(f"  {tag:24s} {scores(entry)} ({fs.n_shapes} shapes, {fs.n_failed} failed)")
+        vs = entry.get("against_clean")
+        vs = "" if vs is None else (f" | against clean: NN {vs['NN']:.4f} FT {vs['FT']:.4f} mAP {vs['mAP']:.4f} "
+                                    f"displacement {vs['displacement']:.3f}")
+        lines.append(f"  {tag:24s} {scores(entry)}{vs} ({fs.n_shapes} shapes, {fs.n_failed} failed)")
     results["wall_time_s"] = round(time.perf_counter() - t0, 2)
     write_json(results, outdir / "metrics.json")
     print(f"robustness {label} ({d.operator}) on {cfg.dataset.name} under {cfg.perturbation.name} "

@@ -10,14 +10,14 @@ from omegaconf import DictConfig, OmegaConf
 
 from specdesc import SpecdescError
 
-from . import classification, descriptors, paper, pointclouds, retrieval, robustness
+from . import classification, descriptors, paper, pointclouds, retrieval, robustness, robustness_benchmark
 from .common import write_json
 
 log = logging.getLogger(__name__)
 
 TASKS = {"retrieval": retrieval.run, "classification": classification.run, "robustness": robustness.run,
          "paper": paper.run, "pointclouds": pointclouds.run,
-         "descriptors": descriptors.run}
+         "descriptors": descriptors.run, "robustness_benchmark": robustness_benchmark.run}
 
 
 def run(cfg: DictConfig, outdir: str | Path | None = None) -> dict:

@@ -1,0 +1,337 @@
+"""The SHREC'10 robustness benchmark (Bronstein et al. 2010): every descriptor against transformed shapes.
+
+    python run.py experiment=robustness_benchmark                    # TOSCA, the paper's five descriptors
+    python run.py experiment=robustness_benchmark dataset=shrec07    # any dataset
+    python run.py experiment=robustness_benchmark task.descriptors=null   # every registered descriptor
+    python run.py experiment=robustness_benchmark_quick              # synthetic, a smoke test
+
+Each transformation of ``task.transformations`` (a ``conf/perturbation`` yaml whose settings are
+strengths 1-5: remesh, flips, sampling, noise, shot noise, holes, micro-holes, local scale, partial,
+topology, scale) is applied to every shape at each strength of ``task.strengths``, with per-shape
+seeds. The transformed shapes are queried against the database of clean shapes (class-level
+relevance; the query's own clean shape is in the database and relevant), as SHREC'10 does, for NN,
+FT and mAP; the normalized displacement divides ``d(x', x)`` by the median distance between two
+clean shapes of one class. Shapes a descriptor fails on are counted per cell with their reasons.
+
+The report gives the SHREC'10 table (descriptor rows, transformation columns, mAP over strengths
+1-5 and at 5), a figure of mAP against strength per transformation, and three sections on the
+paper's claims: the triangulation claim (``remesh`` and ``flips`` displacements of LESI against the
+cotangent descriptors), LESI's output size under ``sampling``, and GPS's sampling measure.
+"""
+
+from __future__ import annotations
+
+import csv
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from specdesc import SpecdescError, build_descriptor, plotting
+from specdesc.descriptors import DESCRIPTORS
+from specdesc.evaluation import check_distance
+from specdesc.perturbations import PerturbedDataset
+
+from .common import CONF_DIR, compute, dataset_from_cfg, mesh_cache_from_cfg, plain
+from .paper import NAMES
+from .report import Report, fmt
+from .retrieval import evaluate
+from .robustness import against_clean, within_class_scale
+
+log = logging.getLogger(__name__)
+
+#: the Laplace-Beltrami (cotangent) descriptors the triangulation claim is against
+COTANGENT = ("shapedna", "shapedna_normalized", "cshapedna", "gps")
+#: the columns of the SHREC'10 table, in this order when present
+TRIANGULATION = ("remesh", "flips")
+
+
+def transformation_cfg(name: str) -> DictConfig:
+    """``conf/perturbation/<name>.yaml``: a transformation's name, its settings and seed."""
+    path = CONF_DIR / "perturbation" / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in (CONF_DIR / "perturbation").glob("*.yaml"))
+        raise SpecdescError(f"unknown transformation {name!r} in task.transformations; known: {', '.join(known)}")
+    return OmegaConf.load(path)
+
+
+def rows_of(task) -> dict[str, dict]:
+    """label -> {"name", "params", "only"}: the task's descriptors (null: every registered one) and its variants."""
+    names = list(task.descriptors) if task.get("descriptors") is not None else DESCRIPTORS.names()
+    rows = {NAMES.get(n, n): {"name": n, "params": {}, "only": None} for n in names}
+    for label, v in (plain(task.get("variants")) or {}).items():
+        rows[label] = {"name": v["name"], "params": dict(v.get("params") or {}), "only": v.get("only")}
+    return rows
+
+
+def run(cfg: DictConfig, outdir: Path) -> dict:
+    t0 = time.perf_counter()
+    task = cfg.task
+    if cfg.get("descriptor") is not None:
+        raise SpecdescError("the robustness benchmark runs several descriptors: choose them with "
+                            "task.descriptors=[...], not the descriptor group")
+    if cfg.get("representation") is not None and cfg.representation.name != "mesh":
+        raise SpecdescError("the robustness benchmark transforms meshes: leave representation=mesh")
+    check_distance(task.distance)
+    rows = rows_of(task)
+    descs = {label: build_descriptor(r["name"], **r["params"]) for label, r in rows.items()}  # bad ones fail here
+    for d in descs.values():
+        d.request()
+    tcfgs = {name: transformation_cfg(name) for name in task.transformations}
+    strengths = [int(s) for s in task.strengths]
+    for name, tc in tcfgs.items():
+        have = {int(s.get("strength", -1)) for s in plain(tc.settings)}
+        if not set(strengths) <= have:
+            raise SpecdescError(f"transformation {name}'s settings are not strengths {strengths}: {plain(tc.settings)}")
+    base = dataset_from_cfg(cfg)
+    results: dict = {"task": "robustness_benchmark", "dataset": cfg.dataset.name, "distance": task.distance,
+                     "strengths": strengths, "descriptors": {k: {"name": v["name"], "params": v["params"]}
+                                                             for k, v in rows.items()},
+                     "clean": {}, "cells": {}, "seconds": {}, "notes": []}
+    tc0 = time.perf_counter()
+    clean = compute(cfg, descs, dataset=base)
+    results["seconds"]["clean"] = round(time.perf_counter() - tc0, 1)
+    scales = {}
+    for label, fs in clean.items():
+        entry, _ = evaluate(fs, task.distance)
+        results["clean"][label] = {k: entry.get(k) for k in ("n_shapes", "n_failed", "NN", "FT", "mAP")}
+        # strength 0 under the benchmark's protocol (the clean shapes as queries): where every curve starts
+        results["clean"][label]["mAP_strength0"] = against_clean(fs, fs, task.distance).get("mAP")
+        results["clean"][label]["failures"] = [f.as_row() for f in fs.failures]
+        scales[label] = within_class_scale(fs, task.distance) if fs.n_shapes >= 2 else float("nan")
+    cells = results["cells"]
+    features = {"clean": clean}
+    for tname, tc in tcfgs.items():
+        pname = tc.name
+        col = cells.setdefault(pname, {})
+        here = {k: d for k, d in descs.items() if rows[k]["only"] is None or pname in rows[k]["only"]}
+        for s in strengths:
+            ts = time.perf_counter()
+            ds = PerturbedDataset(base, pname, {"strength": s}, seed=int(tc.seed), cache=mesh_cache_from_cfg(cfg))
+            feats = compute(cfg, here, dataset=ds, allow_empty=True)
+            features[f"{pname} {s}"] = feats
+            for label, fs in feats.items():
+                e = against_clean(clean[label], fs, task.distance, scales[label])
+                within, _ = evaluate(fs, task.distance)  # the paper's protocol: retrieval inside the transformed set
+                e["within_FT"], e["within_mAP"] = within.get("FT"), within.get("mAP")
+                e["failures"] = [f.as_row() for f in fs.failures]
+                col.setdefault(label, {})[s] = e
+            results["seconds"][f"{pname} {s}"] = round(time.perf_counter() - ts, 1)
+            log.info("%s %d: %.1f s", pname, s, results["seconds"][f"{pname} {s}"])
+    _write_cells(results, outdir / "cells.csv")
+    rep = Report(outdir)
+    _report(cfg, task, base, rows, strengths, results, rep)
+    return rep.finish(results, "robustness benchmark", t0)
+
+
+def _write_cells(results: dict, path: Path) -> None:
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["transformation", "strength", "descriptor", "NN", "FT", "mAP", "own_first", "displacement",
+                    "displacement_median", "n_queries", "n_failed"])
+        for t, col in results["cells"].items():
+            for label, by_s in col.items():
+                for s, e in by_s.items():
+                    w.writerow([t, s, label, *(e.get(k) for k in ("NN", "FT", "mAP", "self_match", "displacement",
+                                                                  "displacement_median", "n_queries", "n_failed"))])
+
+
+def _mean(xs) -> float | None:
+    xs = [x for x in xs if x is not None and np.isfinite(x)]
+    return float(np.mean(xs)) if xs else None
+
+
+def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
+    cells = results["cells"]
+    tnames = list(cells)
+    labels = list(rows)
+    top = max(strengths)
+    rep.h(f"SHREC'10 robustness benchmark on {cfg.dataset.name}", 1)
+    rep.p(f"`{task.command}`. {base.description or cfg.dataset.name} Every shape transformed by each of "
+          f"{len(tnames)} transformations at strengths {', '.join(map(str, strengths))} (per-shape seeds from "
+          f"seed {', '.join(sorted({str(transformation_cfg(t).seed) for t in task.transformations}))}; what each "
+          f"strength means: `conf/perturbation/<name>.yaml` and the function's docstring). Protocol (SHREC'10): each "
+          f"transformed shape is a query against the database of the {len(base)} clean shapes, its own among them "
+          f"(class-level relevance). *Displacement*: `d(x', x)` over the median distance between two clean shapes "
+          f"of one class ({task.distance} distance), averaged over the shapes: 0 means the descriptor did not "
+          f"move, 1 that it moved as far as a classmate is.")
+    by_mean, at_top = [], []
+    for label in labels:
+        mean_row, top_row = [label], [label]
+        for t in tnames:
+            by_s = cells[t].get(label)
+            mean_row.append(fmt(_mean(by_s[s].get("mAP") for s in strengths)) if by_s else "")
+            top_row.append(fmt(by_s[top].get("mAP")) if by_s else "")
+        overall = [_mean(cells[t][label][s].get("mAP") for s in strengths) for t in tnames if label in cells[t]]
+        mean_row.append(fmt(_mean(overall)))
+        top_row.append(fmt(_mean([cells[t][label][top].get("mAP") for t in tnames if label in cells[t]])))
+        for r in (mean_row, top_row):
+            r[1:1] = [fmt(results["clean"][label].get("mAP")), fmt(results["clean"][label].get("mAP_strength0"))]
+        by_mean.append(mean_row)
+        at_top.append(top_row)
+    cols = ["descriptor", "clean", "strength 0", *tnames, "all"]
+    rep.h("mAP, mean over the strengths")
+    rep.p(f"mAP of the transformed shapes against the clean database, averaged over strengths "
+          f"{', '.join(map(str, strengths))} (SHREC'10's 'strength <= 5' row); *clean*: the clean shapes' own "
+          f"leave-one-out mAP; *strength 0*: the clean shapes as queries under the same protocol (their own at "
+          f"distance 0: the value every curve starts from); *all*: the mean over the transformations. A row restricted to some transformations "
+          f"is blank elsewhere.")
+    rep.table(cols, by_mean)
+    rep.h(f"mAP at strength {top}")
+    rep.table(cols, at_top)
+    if task.figures:
+        panels = {t: {label: (strengths, [cells[t][label][s].get("mAP") for s in strengths])
+                      for label in labels if label in cells[t]} for t in tnames}
+        refs = {t: {label: results["clean"][label].get("mAP_strength0") for label in labels} for t in tnames}
+        for t in tnames:
+            rep.figure(plotting.curves({t: panels[t]}, xlabel="strength", ylabel="mAP against the clean shapes",
+                                       references={t: refs[t]}, title=f"{t} on {cfg.dataset.name}"),
+                       f"map_{t}.png", f"mAP against strength under {t}; dashed: strength 0 (the clean shapes as queries).")
+    rep.h("Every cell: mAP / displacement, and failures")
+    for t in tnames:
+        rrows = []
+        for label in labels:
+            by_s = cells[t].get(label)
+            if not by_s:
+                continue
+            rrows.append([label, *[_cell(by_s[s]) for s in strengths]])
+        secs = sum(results["seconds"].get(f"{t} {s}", 0) for s in strengths)
+        rep.p(f"**{t}** ({secs:.0f} s for its {len(strengths)} strengths, transformations and spectra together)")
+        rep.table(["descriptor", *[f"strength {s}" for s in strengths]], rrows)
+    _failures(results, labels, tnames, strengths, rep)
+    _triangulation(results, labels, strengths, rep)
+    _lesi_sizes(results, rows, strengths, rep)
+    _gps(results, rows, strengths, rep)
+
+
+def _cell(e: dict) -> str:
+    """``mAP / displacement (n failed)`` of one cell, a dash when nothing was described."""
+    txt = "-" if not e.get("n_queries") else f"{fmt(e.get('mAP'), 3)} / {fmt(e.get('displacement'), 3)}"
+    return txt + (f" ({e['n_failed']} failed)" if e.get("n_failed") else "")
+
+
+def _failures(results, labels, tnames, strengths, rep: Report) -> None:
+    frows = []
+    for t in tnames:
+        for s in strengths:
+            reasons: dict[str, list[str]] = {}
+            for label in labels:
+                e = results["cells"][t].get(label, {}).get(s)
+                for f in (e or {}).get("failures", []):
+                    reasons.setdefault(f"{f['stage']}: {f['error']}", []).append(label)
+            for why, who in reasons.items():
+                frows.append([f"{t} {s}", str(len(who)), ", ".join(sorted(set(who)))[:80], why[:200]])
+    rep.h("Failures")
+    if not frows:
+        rep.p("No shape failed in any cell.")
+        return
+    rep.p("Each row: one reason a shape was not described in one cell (a transformation that cannot keep its "
+          "promise on a shape fails there, for every descriptor; a failed shape is left out of that cell's "
+          "queries). The paper reports GPS failing on 6 of TOSCA's downsampled shapes; these are ours.")
+    rep.table(["cell", "descriptors", "which", "reason"], frows)
+
+
+def _triangulation(results, labels, strengths, rep: Report) -> None:
+    """The paper's claim: LESI is robust to the triangulation, the cotangent descriptors are not."""
+    cells = results["cells"]
+    have = [t for t in TRIANGULATION if t in cells]
+    lesi = NAMES["lesi"]
+    cot = [NAMES[n] for n in COTANGENT if NAMES[n] in labels]
+    if not have or lesi not in labels or not cot:
+        return
+    rep.h("The triangulation claim")
+    rep.p("The paper: cotangent descriptors \"do not perform well when dealing with degenerate and non-uniform "
+          "sampled meshes\", while LESI \"relies on the adjacency of the nodes, disregarding the fine details of "
+          "the mesh structure\". `remesh` replaces the triangulation by a new one of the same surface, `flips` "
+          "changes the connectivity with the vertices fixed: a descriptor that disregards the triangulation moves "
+          "little under both. Displacement (lower is more robust) and mAP against the clean shapes:")
+    verdict = {}
+    for t in have:
+        trows = []
+        for label in [lesi, *cot]:
+            by_s = cells[t][label]
+            trows.append([label, *[f"{fmt(by_s[s].get('displacement'), 3)} ({fmt(by_s[s].get('mAP'), 3)})"
+                                   for s in strengths]])
+        rep.p(f"**{t}**: displacement (mAP)")
+        rep.table(["descriptor", *[f"strength {s}" for s in strengths]], trows)
+        wins = {c: sum(1 for s in strengths if _lt(cells[t][lesi][s].get("displacement"),
+                                                   cells[t][c][s].get("displacement"))) for c in cot}
+        map_wins = {c: sum(1 for s in strengths if _lt(-(cells[t][lesi][s].get("mAP") or np.nan),
+                                                       -(cells[t][c][s].get("mAP") or np.nan))) for c in cot}
+        verdict[t] = {"lesi_less_displaced_than": wins, "lesi_higher_mAP_than": map_wins,
+                      "holds": all(v == len(strengths) for v in wins.values())}
+    results["triangulation_claim"] = verdict
+    holds = all(v["holds"] for v in verdict.values())
+    lines = []
+    for t, v in verdict.items():
+        lines.append(f"- `{t}`: LESI moves less than " + ", ".join(
+            f"{c} at {n} of {len(strengths)} strengths" for c, n in v["lesi_less_displaced_than"].items())
+            + "; its mAP is higher than " + ", ".join(
+            f"{c}'s at {n}" for c, n in v["lesi_higher_mAP_than"].items()) + ".")
+    rep.p("\n".join(lines))
+    rep.p(f"**The claim {'holds' if holds else 'does not hold'} here**: it holds when LESI moves less than every "
+          f"cotangent descriptor at every strength of {' and '.join(have)}"
+          + ("." if holds else "; the lines above say where it does not."))
+    results["triangulation_claim_holds"] = holds
+
+
+def _lt(a, b) -> bool:
+    return a is not None and b is not None and np.isfinite(a) and np.isfinite(b) and a < b
+
+
+def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
+    """The paper: LESI's loss under downsampling "could also be improved by increasing the size of the
+    output vector"."""
+    cells = results["cells"].get("sampling")
+    sized = {label: int(r["params"].get("n_eigs", 33)) for label, r in rows.items()
+             if r["name"] == "lesi" and set(r["params"]) <= {"n_eigs"}}
+    if not cells or len(sized) < 2:
+        return
+    rep.h("LESI's output size under sampling")
+    rep.p("The paper remarks that LESI's loss under downsampling \"could also be improved by increasing the size "
+          "of the output vector\". LESI with d eigenvalues, mAP (FT) against the clean shapes at each strength "
+          "(50%, 20%, 10%, 5%, 2.5% of the vertices kept):")
+    trows, out = [], {}
+    for label, d in sorted(sized.items(), key=lambda kv: kv[1]):
+        by_s = cells.get(label, {})
+        trows.append([f"d = {d}", fmt(results["clean"][label].get("mAP")),
+                      *[f"{fmt(by_s[s].get('mAP'), 3)} ({fmt(by_s[s].get('FT'), 3)})" if s in by_s else ""
+                        for s in strengths], fmt(_mean(by_s[s].get("mAP") for s in by_s))])
+        out[d] = {"clean_mAP": results["clean"][label].get("mAP"),
+                  "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": _mean(by_s[s].get("mAP") for s in by_s)}
+    rep.table(["LESI", "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
+    ds = sorted(out)
+    better = all((out[b]["mean_mAP"] or 0) > (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:]))
+    results["lesi_sizes"] = {"by_d": out, "larger_d_better": better}
+    rep.p(f"**The remark {'holds' if better else 'does not hold'} here**: the mean mAP under sampling "
+          + " -> ".join(f"{fmt(out[d]['mean_mAP'])} (d = {d})" for d in ds)
+          + (" grows with d." if better else " does not grow with d at every step."))
+
+
+def _gps(results, rows, strengths, rep: Report) -> None:
+    """GPS's area measure against vertex sampling, where it matters: noise."""
+    variants = [label for label, r in rows.items() if r["name"] == "gps"]
+    if len(variants) < 2:
+        return
+    rep.h("GPS: the area measure")
+    rep.p("GPS draws the points of its distance histograms in proportion to area (`sampling=area`, Rustamov's D2) "
+          "or one per vertex equally (`sampling=vertex`). Noise along normals crumples finely meshed parts and "
+          "multiplies their area (0.5% of the diagonal doubles TOSCA's total area), so area sampling then looks "
+          "at other parts of the shape: in the paper report GPS's FT rose from 0.80 clean to 0.92 under that "
+          "noise. Clean leave-one-out mAP, and mAP against the clean shapes under each transformation (mean over "
+          "the strengths):")
+    tnames = list(results["cells"])
+    trows = []
+    for label in variants:
+        trows.append([label, fmt(results["clean"][label].get("mAP")),
+                      *[fmt(_mean(results["cells"][t][label][s].get("mAP") for s in strengths))
+                        if label in results["cells"][t] else "" for t in tnames]])
+    rep.table(["GPS", "clean", *tnames], trows)
+    if "noise" in results["cells"]:
+        nrows = [[label, fmt(results["clean"][label].get("FT")),
+                  *[fmt(results["cells"]["noise"][label][s].get("within_FT")) for s in strengths]] for label in variants]
+        rep.p("The paper's protocol under noise (retrieval within the noisy set, FT), where the rise showed:")
+        rep.table(["GPS", "clean FT", *[f"noise {s}" for s in strengths]], nrows)
+        results["gps_noise_within_FT"] = {r[0]: r[1:] for r in nrows}

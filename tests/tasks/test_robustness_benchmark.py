@@ -1,0 +1,86 @@
+"""The SHREC'10 protocol (transformed queries against the clean database, normalized displacement)
+and the robustness benchmark end to end."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from experiments.robustness import against_clean, displacement, within_class_scale
+from experiments.runner import run
+from specdesc import SpecdescError
+from specdesc.compute import FeatureSet
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+
+
+def cfg_with(overrides):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(config_name="config", overrides=overrides)
+
+
+def _fs(X, names, labels):
+    return FeatureSet("d", {}, np.asarray(X, dtype=float), np.asarray(names), np.asarray(labels))
+
+
+def test_displacement_is_divided_by_the_median_within_class_distance():
+    # class a: 0 and 1 (distance 1); class b: 10, 13, 14 (distances 3, 4, 1): median of 1, 3, 4, 1 = 2
+    clean = _fs([[0.0], [1.0], [10.0], [13.0], [14.0]], ["p", "q", "r", "s", "u"], list("aabbb"))
+    assert within_class_scale(clean) == 2.0
+    moved = _fs([[0.5], [13.0], [7.0]], ["p", "s", "r"], list("abb"))  # by 0.5, 0 and 3
+    np.testing.assert_allclose(displacement(clean, moved), [0.25, 0.0, 1.5])
+
+
+def test_against_clean_ranks_every_clean_shape_its_own_among_them():
+    clean = _fs([[0.0], [1.0], [10.0], [11.0]], ["p", "q", "r", "s"], list("aabb"))
+    # p' lands next to r (wrong class); r' stays near its own
+    moved = _fs([[9.9], [10.2]], ["p", "r"], list("ab"))
+    e = against_clean(clean, moved)
+    # p': ranking r, s, q, p -> relevant at ranks 3, 4: NN 0, FT (r = 2) 0, AP (1/3 + 2/4) / 2
+    # r': ranking r, s, q, p -> relevant at ranks 1, 2: NN 1, FT 1, AP 1
+    assert e["NN"] == 0.5 and e["FT"] == 0.5
+    assert e["mAP"] == pytest.approx(((1 / 3 + 2 / 4) / 2 + 1) / 2)
+    assert e["self_match"] == 0.5
+    assert e["displacement"] == pytest.approx(np.mean([9.9, 0.2]) / 1.0)
+    empty = against_clean(clean, _fs(np.zeros((0, 1)), [], []))
+    assert empty["n_queries"] == 0 and np.isnan(empty["mAP"])
+
+
+def test_the_quick_benchmark_end_to_end(tmp_path):
+    cfg = cfg_with(["experiment=robustness_benchmark_quick", f"paths.cache={tmp_path / 'c'}", "compute.n_jobs=1",
+                    "dataset.params.n_classes=3", "dataset.params.per_class=3", "compute.prefetch=[]"])
+    res = run(cfg, tmp_path / "out")
+    text = (tmp_path / "out" / "report.md").read_text()
+    for needle in ("mAP, mean over the strengths", "mAP at strength 5", "The triangulation claim",
+                   "LESI's output size under sampling", "GPS: the area measure", "Failures"):
+        assert needle in text
+    t = list(cfg.task.transformations)
+    assert len(t) == 11
+    names = {"noise5": "noise", "scale5": "scale"}
+    assert set(res["cells"]) == {names.get(x, x) for x in t}
+    for x in res["cells"]:
+        assert (tmp_path / "out" / "figures" / f"map_{x}.png").is_file()
+    assert set(res["cells"]["sampling"]) >= {"LESI d=66", "LESI d=100"}
+    assert "LESI d=66" not in res["cells"]["holes"]
+    assert set(res["cells"]["holes"]["LESI"]) == {1, 5}
+    cell = res["cells"]["scale"]["Shape-DNA (normalized)"][5]
+    assert cell["displacement"] < 1e-6  # scale-invariant: not moved by a factor 4
+    assert res["cells"]["scale"]["Shape-DNA"][5]["displacement"] > 1  # Shape-DNA is not
+    assert isinstance(res["triangulation_claim_holds"], bool)
+    lines = (tmp_path / "out" / "cells.csv").read_text().splitlines()
+    assert lines[0].startswith("transformation,strength,descriptor,NN,FT,mAP")
+    # a cell where every shape failed is recorded, not fatal: 2.5% of a tube of ~1,000 vertices is too few
+    # for cShape-DNA's 66 eigenvalues
+    s5 = res["cells"]["sampling"]["cShape-DNA"][5]
+    assert s5["n_queries"] + s5["n_failed"] == 9 and s5["n_failed"] > 0
+    assert "asked for 66 nonzero eigenvalues" in text
+
+
+def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
+    with pytest.raises(SpecdescError, match="task.descriptors"):
+        run(cfg_with(["experiment=robustness_benchmark_quick", "descriptor=gps"]), tmp_path)
+    with pytest.raises(SpecdescError, match="unknown transformation 'warp'"):
+        run(cfg_with(["experiment=robustness_benchmark_quick", "task.transformations=[warp]"]), tmp_path)
+    with pytest.raises(SpecdescError, match="not strengths"):
+        run(cfg_with(["experiment=robustness_benchmark_quick", "task.transformations=[noise]"]), tmp_path)
