@@ -1,5 +1,5 @@
 # A new triangulation of the same surface: pymeshlab's isotropic explicit remeshing.
-# Strengths 1-5 (SHREC'10): target edge length 0.010, 0.014, 0.020, 0.028, 0.040 x sqrt(area) (about 23k, 12k, 5.8k, 2.9k, 1.4k vertices).
+# Strengths 1-5 (SHREC'10): target edge length 0.010, 0.014, 0.020, 0.028, 0.040 x sqrt(area) (about 11.5k, 5.9k, 2.9k, 1.5k, 720 vertices, whatever the input mesh).
 name: remesh
 settings:
   - {strength: 1}

@@ -42,7 +42,7 @@ def shape_seed(seed: int, name: str) -> int:
     return int.from_bytes(h[:4], "little")
 
 
-from . import cuts, downsample, local_scale, noise, sampling, scale  # noqa: E402,F401  (registration)
+from . import cuts, downsample, flips, local_scale, noise, remesh, sampling, scale, topology  # noqa: E402,F401  (registration)
 from .dataset import PerturbedDataset  # noqa: E402
 
 __all__ = ["PERTURBATIONS", "PerturbedDataset", "perturb", "perturbation_defaults", "register_perturbation",
