@@ -44,8 +44,10 @@ log = logging.getLogger(__name__)
 
 #: the Laplace-Beltrami (cotangent) descriptors the triangulation claim is against
 COTANGENT = ("shapedna", "shapedna_normalized", "cshapedna", "gps")
-#: the columns of the SHREC'10 table, in this order when present
+#: the transformations that change the triangulation and leave the surface
 TRIANGULATION = ("remesh", "flips")
+#: the mean-mAP gain per step of d that counts as LESI's output size helping (below: noise of the protocol)
+SIZE_GAIN = 0.01
 
 
 def transformation_cfg(name: str) -> DictConfig:
@@ -213,24 +215,37 @@ def _cell(e: dict) -> str:
 
 
 def _failures(results, labels, tnames, strengths, rep: Report) -> None:
+    """One row per cell and kind of failure: how many shapes, for which descriptors, one example."""
+    import re
+
     frows = []
     for t in tnames:
         for s in strengths:
-            reasons: dict[str, list[str]] = {}
+            by_shape: dict[str, dict] = {}
+            present = [label for label in labels if s in results["cells"][t].get(label, {})]
             for label in labels:
                 e = results["cells"][t].get(label, {}).get(s)
                 for f in (e or {}).get("failures", []):
-                    reasons.setdefault(f"{f['stage']}: {f['error']}", []).append(label)
-            for why, who in reasons.items():
-                frows.append([f"{t} {s}", str(len(who)), ", ".join(sorted(set(who)))[:80], why[:200]])
+                    d = by_shape.setdefault(f["name"], {"who": set(), "why": f"{f['stage']}: {f['error']}"})
+                    d["who"].add(label)
+            groups: dict[tuple, list[str]] = {}
+            for name, d in by_shape.items():
+                kind = re.sub(r"\d+(\.\d+)?", "N", d["why"].replace(name, ""))
+                groups.setdefault((tuple(sorted(d["who"])), kind), []).append(name)
+            for (who, _), names in groups.items():
+                example = by_shape[names[0]]["why"]
+                frows.append([f"{t} {s}", str(len(names)), ", ".join(who) if len(who) < len(present) else "all",
+                              ", ".join(names[:4]) + (", ..." if len(names) > 4 else ""), example[:220]])
+    results["failure_rows"] = frows
     rep.h("Failures")
     if not frows:
         rep.p("No shape failed in any cell.")
         return
-    rep.p("Each row: one reason a shape was not described in one cell (a transformation that cannot keep its "
-          "promise on a shape fails there, for every descriptor; a failed shape is left out of that cell's "
-          "queries). The paper reports GPS failing on 6 of TOSCA's downsampled shapes; these are ours.")
-    rep.table(["cell", "descriptors", "which", "reason"], frows)
+    rep.p("Each row: shapes of one cell that failed for the same reason and the same descriptors (a "
+          "transformation that cannot keep its promise on a shape fails at the load stage, for every "
+          "descriptor; a failed shape is left out of that cell's queries), with one of the messages. The paper "
+          "reports GPS failing on 6 of TOSCA's downsampled shapes; these are ours.")
+    rep.table(["cell", "shapes", "descriptors", "which", "reason (one of them)"], frows)
 
 
 def _triangulation(results, labels, strengths, rep: Report) -> None:
@@ -297,17 +312,20 @@ def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
     for label, d in sorted(sized.items(), key=lambda kv: kv[1]):
         by_s = cells.get(label, {})
         trows.append([f"d = {d}", fmt(results["clean"][label].get("mAP")),
-                      *[f"{fmt(by_s[s].get('mAP'), 3)} ({fmt(by_s[s].get('FT'), 3)})" if s in by_s else ""
-                        for s in strengths], fmt(_mean(by_s[s].get("mAP") for s in by_s))])
+                      *[f"{fmt(by_s[s].get('mAP'), 3)} ({fmt(by_s[s].get('FT'), 3)})" if by_s.get(s, {}).get("n_queries")
+                        else "-" for s in strengths], fmt(_mean(by_s[s].get("mAP") for s in by_s))])
         out[d] = {"clean_mAP": results["clean"][label].get("mAP"),
                   "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": _mean(by_s[s].get("mAP") for s in by_s)}
     rep.table(["LESI", "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
     ds = sorted(out)
-    better = all((out[b]["mean_mAP"] or 0) > (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:]))
-    results["lesi_sizes"] = {"by_d": out, "larger_d_better": better}
+    steps = [(out[b]["mean_mAP"] or 0) - (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:])]
+    better = all(x >= SIZE_GAIN for x in steps)
+    results["lesi_sizes"] = {"by_d": out, "larger_d_better": better, "steps": steps}
     rep.p(f"**The remark {'holds' if better else 'does not hold'} here**: the mean mAP under sampling "
           + " -> ".join(f"{fmt(out[d]['mean_mAP'])} (d = {d})" for d in ds)
-          + (" grows with d." if better else " does not grow with d at every step."))
+          + (f" grows by at least {SIZE_GAIN} at every step." if better else
+             f"; it holds when every step adds at least {SIZE_GAIN} (steps: "
+             + ", ".join(f"{x:+.4f}" for x in steps) + ")."))
 
 
 def _gps(results, rows, strengths, rep: Report) -> None:
