@@ -115,7 +115,7 @@ def test_registry_resolve_checks_every_kind_of_plugin_alike():
     from specdesc.perturbations import PERTURBATIONS
 
     assert OPERATORS.parameters("cotangent") == {"mass": "voronoi"}  # the mesh is an input
-    assert PERTURBATIONS.parameters("noise") == {"level": 0.01}  # so are the mesh and the seed
+    assert PERTURBATIONS.parameters("noise") == {"level": None, "strength": 4}  # so are the mesh and the seed
     assert DATASETS.resolve("synthetic", {"per_class": 3})["per_class"] == 3
     for reg, name in ((OPERATORS, "graph"), (PERTURBATIONS, "noise"), (DATASETS, "synthetic"),
                       (DESCRIPTORS, "lesi")):

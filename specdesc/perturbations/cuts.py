@@ -71,7 +71,7 @@ def holes(mesh: Mesh, *, strength: int = 3, n_holes: int | None = None, hole_are
         raise SpecdescError(f"holes needs n_holes >= 1, got {n_holes}")
     if not 0 < hole_area * n_holes < 0.5:
         raise SpecdescError(f"holes: {n_holes} holes of {hole_area} of the area each would remove half of it or more")
-    m = triangle_mesh(mesh, "holes")
+    m = triangle_mesh(mesh)
     t, areas = m.triangles, m.triangle_areas()
     total = float(areas.sum())
     r = float(np.sqrt(hole_area * total / np.pi))
@@ -151,7 +151,7 @@ def microholes(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, 
     fraction = at_strength("microholes", MICROHOLE_FRACTIONS, strength) if fraction is None else fraction
     if not 0 < fraction < 1:
         raise SpecdescError(f"microholes fraction must be in (0, 1), got {fraction}")
-    m = triangle_mesh(mesh, "microholes")
+    m = triangle_mesh(mesh)
     t = m.triangles
     target = max(1, int(round(fraction * len(t))))
     e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
@@ -212,7 +212,7 @@ def partial(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, tol
     fraction = at_strength("partial", PARTIAL_FRACTIONS, strength) if fraction is None else fraction
     if not 0 < fraction < 1:
         raise SpecdescError(f"partial fraction must be in (0, 1), got {fraction}")
-    m = triangle_mesh(mesh, "partial")
+    m = triangle_mesh(mesh)
     t, areas = m.triangles, m.triangle_areas()
     total = float(areas.sum())
     cen = m.verts[t].mean(axis=1)

@@ -58,8 +58,12 @@ def _collapse(mesh: Mesh, n_faces: int) -> Mesh:
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(mesh.verts, dtype=np.float64),
                                face_matrix=np.asarray(mesh.triangles, dtype=np.int32)))
-    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), preservetopology=True,
-                                                preserveboundary=True, optimalplacement=True, autoclean=True)
+    # every parameter explicit: pymeshlab remembers a filter's last values within a process
+    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), targetperc=0.0, qualitythr=0.3,
+                                                preserveboundary=True, boundaryweight=1.0, preservenormal=False,
+                                                preservetopology=True, optimalplacement=True, planarquadric=False,
+                                                planarweight=0.001, qualityweight=False, autoclean=True,
+                                                selected=False)
     m = ms.current_mesh()
     return Mesh(m.vertex_matrix(), m.face_matrix(), name=mesh.name)
 

@@ -53,7 +53,7 @@ def flips(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, seed:
         if isinstance(fraction, bool) or not 0 < float(fraction) <= 1:
             raise SpecdescError(f"flips fraction must be in (0, 1], got {fraction!r}")
         frac = float(fraction)
-    tri = triangle_mesh(mesh, "flips")
+    tri = triangle_mesh(mesh)
     v = tri.verts
     t = np.array(tri.triangles, dtype=np.int64)
     n, n_faces = tri.n_verts, len(t)

@@ -51,7 +51,7 @@ def local_scale(mesh: Mesh, *, strength: int = 3, factor: float | None = None, r
         raise SpecdescError(f"local_scale factor must be positive, got {factor}")
     if not radius > 0:
         raise SpecdescError(f"local_scale radius must be positive, got {radius}")
-    m = triangle_mesh(mesh, "local_scale")
+    m = triangle_mesh(mesh)
     t, areas = m.triangles, m.triangle_areas()
     R = radius * np.sqrt(float(areas.sum()))
     G = edge_length_graph(m.verts, m.edges)

@@ -77,7 +77,7 @@ def remesh(mesh: Mesh, *, strength: int = 3, edge_length: float | None = None, s
         if isinstance(edge_length, bool) or not 0 < float(edge_length) < 1:
             raise SpecdescError(f"remesh edge_length must be in (0, 1) (relative to sqrt(area)), got {edge_length!r}")
         c = float(edge_length)
-    tri = triangle_mesh(mesh, "remesh")
+    tri = triangle_mesh(mesh)
     L = c * np.sqrt(tri.area)
     out = _isotropic(tri, L)
     predicted = 2.0 * tri.area / (np.sqrt(3.0) * L**2)
@@ -128,7 +128,7 @@ def hausdorff_to(mesh_a: Mesh, mesh_b: Mesh, n_samples: int | None = None) -> fl
     """
     import pymeshlab
 
-    a, b = triangle_mesh(mesh_a, "hausdorff"), triangle_mesh(mesh_b, "hausdorff")
+    a, b = triangle_mesh(mesh_a), triangle_mesh(mesh_b)
     n = int(n_samples) if n_samples is not None else max(20000, 10 * len(a.triangles))
     ms = pymeshlab.MeshSet()
     ms.add_mesh(_pm_mesh(a))

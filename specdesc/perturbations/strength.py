@@ -34,7 +34,7 @@ def largest_piece(mesh: Mesh) -> Mesh:
     return drop_unreferenced(mesh.select_faces(keep_v[mesh.face_data[mesh.face_offsets[:-1]]]))
 
 
-def triangle_mesh(mesh: Mesh, what: str) -> Mesh:
+def triangle_mesh(mesh: Mesh) -> Mesh:
     """``mesh`` as triangles (a polygon mesh fan-triangulated), for transformations that edit triangles."""
     if mesh.is_triangular:
         return mesh

@@ -80,7 +80,7 @@ def topology(mesh: Mesh, *, strength: int = 3, n_welds: int | None = None, max_g
         raise SpecdescError(f"topology max_gap must be in (0, 1], got {max_gap!r}")
     if not min_ratio >= 1:
         raise SpecdescError(f"topology min_ratio must be >= 1, got {min_ratio!r}")
-    tri = triangle_mesh(mesh, "topology")
+    tri = triangle_mesh(mesh)
     pairs = _find_pairs(tri, k, max_gap * tri.bbox_diagonal, float(min_ratio), np.random.default_rng(seed))
     if len(pairs) < k:
         raise SpecdescError(f"found {len(pairs)} pairs of vertices to weld (close in space, far along the surface, "
