@@ -8,6 +8,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 
 from ..errors import SpecdescError
 from ..mesh.clean import clean_shape
+from ..mesh.geodesic import edge_length_graph
 from ..operators import get_operator
 from ..spectrum.backend import dense_eigenvalues
 from .base import Descriptor, check_positive_int, register_descriptor
@@ -25,11 +26,7 @@ def geodesic_graph(shape, n_neighbors: int) -> sp.csr_matrix:
         e = knn_edges(shape.points, int(n_neighbors))
     else:
         e = shape.edges
-    x = shape.verts
-    w = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1)
-    n = len(x)
-    G = sp.coo_matrix((w, (e[:, 0], e[:, 1])), shape=(n, n))
-    return (G + G.T).tocsr()
+    return edge_length_graph(shape.verts, e)
 
 
 def farthest_point_geodesics(G: sp.csr_matrix, x: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:

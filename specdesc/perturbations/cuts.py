@@ -10,7 +10,7 @@ from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
 from . import register_perturbation
-from .strength import at_strength, drop_unreferenced, largest_piece, triangle_mesh
+from .strength import at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the number of holes
 HOLE_COUNTS = (1, 2, 4, 6, 8)
@@ -78,9 +78,7 @@ def holes(mesh: Mesh, *, strength: int = 3, n_holes: int | None = None, hole_are
     G = edge_length_graph(m.verts, m.edges)
     n_comp = m.components()[0]
     rng = np.random.default_rng(seed)
-    vmass = np.zeros(m.n_verts)
-    for j in range(3):
-        np.add.at(vmass, t[:, j], areas / 3)
+    vmass = vertex_areas(t, areas, m.n_verts)
     candidates = rng.choice(m.n_verts, size=min(m.n_verts, 40 * n_holes + 200), replace=False,
                             p=vmass / vmass.sum())
     removed = np.zeros(len(t), dtype=bool)

@@ -8,7 +8,7 @@ from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
 from . import register_perturbation
-from .strength import at_strength, triangle_mesh
+from .strength import at_strength, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the scale factor at the centre of the neighbourhood
 LOCAL_FACTORS = (1.2, 1.4, 1.6, 1.8, 2.0)
@@ -55,7 +55,7 @@ def local_scale(mesh: Mesh, *, strength: int = 3, factor: float | None = None, r
     t, areas = m.triangles, m.triangle_areas()
     R = radius * np.sqrt(float(areas.sum()))
     G = edge_length_graph(m.verts, m.edges)
-    vmass = np.bincount(t.ravel(), weights=np.repeat(areas / 3, 3), minlength=m.n_verts)
+    vmass = vertex_areas(t, areas, m.n_verts)
     rng = np.random.default_rng(seed)
     n0 = _normals(m.verts, t)
     flipped = 0

@@ -40,3 +40,8 @@ def triangle_mesh(mesh: Mesh) -> Mesh:
         return mesh
     return Mesh._from_csr(mesh.verts, mesh.triangles.ravel(), np.arange(0, 3 * len(mesh.triangles) + 1, 3),
                           mesh.name)
+
+
+def vertex_areas(tris: np.ndarray, areas: np.ndarray, n: int) -> np.ndarray:
+    """(n,) a third of the area of every triangle at each of its vertices (the lumped mass)."""
+    return np.bincount(tris.ravel(), weights=np.repeat(areas / 3, 3), minlength=n)

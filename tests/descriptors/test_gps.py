@@ -33,3 +33,20 @@ def test_different_shapes_differ():
     a = describe(blob(3, seed=54), "gps", cache=False)
     b = describe(blob(3, seed=55, amplitude=0.5), "gps", cache=False)
     assert np.abs(a - b).sum() > 0.05
+
+
+def test_vertex_sampling_ignores_the_masses_and_area_sampling_follows_them():
+    import dataclasses
+
+    from specdesc import build_descriptor, compute_spectrum
+
+    m = blob(3, seed=56)
+    spec = compute_spectrum(m, "cotangent", k=16, vectors=True, cache=False)
+    rng = np.random.default_rng(0)
+    skewed = dataclasses.replace(spec, mass=spec.mass * rng.uniform(0.05, 20.0, spec.mass.shape))
+    vertex, area = build_descriptor("gps", sampling="vertex"), build_descriptor("gps")
+    np.testing.assert_array_equal(vertex.compute(skewed), vertex.compute(spec))
+    assert np.abs(area.compute(skewed) - area.compute(spec)).sum() > 0.05
+    assert np.abs(vertex.compute(spec) - area.compute(spec)).sum() > 0
+    with pytest.raises(specdesc.SpecdescError, match="sampling must be one of area, vertex"):
+        build_descriptor("gps", sampling="uniform").request()
