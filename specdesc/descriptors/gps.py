@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.spatial.distance import pdist
 
@@ -15,6 +17,15 @@ def gps_embedding(evals: np.ndarray, evecs: np.ndarray) -> np.ndarray:
     if not (lam > 0).all():
         raise SpecdescError("the GPS embedding needs positive eigenvalues")
     return np.asarray(evecs) / np.sqrt(lam)[None, :]
+
+
+@lru_cache(maxsize=4)
+def _pairs(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.triu_indices(n, k=1)`` (pdist's condensed order), built once per sample size (read-only)."""
+    iu, ju = np.triu_indices(n, k=1)
+    iu.setflags(write=False)
+    ju.setflags(write=False)
+    return iu, ju
 
 
 #: how GPS draws the vertices of its distance histograms
@@ -99,7 +110,7 @@ class GPS(Descriptor):
         ns, nb = int(self.n_shells), int(self.n_bins)
         width = (r_max - r_min) or 1.0
         shell = np.clip(((rp - r_min) / width * ns).astype(np.int64), 0, ns - 1)
-        iu, ju = np.triu_indices(len(pick), k=1)
+        iu, ju = _pairs(len(pick))
         d = pdist(P)  # condensed order matches triu_indices(k=1)
         a, b = np.minimum(shell[iu], shell[ju]), np.maximum(shell[iu], shell[ju])
         bins = np.minimum((d / (2.0 * r_max) * nb).astype(np.int64), nb - 1)
