@@ -261,7 +261,10 @@ def _triangulation(results, labels, strengths, rep: Report) -> None:
           "sampled meshes\", while LESI \"relies on the adjacency of the nodes, disregarding the fine details of "
           "the mesh structure\". `remesh` replaces the triangulation by a new one of the same surface, `flips` "
           "changes the connectivity with the vertices fixed: a descriptor that disregards the triangulation moves "
-          "little under both. Displacement (lower is more robust) and mAP against the clean shapes:")
+          "little under both. Displacement (lower is more robust) and mAP against the clean shapes. Each "
+          "descriptor's displacement is divided by its own median within-class distance, so one whose classes are "
+          "tight (LESI on a dataset whose classes share a triangulation, as TOSCA's do) shows a larger displacement "
+          "for the same move: read the mAP, which needs no scale, beside it.")
     verdict = {}
     for t in have:
         trows = []
