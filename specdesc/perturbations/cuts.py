@@ -10,7 +10,7 @@ from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
 from . import register_perturbation
-from .strength import at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
+from .strength import at_strength, drop_unreferenced, edge_use, largest_piece, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the number of holes
 HOLE_COUNTS = (1, 2, 4, 6, 8)
@@ -20,20 +20,11 @@ MICROHOLE_FRACTIONS = (0.005, 0.01, 0.02, 0.04, 0.06)
 PARTIAL_FRACTIONS = (0.05, 0.10, 0.20, 0.30, 0.40)
 
 
-def boundary_edges(mesh: Mesh) -> int:
-    """How many edges of the triangulation belong to one triangle only."""
-    t = mesh.triangles
-    e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(e[:, 0] * mesh.n_verts + e[:, 1], return_counts=True)
-    return int((counts == 1).sum())
-
-
 def _euler(tris: np.ndarray) -> int:
     """V - E + F of the complex of the triangles ``tris`` (their vertices, edges and faces)."""
     if len(tris) == 0:
         return 0
-    e = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
-    n_e = len(np.unique(e[:, 0] * (int(tris.max()) + 1) + e[:, 1]))
+    n_e = len(edge_use(tris, int(tris.max()) + 1)[2])
     return len(np.unique(tris)) - n_e + len(tris)
 
 
@@ -152,9 +143,7 @@ def microholes(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, 
     m = triangle_mesh(mesh)
     t = m.triangles
     target = max(1, int(round(fraction * len(t))))
-    e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
-    key = e[:, 0] * m.n_verts + e[:, 1]
-    _, inv, counts = np.unique(key, return_inverse=True, return_counts=True)
+    e, inv, counts = edge_use(t, m.n_verts)
     on_boundary = np.zeros(m.n_verts, dtype=bool)
     on_boundary[e[(counts == 1)[inv]].ravel()] = True
     blocked = on_boundary.copy()

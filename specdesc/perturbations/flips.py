@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
-from .strength import at_strength, triangle_mesh
+from .strength import at_strength, edge_use, triangle_mesh
 
 #: fraction of the edges flipped per strength
 TABLE = (0.025, 0.05, 0.10, 0.15, 0.20)
@@ -137,9 +137,7 @@ def _check(tri: Mesh, out: Mesh, target: int, name: str | None) -> None:
     new = int((~np.isin(e_out[:, 0] * n + e_out[:, 1], e_in[:, 0] * n + e_in[:, 1])).sum())
     if new != target:
         raise SpecdescError(f"edge flips made {new} new edges, expected {target}", name)
-    t = out.triangles
-    e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
-    _, counts = np.unique(e[:, 0] * n + e[:, 1], return_counts=True)
+    counts = edge_use(out.triangles, n)[2]
     if (counts > 2).any():
         raise SpecdescError(f"edge flips made {int((counts > 2).sum())} edges shared by more than two faces", name)
     if tri.is_closed() and not out.is_closed():
