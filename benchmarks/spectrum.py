@@ -2,6 +2,7 @@
 
     python benchmarks/spectrum.py [--sizes 2562,10242,40962,163842] [--tosca cat0,michael0]
                                   [--ops cotangent,graph] [--k 35] [--vectors] [--reps 3] [--json OUT]
+                                  [--runs specdesc,lapy+cholmod,floor]
 
 For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA meshes when
 ``SPECDESC_DATA`` has them) and operator, each run gets the ``k`` smallest eigenvalues (with
@@ -128,6 +129,8 @@ def main(argv=None) -> int:
     ap.add_argument("--vectors", action="store_true", help="eigenpairs instead of eigenvalues")
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--json", help="write all measurements here")
+    ap.add_argument("--runs", help="only these rows (comma-separated, e.g. specdesc,lapy+cholmod,floor); the "
+                                   "reference row of the eigenvalue comparison always runs")
     args = ap.parse_args(argv)
     if args.child:
         print(json.dumps(child(json.loads(args.child))))
@@ -154,6 +157,10 @@ def main(argv=None) -> int:
             else:
                 runs += ["eigsh(sigma=-0.01)"]
             runs += ["floor"]
+            ref_run = "lapy+cholmod" if "lapy+cholmod" in runs else ("lapy" if "lapy" in runs else "eigsh(sigma=-0.01)")
+            if args.runs:
+                wanted = {"specdesc", ref_run, *args.runs.split(",")}
+                runs = [r for r in runs if r in wanted]
             res = {r: [] for r in runs}
             n_solves, block = None, 1
             for _ in range(args.reps):
@@ -166,7 +173,6 @@ def main(argv=None) -> int:
                     res[r].append(out)
                     if r == "specdesc" and "n_solves" in out:
                         n_solves, block = out["n_solves"], out["block"]
-            ref_run = "lapy+cholmod" if "lapy+cholmod" in runs else ("lapy" if "lapy" in runs else "eigsh(sigma=-0.01)")
             ref = next((o["evals"] for o in res[ref_run] if o.get("evals")), None)
             base = statistics.median([o["time_s"] for o in res["specdesc"] if "time_s" in o] or [float("nan")])
             for r in runs:

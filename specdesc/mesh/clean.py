@@ -296,7 +296,13 @@ def clean_points(cloud: PointCloud) -> tuple[PointCloud, CleanReport]:
 
 
 def clean_shape(shape, *, drop_zero_area: bool = False) -> tuple:
-    """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud."""
-    if isinstance(shape, PointCloud):
-        return clean_points(shape)
-    return clean_mesh(shape, drop_zero_area=drop_zero_area)
+    """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud.
+
+    Shapes are immutable, so the result is kept on the shape: the operators of one shape (the
+    cotangent and the graph solve of one mesh) clean it once per ``drop_zero_area``.
+    """
+    memo = shape.__dict__.setdefault("_cleaned", {})
+    key = "points" if isinstance(shape, PointCloud) else bool(drop_zero_area)
+    if key not in memo:
+        memo[key] = clean_points(shape) if key == "points" else clean_mesh(shape, drop_zero_area=key)
+    return memo[key]

@@ -210,10 +210,14 @@ class Mesh:
 
     # --- geometry -------------------------------------------------------------------------------
     def triangle_areas(self) -> np.ndarray:
-        """(n_tris,) area of each triangle of :attr:`triangles`."""
+        """(n_tris,) area of each triangle of :attr:`triangles` (read-only, computed once)."""
+        return self._triangle_areas
+
+    @cached_property
+    def _triangle_areas(self) -> np.ndarray:
         v, t = self._verts, self.triangles
         cr = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
-        return 0.5 * np.linalg.norm(cr, axis=1)
+        return _readonly(0.5 * np.linalg.norm(cr, axis=1))
 
     @property
     def area(self) -> float:
@@ -226,6 +230,10 @@ class Mesh:
 
     def is_closed(self) -> bool:
         """True when every edge of the triangulation is shared by exactly two faces (no boundary)."""
+        return self._closed
+
+    @cached_property
+    def _closed(self) -> bool:
         t = self.triangles
         if len(t) == 0:
             return False
@@ -236,6 +244,10 @@ class Mesh:
 
     def volume(self) -> float:
         """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed."""
+        return self._volume
+
+    @cached_property
+    def _volume(self) -> float:
         if not self.is_closed():
             return float("nan")
         v, t = self._verts, self.triangles

@@ -68,8 +68,10 @@ METHODS = ("auto", "block", "arpack")
 BLOCK = 8
 #: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value. Eigenvalue
 #: errors go as the squared residual over the relative gap: measured 1e-13 relative to ARPACK at
-#: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike.
-BLOCK_TOL = 1e-7
+#: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike (at 1e-6, at most
+#: 1.2e-12 over ten TOSCA meshes, both operators, k = 34 to 101, and 2.2e-14 on icospheres), for 4-10%
+#: fewer solves than at 1e-7; at 1e-5 cat0's cotangent problem was off by 2e-11.
+BLOCK_TOL = 1e-6
 #: the same when eigenvectors are wanted: their error goes as the residual itself
 BLOCK_TOL_VECTORS = 1e-9
 #: second Gram-Schmidt pass only for blocks that the first pass shrank by more than this factor:
@@ -347,7 +349,7 @@ def _block(A, B, m, vectors, sigma, solve, block, tol, info):
     tols[: max(0, int(vectors) - c)] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
     theta, X = block_lanczos(op, n, m - c, block=block, locked=locked, tol=tols,
-                             reorth=BLOCK_REORTH, info=run)
+                             reorth=BLOCK_REORTH, vectors=bool(vectors), info=run)
     if not run.converged:
         return None
     lam = sigma + 1.0 / theta
