@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from specdesc.spectrum.lanczos import LanczosInfo, _orthonormal_block, block_lanczos
+from specdesc.spectrum.lanczos import LanczosInfo, _coefficients, _orthonormal_block, _subtract, block_lanczos
 
 
 def diagonal_op(values):
@@ -89,6 +89,41 @@ def test_orthonormal_block_on_a_rank_deficient_block():
     np.testing.assert_allclose(P.T @ P, np.eye(4), atol=1e-12)
     assert np.abs(V.T @ P).max() < 1e-12
     np.testing.assert_allclose(P @ R, W, atol=1e-10)
+
+
+@pytest.mark.parametrize("order", ["F", "C"])
+def test_gram_schmidt_kernels_against_plain_products(order):
+    """``V^T W`` and the in-place ``W -= V C`` agree with numpy's products, whatever W's layout (BLAS
+    writes into a Fortran-ordered W; a C-ordered one still gets the result)."""
+    rng = np.random.default_rng(4)
+    V = np.asfortranarray(rng.standard_normal((300, 40)))[:, :25]  # a column prefix, as the solver's basis
+    W = np.array(rng.standard_normal((300, 6)), order=order)
+    W0 = W.copy()
+    C = _coefficients(V, W)
+    np.testing.assert_allclose(C, V.T @ W0, rtol=1e-13, atol=1e-12)
+    _subtract(W, V, C)
+    np.testing.assert_allclose(W, W0 - V @ (V.T @ W0), rtol=1e-12, atol=1e-11)
+
+
+def test_cholesky_qr_path_keeps_its_input_and_spans_it():
+    rng = np.random.default_rng(5)
+    V = np.zeros((400, 0))
+    W = np.asfortranarray(rng.standard_normal((400, 8)))
+    W0 = W.copy()
+    P, R = _orthonormal_block(W, V, rng)
+    np.testing.assert_array_equal(W, W0)  # the fallback to Householder QR needs W unchanged
+    np.testing.assert_allclose(P.T @ P, np.eye(8), atol=1e-14)
+    np.testing.assert_allclose(P @ R, W0, atol=1e-12)
+    np.testing.assert_allclose(np.tril(R, -1), 0.0, atol=0)  # upper triangular
+
+
+def test_eigenvalues_only_form_no_ritz_vectors():
+    values = np.random.default_rng(1).uniform(0.0, 1.0, 3000)
+    theta, X = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10, vectors=False)
+    assert X is None
+    np.testing.assert_allclose(theta, np.sort(values)[::-1][:20], rtol=1e-12)
+    with_vectors, _ = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10)
+    np.testing.assert_array_equal(theta, with_vectors)  # the same iteration, only the last product skipped
 
 
 def test_rejects_impossible_requests():
