@@ -348,19 +348,21 @@ def _block(A, B, m, vectors, sigma, solve, block, tol, info):
     tols = np.full(m - c, tol or BLOCK_TOL)
     tols[: max(0, int(vectors) - c)] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
+    # only the Ritz vectors that will be returned (the leading ``vectors``, after the locked ones)
+    n_ritz = max(0, int(vectors) - c)
     theta, X = block_lanczos(op, n, m - c, block=block, locked=locked, tol=tols,
-                             reorth=BLOCK_REORTH, vectors=bool(vectors), info=run)
+                             reorth=BLOCK_REORTH, vectors=n_ritz, info=run)
     if not run.converged:
         return None
     lam = sigma + 1.0 / theta
-    order = np.argsort(lam)
+    order = np.argsort(lam, kind="stable")
     w = np.concatenate([np.zeros(c), lam[order]])
     if not vectors:
         return w, None
-    v = X[:, order] / dcol
-    if c:
-        v = np.hstack([locked / dcol, v])
-    return w, v
+    if not np.array_equal(order[:n_ritz], np.arange(n_ritz)):
+        return None  # theta <= 0 somewhere (S not positive definite): ARPACK, which will say so
+    parts = ([locked / dcol] if c else []) + ([X / dcol] if n_ritz else [])
+    return w, (parts[0] if len(parts) == 1 else np.hstack(parts))
 
 
 def _arpack(A, B, m, vectors, sigma, solve, tol, info):

@@ -132,7 +132,7 @@ def block_lanczos(
     max_columns: int | None = None,
     reorth: float = 2.0**0.5,
     seed: int = 20260101,
-    vectors: bool = True,
+    vectors: bool | int = True,
     info: LanczosInfo | None = None,
 ):
     """The ``m`` largest eigenpairs of a symmetric positive semidefinite operator.
@@ -160,15 +160,17 @@ def block_lanczos(
     max_columns : int, optional
         Give up (``info.converged = False``) after this many operator columns; default
         ``max(40 m, 2000)``.
-    vectors : bool, default True
-        Whether to form the Ritz vectors (an ``n x basis x m`` product); ``X`` is None without.
+    vectors : bool or int, default True
+        Which Ritz vectors to form (an ``n x basis x count`` product): all ``m`` (True), none (False;
+        ``X`` is None), or an int: that many leading ones, those of the largest Ritz values.
 
     Returns
     -------
     theta : (m,) descending Ritz values
-    X : (n, m) orthonormal Ritz vectors (Fortran-ordered), or None
+    X : (n, m) orthonormal Ritz vectors (Fortran-ordered; (n, vectors) for an int), or None
     """
     info = info if info is not None else LanczosInfo()
+    n_vec = (m if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), m))
     rng = np.random.default_rng(seed)
     c = 0 if locked is None else locked.shape[1]
     b = int(max(1, min(block, n - c - m)))
@@ -226,7 +228,7 @@ def block_lanczos(
         done = bool(np.all(res <= tol * np.abs(theta[:m])))  # tol broadcasts: scalar or (m,)
         if done or info.columns >= max_columns:
             info.converged, info.basis = done, j
-            return theta[:m], (blas.dgemm(1.0, Kj, Y[:, :m]) if vectors else None)
+            return theta[:m], (blas.dgemm(1.0, Kj, Y[:, :n_vec]) if n_vec else None)
         if j + P.shape[1] > max_basis:
             # thick restart on the leading Ritz vectors: S (V Y_k) = (V Y_k) Theta_k + P R Y_last,k,
             # so H becomes diagonal and its coupling to P is picked up when S P is projected

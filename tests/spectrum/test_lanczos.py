@@ -117,13 +117,16 @@ def test_cholesky_qr_path_keeps_its_input_and_spans_it():
     np.testing.assert_allclose(np.tril(R, -1), 0.0, atol=0)  # upper triangular
 
 
-def test_eigenvalues_only_form_no_ritz_vectors():
+def test_eigenvalues_only_form_no_ritz_vectors_and_an_int_forms_the_leading_ones():
     values = np.random.default_rng(1).uniform(0.0, 1.0, 3000)
     theta, X = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10, vectors=False)
     assert X is None
     np.testing.assert_allclose(theta, np.sort(values)[::-1][:20], rtol=1e-12)
-    with_vectors, _ = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10)
+    with_vectors, X = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10)
     np.testing.assert_array_equal(theta, with_vectors)  # the same iteration, only the last product skipped
+    _, X5 = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10, vectors=5)
+    assert X5.shape == (3000, 5)
+    np.testing.assert_allclose(X5, X[:, :5], rtol=0, atol=1e-14)  # the leading Ritz vectors (largest values)
 
 
 def test_rejects_impossible_requests():
