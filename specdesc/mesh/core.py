@@ -237,10 +237,7 @@ class Mesh:
         t = self.triangles
         if len(t) == 0:
             return False
-        e = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
-        e.sort(axis=1)
-        _, counts = np.unique(e[:, 0] * self.n_verts + e[:, 1], return_counts=True)
-        return bool((counts == 2).all())
+        return bool((edge_use(t, self.n_verts)[2] == 2).all())
 
     def volume(self) -> float:
         """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed."""
@@ -301,6 +298,14 @@ def vertex_normals(mesh: Mesh) -> np.ndarray:
         np.add.at(n, t[:, j], fn)
     norm = np.linalg.norm(n, axis=1, keepdims=True)
     return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
+
+
+def edge_use(tris: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The three sides of every triangle as sorted pairs ``(3 F, 2)``, the index of each side's edge
+    among the distinct ones, and how many triangles use each distinct edge (1: a boundary edge)."""
+    e = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
+    _, inv, counts = np.unique(e[:, 0] * int(n) + e[:, 1], return_inverse=True, return_counts=True)
+    return e, inv, counts
 
 
 def unique_rows(rows: np.ndarray, n: int, return_index: bool = False):

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from ..mesh.core import Mesh
+from ..mesh.core import Mesh, edge_use
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
 from . import register_perturbation
-from .strength import at_strength, drop_unreferenced, edge_use, largest_piece, triangle_mesh, vertex_areas
+from .strength import at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the number of holes
 HOLE_COUNTS = (1, 2, 4, 6, 8)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from ..mesh.core import Mesh
+from ..mesh.core import Mesh, edge_use
 from . import register_perturbation
-from .strength import at_strength, edge_use, triangle_mesh
+from .strength import at_strength, triangle_mesh
 
 #: fraction of the edges flipped per strength
 TABLE = (0.025, 0.05, 0.10, 0.15, 0.20)

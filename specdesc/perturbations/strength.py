@@ -46,10 +46,3 @@ def vertex_areas(tris: np.ndarray, areas: np.ndarray, n: int) -> np.ndarray:
     """(n,) a third of the area of every triangle at each of its vertices (the lumped mass)."""
     return np.bincount(tris.ravel(), weights=np.repeat(areas / 3, 3), minlength=n)
 
-
-def edge_use(tris: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The three sides of every triangle as sorted pairs ``(3 F, 2)``, the index of each side's edge
-    among the distinct ones, and how many triangles use each distinct edge (1: a boundary edge)."""
-    e = np.sort(np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]), axis=1)
-    _, inv, counts = np.unique(e[:, 0] * int(n) + e[:, 1], return_inverse=True, return_counts=True)
-    return e, inv, counts

@@ -344,12 +344,12 @@ def _block(A, B, m, vectors, sigma, solve, block, tol, info):
         info.n_solves += X.shape[1]
         return solve(X)
 
-    # eigenvalue tolerance for all pairs, the tighter eigenvector one for the leading ``vectors``
-    tols = np.full(m - c, tol or BLOCK_TOL)
-    tols[: max(0, int(vectors) - c)] = tol or BLOCK_TOL_VECTORS
-    run = LanczosInfo()
-    # only the Ritz vectors that will be returned (the leading ``vectors``, after the locked ones)
+    # the Ritz vectors that will be returned: the leading ``vectors``, after the locked ones
     n_ritz = max(0, int(vectors) - c)
+    # eigenvalue tolerance for all pairs, the tighter eigenvector one for those
+    tols = np.full(m - c, tol or BLOCK_TOL)
+    tols[:n_ritz] = tol or BLOCK_TOL_VECTORS
+    run = LanczosInfo()
     theta, X = block_lanczos(op, n, m - c, block=block, locked=locked, tol=tols,
                              reorth=BLOCK_REORTH, vectors=n_ritz, info=run)
     if not run.converged:

@@ -170,7 +170,7 @@ def block_lanczos(
     X : (n, m) orthonormal Ritz vectors (Fortran-ordered; (n, vectors) for an int), or None
     """
     info = info if info is not None else LanczosInfo()
-    n_vec = (m if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), m))
+    n_vec = m if isinstance(vectors, (bool, np.bool_)) and vectors else max(0, min(int(vectors), m))  # False: 0
     rng = np.random.default_rng(seed)
     c = 0 if locked is None else locked.shape[1]
     b = int(max(1, min(block, n - c - m)))
