@@ -197,8 +197,7 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     # 3. zero-area faces (area of the face's fan triangulation)
     n_zero = 0
     if drop_zero_area:
-        tri_area = mesh.triangle_areas()
-        face_area = np.bincount(np.repeat(np.arange(n_f0), sizes - 2), weights=tri_area, minlength=n_f0)
+        face_area = _face_areas(mesh)
         ref = face_area[keep].mean() if keep.any() else 0.0
         zero = keep & (face_area <= zero_area_rtol * ref)
         n_zero = int(zero.sum())
@@ -238,6 +237,18 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     elif rep.changed:
         log.info("%s", rep)
     return out, rep
+
+
+def _face_areas(mesh: Mesh) -> np.ndarray:
+    """(n_faces,) area of each face's fan triangulation."""
+    sizes = mesh.face_sizes
+    return np.bincount(np.repeat(np.arange(mesh.n_faces), sizes - 2), weights=mesh.triangle_areas(),
+                       minlength=mesh.n_faces)
+
+
+def _has_zero_area(mesh: Mesh, zero_area_rtol: float = ZERO_AREA_RTOL) -> bool:
+    area = _face_areas(mesh)
+    return bool((area <= zero_area_rtol * area.mean()).any())
 
 
 def weld_targets(verts: np.ndarray, tolerance: float = 0.0) -> np.ndarray:
@@ -299,10 +310,16 @@ def clean_shape(shape, *, drop_zero_area: bool = False) -> tuple:
     """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud.
 
     Shapes are immutable, so the result is kept on the shape: the operators of one shape (the
-    cotangent and the graph solve of one mesh) clean it once per ``drop_zero_area``.
+    cotangent and the graph solve of one mesh) clean it once. When the first cleaning left no face of
+    zero area (none was dropped, and none is in the result), cleaning with the other ``drop_zero_area``
+    gives the same mesh and report, and that result is reused for both.
     """
     memo = shape.__dict__.setdefault("_cleaned", {})
     key = "points" if isinstance(shape, PointCloud) else bool(drop_zero_area)
     if key not in memo:
-        memo[key] = clean_points(shape) if key == "points" else clean_mesh(shape, drop_zero_area=key)
+        other = memo.get(not key) if key != "points" else None
+        if other is not None and not other[1].zero_area_faces and not _has_zero_area(other[0]):
+            memo[key] = other
+        else:
+            memo[key] = clean_points(shape) if key == "points" else clean_mesh(shape, drop_zero_area=key)
     return memo[key]

@@ -1,6 +1,7 @@
 import numpy as np
 
 from specdesc import Mesh, clean_mesh
+from specdesc.mesh.clean import clean_shape
 from specdesc.mesh.shapes import disjoint_union, icosphere
 
 
@@ -23,6 +24,33 @@ def test_repeated_index_duplicate_and_zero_area_faces():
     assert rep.unreferenced_verts == 1 and out.n_verts == 4  # vertex 4 only lived in the collinear face
     out2, rep2 = clean_mesh(Mesh(v, f), drop_zero_area=False)
     assert rep2.zero_area_faces == 0 and out2.n_faces == 3
+
+
+def _same_cleaning(a, b):
+    return (np.array_equal(a[0].verts, b[0].verts) and np.array_equal(a[0].faces, b[0].faces)
+            and a[1].as_dict() == b[1].as_dict() and np.array_equal(a[1].vertex_map, b[1].vertex_map))
+
+
+def test_clean_shape_cleans_once_for_both_operators_only_when_no_face_has_zero_area():
+    # a duplicate face and an unreferenced vertex, no zero-area face: one cleaning serves both flags,
+    # whichever comes first, and equals what clean_mesh gives for each
+    s = icosphere(2)
+    v, f = np.vstack([s.verts, [[5.0, 5.0, 5.0]]]), np.vstack([s.faces, s.faces[:1]])
+    for first in (False, True):
+        m = Mesh(v, f)
+        a, b = clean_shape(m, drop_zero_area=first), clean_shape(m, drop_zero_area=not first)
+        assert a is b
+        for flag, got in ((first, a), (not first, b)):
+            assert _same_cleaning(got, clean_mesh(Mesh(v, f), drop_zero_area=flag))
+    # with a zero-area face the two cleanings differ, and each is clean_mesh's own
+    v = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [2, 0, 0]]
+    f = [[0, 1, 2], [1, 3, 2], [0, 1, 4]]
+    for first in (False, True):
+        m = Mesh(v, f)
+        a, b = clean_shape(m, drop_zero_area=first), clean_shape(m, drop_zero_area=not first)
+        assert a is not b and a[0].n_faces + b[0].n_faces == 5
+        for flag, got in ((first, a), (not first, b)):
+            assert _same_cleaning(got, clean_mesh(Mesh(v, f), drop_zero_area=flag))
 
 
 def test_clean_mesh_is_identity_on_clean_input():
