@@ -40,11 +40,16 @@ from scipy.linalg import blas
 
 #: second Gram-Schmidt pass when a coefficient outside Lanczos's band exceeds this times the block norm
 BAND_TOL = 1e-10
+#: at most this many block steps between two convergence checks (1: a check at every step)
+MAX_CHECK_GAP = 8
+#: rows per chunk when a C-ordered block is copied into Fortran order
+_COPY_ROWS = 4096
 
 
 @dataclass
 class LanczosInfo:
-    """What one run did: operator applications (columns), block steps, restarts, basis size.
+    """What one run did: operator applications (columns), block steps, restarts, convergence checks
+    (projected eigenproblems solved), basis size.
 
     ``projected`` sums the basis width each block was projected against (the Gram-Schmidt work,
     in columns of length n, per column of the block).
@@ -55,6 +60,7 @@ class LanczosInfo:
     steps: int = 0
     restarts: int = 0
     reorth: int = 0
+    checks: int = 0
     basis: int = 0
     converged: bool = False
 
@@ -76,6 +82,20 @@ def _subtract(W: np.ndarray, V: np.ndarray, C: np.ndarray) -> None:
     out = blas.dgemm(-1.0, V, C, beta=1.0, c=W, overwrite_c=True)
     if out is not W:  # BLAS could not write into W (not Fortran-ordered): keep the result anyway
         W[...] = out
+
+
+def _fortran_copy(X) -> np.ndarray:
+    """A Fortran-ordered float copy of ``X`` (n, b), made a few thousand rows at a time.
+
+    The factor's solves return C-ordered blocks; copying such a block whole into Fortran order took
+    2.7x as long (52k x 8: 1.05 ms against 0.39) as copying it in row chunks, whose transposition stays
+    in cache.
+    """
+    X = np.asarray(X, dtype=float)
+    out = np.empty(X.shape, order="F")
+    for s in range(0, X.shape[0], _COPY_ROWS):
+        out[s : s + _COPY_ROWS] = X[s : s + _COPY_ROWS]
+    return out
 
 
 def _column_norms(W: np.ndarray) -> np.ndarray:
@@ -118,6 +138,22 @@ def _orthonormal_block(W: np.ndarray, V: np.ndarray, rng) -> tuple[np.ndarray, n
     Q = _project_out(Q, V)
     Q, _ = np.linalg.qr(Q)
     return Q, Q.T @ W
+
+
+def _check_gap(last: tuple[int, float] | None, step: int, worst: float) -> int:
+    """Steps until the next convergence check: half of those the residuals' last rate predicts.
+
+    ``worst`` is the largest ratio of residual to tolerance over the wanted pairs (converged at 1).
+    The projected eigenproblem costs as much as a few Gram-Schmidt passes once the basis holds a few
+    hundred columns, and far from convergence its answer is not used: checking at half the predicted
+    distance (at most :data:`MAX_CHECK_GAP` steps) skips most checks, and Lanczos's convergence, which
+    speeds up rather than slows down, would have to more than double its rate to be overshot.
+    """
+    if last is None or not worst < last[1] or step <= last[0]:
+        return 1  # no rate yet, or no progress: check at the next step
+    rate = (worst / last[1]) ** (1.0 / (step - last[0]))  # per step, < 1
+    to_go = np.log(worst) / -np.log(rate)
+    return int(min(MAX_CHECK_GAP, max(1, to_go // 2)))
 
 
 def block_lanczos(
@@ -190,14 +226,15 @@ def block_lanczos(
     if c:
         V[:, :c] = locked
     H = np.zeros((max_basis + b, max_basis + b))
-    P, _ = np.linalg.qr(_project_out(rng.standard_normal((n, b)), V[:, :c]))
+    P, _ = _orthonormal_block(_project_out(rng.standard_normal((n, b)), V[:, :c]), V[:, :c], rng)
     j = 0  # Krylov columns
     band = 0  # Krylov columns [0, band) that the next block may not couple to in exact arithmetic
+    check_at, last = 0, None  # the step of the next convergence check; (step, worst ratio) at the last one
     while True:
         w = P.shape[1]
         V[:, c + j : c + j + w] = P
         j += w
-        W = np.array(op(P), dtype=float, order="F")  # a fresh array we may overwrite
+        W = _fortran_copy(op(P))  # a fresh array we may overwrite
         info.columns += w
         info.steps += 1
         Vj = V[:, : c + j]  # a Fortran-ordered view
@@ -221,15 +258,23 @@ def block_lanczos(
         band = j - w  # the next block couples to this one and to itself only
         if j < m:  # too few Ritz pairs yet (and a restart needs j > max_basis - b >= m)
             continue
+        restart = j + P.shape[1] > max_basis
+        if info.steps < check_at and not restart and info.columns < max_columns:
+            continue  # far from converged: the Ritz pairs are not needed at this step
         theta, Y = np.linalg.eigh(H[:j, :j])
         theta, Y = theta[::-1], Y[:, ::-1]
+        info.checks += 1
         Kj = V[:, c : c + j]
         res = np.linalg.norm(R @ Y[j - w : j, :m], axis=0)
-        done = bool(np.all(res <= tol * np.abs(theta[:m])))  # tol broadcasts: scalar or (m,)
+        bound = tol * np.abs(theta[:m])  # tol broadcasts: scalar or (m,)
+        done = bool(np.all(res <= bound))
         if done or info.columns >= max_columns:
             info.converged, info.basis = done, j
             return theta[:m], (blas.dgemm(1.0, Kj, Y[:, :n_vec]) if n_vec else None)
-        if j + P.shape[1] > max_basis:
+        worst = float(np.max(res / np.maximum(bound, np.finfo(float).tiny)))
+        check_at = info.steps + _check_gap(last, info.steps, worst)
+        last = (info.steps, worst)
+        if restart:
             # thick restart on the leading Ritz vectors: S (V Y_k) = (V Y_k) Theta_k + P R Y_last,k,
             # so H becomes diagonal and its coupling to P is picked up when S P is projected
             info.restarts += 1

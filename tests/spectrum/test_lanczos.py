@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
-from specdesc.spectrum.lanczos import LanczosInfo, _coefficients, _orthonormal_block, _subtract, block_lanczos
+from specdesc.spectrum import lanczos
+from specdesc.spectrum.lanczos import (LanczosInfo, _check_gap, _coefficients, _fortran_copy, _orthonormal_block,
+                                       _subtract, block_lanczos)
 
 
 def diagonal_op(values):
@@ -105,6 +107,14 @@ def test_gram_schmidt_kernels_against_plain_products(order):
     np.testing.assert_allclose(W, W0 - V @ (V.T @ W0), rtol=1e-12, atol=1e-11)
 
 
+@pytest.mark.parametrize("order", ["F", "C"])
+def test_the_chunked_fortran_copy_is_a_fresh_fortran_array_of_the_same_values(order):
+    X = np.asarray(np.random.default_rng(3).standard_normal((10001, 7)), order=order)  # chunks of 4096 and a rest
+    Y = _fortran_copy(X)
+    assert Y.flags.f_contiguous and not np.shares_memory(X, Y)
+    np.testing.assert_array_equal(Y, X)
+
+
 def test_cholesky_qr_path_keeps_its_input_and_spans_it():
     rng = np.random.default_rng(5)
     V = np.zeros((400, 0))
@@ -127,6 +137,35 @@ def test_eigenvalues_only_form_no_ritz_vectors_and_an_int_forms_the_leading_ones
     _, X5 = block_lanczos(diagonal_op(values), 3000, 20, block=4, tol=1e-10, vectors=5)
     assert X5.shape == (3000, 5)
     np.testing.assert_allclose(X5, X[:, :5], rtol=0, atol=1e-14)  # the leading Ritz vectors (largest values)
+
+
+def test_check_gap_is_half_the_steps_the_last_rate_predicts():
+    # the worst residual ratio fell 1e6 -> 1e4 in two steps: 10x a step, 4 steps to go, checked after 2
+    assert _check_gap((10, 1e6), 12, 1e4) == 2
+    assert _check_gap(None, 12, 1e4) == 1  # no rate yet
+    assert _check_gap((10, 1e4), 12, 2e4) == 1  # no progress
+    assert _check_gap((10, 1e4), 11, 1.0 + 1e-9) == 1  # about to converge
+    assert _check_gap((10, 1e12), 11, 1e11) == 5  # 11 steps to go
+    assert _check_gap((10, 1e40), 11, 1e39) == lanczos.MAX_CHECK_GAP  # 39 to go, capped
+
+
+def test_spaced_convergence_checks_skip_most_projected_solves_and_find_the_same_pairs(monkeypatch):
+    """Checks at half the predicted distance: about a third of them, and on a spectrum like a shift-invert
+    Laplacian's (theta_i = 1 / lambda_i), with restarts, the same number of columns as checking at every step."""
+    values = 1.0 / (1.0 + np.arange(4000.0))
+    runs = {}
+    for gap in (1, lanczos.MAX_CHECK_GAP):
+        monkeypatch.setattr(lanczos, "MAX_CHECK_GAP", gap)
+        info = LanczosInfo()
+        theta, X = block_lanczos(diagonal_op(values), 4000, 15, block=4, tol=1e-10, max_basis=40, info=info)
+        assert info.converged and info.restarts > 0
+        np.testing.assert_allclose(theta, values[:15], rtol=1e-12)
+        runs[gap] = (info, theta)
+    every, spaced = runs[1][0], runs[lanczos.MAX_CHECK_GAP][0]
+    assert every.checks == every.steps - (15 + 3) // 4 + 1  # from the step where j >= m on, every step
+    assert spaced.checks < every.checks / 2
+    assert spaced.columns == every.columns
+    np.testing.assert_array_equal(runs[1][1], runs[lanczos.MAX_CHECK_GAP][1])
 
 
 def test_rejects_impossible_requests():
