@@ -67,11 +67,10 @@ METHODS = ("auto", "block", "arpack")
 #: block size of the block Lanczos
 BLOCK = 8
 #: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value. Eigenvalue
-#: errors go as the squared residual over the relative gap: measured 1e-13 relative to ARPACK at
-#: machine precision on TOSCA and spheres, with tolerances from 1e-9 to 1e-6 alike (at 1e-6, at most
-#: 1.2e-12 over ten TOSCA meshes, both operators, k = 34 to 101, and 2.2e-14 on icospheres), for 4-10%
-#: fewer solves than at 1e-7; at 1e-5 cat0's cotangent problem was off by 2e-11.
-BLOCK_TOL = 1e-6
+#: errors go as the squared residual over the relative gap. Against ARPACK at machine precision on 16
+#: TOSCA meshes (two per class), both operators, k = 34, 67 and 101: at most 3.8e-11 relative at 1e-5
+#: (1.2e-12 at 1e-6), for 5-6% fewer solves than at 1e-6 and 10-15% fewer than at 1e-7.
+BLOCK_TOL = 1e-5
 #: the same when eigenvectors are wanted: their error goes as the residual itself
 BLOCK_TOL_VECTORS = 1e-9
 #: second Gram-Schmidt pass only for blocks that the first pass shrank by more than this factor:
