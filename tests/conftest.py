@@ -6,14 +6,18 @@ which skip with the reason when ``SPECDESC_DATA`` does not point at them (CI set
 
 from __future__ import annotations
 
+import atexit
 import os
+import shutil
 import tempfile
 
 import pytest
 
-# An isolated cache for the whole run unless the caller chose one (CI does, inside the checkout).
+# An isolated cache for the whole run unless the caller chose one (CI does, inside the checkout); removed
+# at exit, since it holds spectra and, with SPECDESC_DATA set, the unpacked benchmarks (0.4 GB)
 if not os.environ.get("SPECDESC_CACHE"):
     os.environ["SPECDESC_CACHE"] = tempfile.mkdtemp(prefix="specdesc-test-cache-")
+    atexit.register(shutil.rmtree, os.environ["SPECDESC_CACHE"], ignore_errors=True)
 
 from specdesc.errors import SpecdescError  # noqa: E402
 from specdesc.mesh.shapes import blob  # noqa: E402
