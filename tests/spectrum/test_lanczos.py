@@ -4,8 +4,15 @@ import numpy as np
 import pytest
 
 from specdesc.spectrum import lanczos
-from specdesc.spectrum.lanczos import (LanczosInfo, _check_gap, _coefficients, _fortran_copy, _orthonormal_block,
-                                       _subtract, block_lanczos)
+from specdesc.spectrum.lanczos import (
+    LanczosInfo,
+    _check_gap,
+    _coefficients,
+    _fortran_copy,
+    _orthonormal_block,
+    _subtract,
+    block_lanczos,
+)
 
 
 def diagonal_op(values):
