@@ -15,6 +15,8 @@ the basis grows by a block of ``b`` columns per step:
 * the projected matrix ``H = V^T S V`` is assembled from the orthogonalization coefficients, its
   eigenpairs are the Ritz pairs, and the residual norm of Ritz pair ``i`` is
   ``|R Y[last block, i]|`` (the block Krylov relation ``S V = V H + P R E^T``);
+* ``H``'s eigenproblem is solved only at convergence checks, spaced by the residuals' observed rate
+  (:func:`_check_gap`), and at restarts;
 * when the basis reaches ``max_basis`` columns it is restarted thickly on the leading Ritz vectors.
 
 Known invariant vectors (the exact null space of a Laplacian, one per connected component) are
