@@ -50,3 +50,28 @@ def test_vertex_sampling_ignores_the_masses_and_area_sampling_follows_them():
     assert np.abs(vertex.compute(spec) - area.compute(spec)).sum() > 0
     with pytest.raises(specdesc.SpecdescError, match="sampling must be one of area, vertex"):
         build_descriptor("gps", sampling="uniform").request()
+
+
+def test_histograms_match_a_pair_by_pair_count():
+    """Every pair of sampled vertices, counted one at a time into (shell pair, distance bin), as the
+    docstring defines it: the shell-by-shell blocks must give the same counts."""
+    from specdesc import build_descriptor, compute_spectrum
+
+    spec = compute_spectrum(blob(3, seed=57), "cotangent", k=8, vectors=True, cache=False)
+    ns, nb, n = 3, 5, 60
+    x = build_descriptor("gps", n_eigs=6, n_shells=ns, n_bins=nb, n_samples=n, seed=4).compute(spec)
+    X = gps_embedding(spec.nonzero(6), spec.nonzero_vectors(6))
+    r = np.linalg.norm(X, axis=1)
+    order = np.argsort(r, kind="stable")
+    w = spec.mass[order]
+    pick = order[np.random.default_rng(4).choice(len(order), size=n, replace=True, p=w / w.sum())]
+    lo, hi = r.min(), r.max()
+    counts = np.zeros((ns, ns, nb))
+    for i in range(n):
+        for j in range(i + 1, n):
+            si, sj = (min(int((r[p] - lo) / (hi - lo) * ns), ns - 1) for p in (pick[i], pick[j]))
+            d = np.linalg.norm(X[pick[i]] - X[pick[j]])
+            counts[min(si, sj), max(si, sj), min(int(d / (2 * hi) * nb), nb - 1)] += 1
+    expected = np.concatenate([counts[a, b] for a in range(ns) for b in range(a, ns)]) / (n * (n - 1) / 2)
+    np.testing.assert_allclose(x, expected, atol=1e-12)
+    assert (counts.sum(axis=2)[np.triu_indices(ns, 1)] > 0).any()  # pairs across shells were counted
