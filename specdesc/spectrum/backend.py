@@ -55,11 +55,12 @@ DENSE_MIN = 200
 #: and none above this size
 DENSE_MAX = 1200
 #: between the two, densely while n <= this times k: LAPACK's cost grows as n^3 whatever k, the sparse
-#: solver's with k. Measured (single-threaded, synthetic tubes and blobs, 400-1,200 vertices): the two
-#: cost the same near n = 750 for k = 67 (cShape-DNA's cotangent solve) and n = 420 for k = 34 (LESI's
-#: graph solve); at 1,202 vertices the sparse path took 109 ms against LAPACK's 307 ms (k = 67) and
-#: 24 ms against 207 ms (k = 34)
-DENSE_PER_EIGENVALUE = 11
+#: solver's with k. Measured (single-threaded, the synthetic set's tubes, 350-1,650 vertices, LAPACK on
+#: the standard form of a diagonal-mass problem): the two cost the same near n = 750-800 for k = 67
+#: (cShape-DNA's cotangent solve: 53 against 51 ms at 700-799 vertices) and n = 450-500 for k = 34
+#: (LESI's graph solve); at 1,200-1,299 vertices the sparse path took 51 ms against LAPACK's 206 ms
+#: (k = 67) and 26 against 194 ms (k = 34)
+DENSE_PER_EIGENVALUE = 12
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
 FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
@@ -250,7 +251,20 @@ def dense_eigenvalues(M: np.ndarray, k: int, *, largest: bool = False) -> np.nda
 
 
 def _dense(A, B, k, vectors):
-    a, b = A.toarray(), B.toarray()
+    a = A.toarray()
+    d = B.diagonal()
+    if B.count_nonzero() == np.count_nonzero(d) and (d > 0).all():
+        # a diagonal B (lumped mass, graph degrees): the standard problem of B^-1/2 A B^-1/2, whose
+        # eigenvectors times B^-1/2 are B-orthonormal; LAPACK solves it 1.4-1.7x faster than the
+        # generalized one (synthetic tubes, 420-1,270 vertices; the same eigenvalues to 4e-13)
+        s = 1.0 / np.sqrt(d)
+        a *= s[:, None]
+        a *= s[None, :]
+        if vectors:
+            w, u = sla.eigh(a, subset_by_index=[0, k - 1])
+            return w, u * s[:, None]
+        return sla.eigh(a, eigvals_only=True, subset_by_index=[0, k - 1]), None
+    b = B.toarray()
     if vectors:
         w, v = sla.eigh(a, b, subset_by_index=[0, k - 1])
         return w, v

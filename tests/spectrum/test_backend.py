@@ -83,6 +83,23 @@ def test_dense_path_small_meshes():
     assert w[0] == 0.0
 
 
+@pytest.mark.parametrize("mass", ["diagonal", "full"])
+def test_dense_path_eigenpairs_are_b_orthonormal_for_diagonal_and_full_mass(mass):
+    """A diagonal B goes through the standard form B^-1/2 A B^-1/2, any other B through LAPACK's
+    generalized solver: both must give the generalized problem's eigenpairs."""
+    A, B = get_operator("cotangent")(icosphere(2))  # 162 vertices: dense
+    if mass == "full":  # a symmetric positive definite B with off-diagonal entries
+        E = sp.diags(np.ones(A.shape[0] - 1), 1)
+        B = sp.csc_matrix(B + 0.1 * B.diagonal().min() * (E + E.T))
+    info = SolveInfo()
+    w, v = eigensolve(A, B, 12, vectors=True, info=info)
+    assert info.method == "dense"
+    exact = sla.eigh(A.toarray(), B.toarray(), eigvals_only=True)[:12]
+    np.testing.assert_allclose(w[1:], exact[1:], rtol=1e-11)
+    np.testing.assert_allclose(v.T @ (B @ v), np.eye(12), atol=1e-11)
+    assert np.abs(A @ v - (B @ v) * w).max() < 1e-9 * np.abs(A @ v).max()
+
+
 @pytest.mark.parametrize("factorization", ["cholespy", "superlu"])
 def test_factorizations_agree(factorization):
     A, B = get_operator("cotangent")(blob(4, seed=6))
