@@ -6,7 +6,10 @@ For each dataset (found through ``SPECDESC_DATA``) and worker count: a cold run 
 cache in a temporary folder) and a warm run (the same cache, now full), wall time of
 ``compute_features(dataset, [lesi, shapedna, shapedna_normalized, cshapedna, gps], n_jobs=...)``.
 The single-process cold run is timed shape by shape, which gives the scaling of time with vertex
-count (least-squares exponent ``p`` in ``t ~ n^p``) and the process's peak memory.
+count (least-squares exponent ``p`` in ``t ~ n^p``) and the process's peak memory. It also clocks the
+floor: the time spent in factorizations (each with its test solve) and in the factors' triangular
+solves, which an eigensolver of the shift-invert kind cannot skip. The rest is the Lanczos's own
+work (Gram-Schmidt, restarts), cleaning, assembly, reading meshes and computing the descriptors.
 """
 
 from __future__ import annotations
@@ -25,6 +28,44 @@ import numpy as np
 DESCRIPTORS = ["lesi", "shapedna", "shapedna_normalized", "cshapedna", "gps"]
 
 
+class FloorClock:
+    """Seconds spent in ``specdesc.spectrum.backend.factorize`` and in the solves it returns, while active.
+
+    ``backend`` looks ``factorize`` up at call time, so replacing the module attribute times every
+    factorization made in this process (not in worker processes).
+    """
+
+    def __init__(self):
+        self.factor_s = self.solve_s = 0.0
+        self.n_factor = 0
+
+    def __enter__(self):
+        from specdesc.spectrum import backend
+
+        self._backend, self._factorize = backend, backend.factorize
+
+        def factorize(M, method="auto"):
+            t = time.perf_counter()
+            solve, name = self._factorize(M, method)
+            self.factor_s += time.perf_counter() - t
+            self.n_factor += 1
+
+            def timed(b):
+                t = time.perf_counter()
+                try:
+                    return solve(b)
+                finally:
+                    self.solve_s += time.perf_counter() - t
+
+            return timed, name
+
+        backend.factorize = factorize
+        return self
+
+    def __exit__(self, *exc):
+        self._backend.factorize = self._factorize
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--datasets", default="tosca,shrec07")
@@ -32,9 +73,9 @@ def main(argv=None) -> int:
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args(argv)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    from specdesc.descriptors import descriptor_labels
     from specdesc.compute import compute_features, describe_shape
     from specdesc.datasets import build_dataset
+    from specdesc.descriptors import descriptor_labels
     from specdesc.spectrum import SpectrumCache
 
     out = []
@@ -51,20 +92,23 @@ def main(argv=None) -> int:
                     items = descriptor_labels(DESCRIPTORS)
                     per = []
                     failed = 0
-                    for r in ds:
-                        t = time.perf_counter()
-                        _, res = describe_shape(ds, r, items, cache=cache)
-                        dt = time.perf_counter() - t
-                        failed += any(not isinstance(v, np.ndarray) for v in res.values())
-                        per.append((r, dt))
+                    with FloorClock() as floor:
+                        for r in ds:
+                            t = time.perf_counter()
+                            _, res = describe_shape(ds, r, items, cache=cache)
+                            dt = time.perf_counter() - t
+                            failed += any(not isinstance(v, np.ndarray) for v in res.values())
+                            per.append((r, dt))
                     cold = time.perf_counter() - t0
                     # vertex counts for the fit, read outside the timed run
                     per = [(ds.load(r).n_verts, dt) for r, dt in per]
                     n, t = np.array(per, dtype=float).T
                     p, c = np.polyfit(np.log(n), np.log(t), 1)
                     row.update({"scaling_exponent": float(p), "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                                "per_shape": [{"n_verts": int(a), "time_s": float(b)} for a, b in per]})
-                    note = f"t ~ n^{p:.2f}; peak RSS {row['peak_rss_mb']:.0f} MB"
+                                "per_shape": [{"n_verts": int(a), "time_s": float(b)} for a, b in per],
+                                "factor_s": floor.factor_s, "solve_s": floor.solve_s, "n_factor": floor.n_factor})
+                    note = (f"t ~ n^{p:.2f}; peak RSS {row['peak_rss_mb']:.0f} MB; floor {floor.factor_s + floor.solve_s:.1f} s "
+                            f"({floor.n_factor} factorizations {floor.factor_s:.1f} s, solves {floor.solve_s:.1f} s)")
                 else:
                     fs = compute_features(ds, DESCRIPTORS, n_jobs=jobs, cache=cache, progress=False)
                     cold = time.perf_counter() - t0
