@@ -11,8 +11,9 @@ Method
   (:func:`dense_wins`).
 * Larger ones use shift-invert with the shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below
   zero relative to the matrices' own scale, over a sparse Cholesky factorization of
-  ``A - sigma B``: cholespy (a wheel bundling CHOLMOD) first, scikit-sparse's CHOLMOD when it
-  imports, SuperLU as the last resort.
+  ``A - sigma B``: CHOLMOD's supernodal factorization (the sksparse_minimal wheel) first, cholespy's
+  simplicial one (another wheel bundling CHOLMOD) next, scikit-sparse's CHOLMOD when it imports,
+  SuperLU as the last resort.
 * ``method="block"`` (the default when ``B`` is diagonal, i.e. a lumped mass): the symmetric
   operator ``S = B^1/2 (A - sigma B)^-1 B^1/2`` goes to the block Lanczos of
   :mod:`specdesc.spectrum.lanczos` (blocks of 8 columns, multi-right-hand-side solves,
@@ -36,6 +37,7 @@ Method
 from __future__ import annotations
 
 import logging
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,7 +65,7 @@ DENSE_MAX = 1200
 DENSE_PER_EIGENVALUE = 12
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
-FACTORIZATIONS = ("auto", "cholespy", "cholmod", "superlu")
+FACTORIZATIONS = ("auto", "supernodal", "cholespy", "cholmod", "superlu")
 METHODS = ("auto", "block", "arpack")
 #: block size of the block Lanczos
 BLOCK = 8
@@ -150,7 +152,7 @@ def eigensolve(
     check : bool, default False
         Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
         missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
-    factorization : {"auto", "cholespy", "cholmod", "superlu"}
+    factorization : {"auto", "supernodal", "cholespy", "cholmod", "superlu"}
     method : {"auto", "block", "arpack"}
         Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
     tol : float, default 0
@@ -403,15 +405,27 @@ def _arpack(A, B, m, vectors, sigma, solve, tol, info):
 def factorize(M: sp.csc_matrix, method: str = "auto"):
     """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
 
-    ``auto`` tries cholespy, then scikit-sparse's CHOLMOD, then SuperLU. A Cholesky factor is
-    accepted only when a test solve has a small residual. Returns ``(solve, name)``.
+    ``auto`` tries CHOLMOD's supernodal factorization (sksparse_minimal), then cholespy, then
+    scikit-sparse's CHOLMOD, then SuperLU. A Cholesky factor is accepted only when a test solve has a
+    small residual. Returns ``(solve, name)``.
+
+    sksparse_minimal and cholespy cannot both be loaded in one process (each registers a compiled type
+    named ``CholeskySolver``; the second import fails), so ``auto`` uses cholespy only where
+    sksparse_minimal is missing or failed, and asking for the other one after one of them was used
+    is an error that says so.
     """
-    order = {"auto": ["cholespy", "cholmod", "superlu"]}.get(method, [method])
+    order = {"auto": ["supernodal", "cholespy", "cholmod", "superlu"]}.get(method, [method])
     errors = []
     for name in order:
         if name == "cholmod" and not available("sksparse.cholmod"):
             if method == "cholmod":
                 raise SpecdescError("factorization 'cholmod' needs scikit-sparse: pip install scikit-sparse")
+            continue
+        if name == "supernodal" and not available("sksparse_minimal"):
+            if method == "supernodal":
+                if "cholespy" in sys.modules:
+                    raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy"))
+                raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install sksparse_minimal")
             continue
         try:
             solve = _FACTORIZERS[name](M)
@@ -425,8 +439,18 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
     raise SpecdescError("could not factorize the shifted operator: " + "; ".join(errors))
 
 
+#: why cholespy and sksparse_minimal exclude each other (see :func:`factorize`)
+_CONFLICT = ("cholespy and sksparse_minimal cannot both be loaded in one process (both register a compiled type "
+             "named CholeskySolver); {other} is loaded already: use factorization='{used}', or a fresh process")
+
+
 def _cholespy(M):
-    from cholespy import CholeskySolverD, MatrixType
+    try:
+        from cholespy import CholeskySolverD, MatrixType
+    except ImportError as exc:
+        if "sksparse_minimal" in sys.modules:
+            raise SpecdescError(_CONFLICT.format(other="sksparse_minimal", used="supernodal")) from exc
+        raise
 
     n = M.shape[0]
     M = M.tocsc()
@@ -438,6 +462,38 @@ def _cholespy(M):
         b = np.ascontiguousarray(b, dtype=np.float64)
         x = np.empty_like(b)
         fac.solve(b, x)
+        return x
+
+    return solve
+
+
+def _supernodal(M):
+    """CHOLMOD's supernodal factorization (sksparse_minimal's bundled CHOLMOD with its default
+    orderings, AMD or METIS), turned into a simplicial LL' factor for the solves.
+
+    Against cholespy's simplicial factorization (nested dissection), on the shifted cotangent problem of
+    the 41k / 164k spheres: factor 0.32 / 2.2 s against 0.69 / 5.4 s; a block of 8 solved in 25 / 76-89 ms
+    against 13 / 65 ms, 56 / 190 ms with the supernodal factor itself. Whole solves (the same columns):
+    0.70-0.90 of cholespy's time on TOSCA meshes and spheres (michael0's graph problem 0.80, its cotangent
+    one 0.90; the 164k sphere 0.70).
+    """
+    try:
+        from sksparse_minimal._cholespy_core import CholeskySolver
+    except ImportError as exc:
+        if "cholespy" in sys.modules:
+            raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy")) from exc
+        raise
+
+    M = M.tocsc()
+    M.sort_indices()
+    fac = CholeskySolver(M.shape[0], M.indptr.astype(np.int32), M.indices.astype(np.int32),
+                         np.ascontiguousarray(M.data, dtype=np.float64))
+    fac.change_factor(1, 0)
+
+    def solve(b):
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        fac.solve(b, x, 0)
         return x
 
     return solve
@@ -455,7 +511,7 @@ def _superlu(M):
     return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
 
 
-_FACTORIZERS = {"cholespy": _cholespy, "cholmod": _cholmod, "superlu": _superlu}
+_FACTORIZERS = {"cholespy": _cholespy, "supernodal": _supernodal, "cholmod": _cholmod, "superlu": _superlu}
 
 
 def _residual_ok(M, solve) -> bool:

@@ -100,7 +100,7 @@ def test_dense_path_eigenpairs_are_b_orthonormal_for_diagonal_and_full_mass(mass
     assert np.abs(A @ v - (B @ v) * w).max() < 1e-9 * np.abs(A @ v).max()
 
 
-@pytest.mark.parametrize("factorization", ["cholespy", "superlu"])
+@pytest.mark.parametrize("factorization", ["supernodal", "superlu"])
 def test_factorizations_agree(factorization):
     A, B = get_operator("cotangent")(blob(4, seed=6))
     ref, _ = eigensolve(A, B, 20, factorization="superlu")
@@ -108,6 +108,50 @@ def test_factorizations_agree(factorization):
     w, _ = eigensolve(A, B, 20, factorization=factorization, info=info)
     assert info.factorization == factorization
     np.testing.assert_allclose(w, ref, rtol=1e-10, atol=1e-12)
+
+
+def test_auto_factors_with_the_supernodal_cholmod():
+    A, B = get_operator("graph")(blob(4, seed=6))
+    info = SolveInfo()
+    eigensolve(A, B, 20, info=info)
+    assert info.factorization == "supernodal"
+
+
+_CHOLESPY_RUN = """
+import json, sys
+import numpy as np
+from specdesc.mesh.shapes import blob
+from specdesc.operators import get_operator
+from specdesc.spectrum.backend import SolveInfo, eigensolve
+A, B = get_operator("cotangent")(blob(4, seed=6))
+info = SolveInfo()
+w, v = eigensolve(A, B, 20, vectors=True, factorization="cholespy", info=info)
+res = float(np.abs(A @ v - (B @ v) * w).max() / np.abs(A @ v).max())
+ref, _ = eigensolve(A, B, 20, factorization="superlu")
+print(json.dumps({"used": info.factorization, "w": w.tolist(), "ref": ref.tolist(), "res": res,
+                  "supernodal_loaded": "sksparse_minimal" in sys.modules}))
+try:
+    eigensolve(A, B, 20, factorization="supernodal")
+except Exception as exc:
+    print(json.dumps({"error": str(exc)}))
+"""
+
+
+def test_cholespy_agrees_and_refuses_to_share_a_process_with_the_supernodal_cholmod():
+    """cholespy, the fallback, in a fresh interpreter (the two CHOLMOD wheels exclude each other in one
+    process): the same eigenpairs as SuperLU, and asking for the other one then is a clear error."""
+    import json
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", _CHOLESPY_RUN], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    first, second = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
+    assert first["used"] == "cholespy" and not first["supernodal_loaded"]
+    np.testing.assert_allclose(first["w"], first["ref"], rtol=1e-10, atol=1e-12)
+    assert first["res"] < 1e-6
+    assert "cannot both be loaded in one process" in second["error"]
+    assert "factorization='cholespy'" in second["error"]
 
 
 def test_repeatable():
