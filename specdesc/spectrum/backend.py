@@ -421,6 +421,8 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
             if method == "cholmod":
                 raise SpecdescError("factorization 'cholmod' needs scikit-sparse: pip install scikit-sparse")
             continue
+        if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
+            continue  # its import would fail (and warn): the supernodal factorization was tried instead
         if name == "supernodal" and not available("sksparse_minimal"):
             if method == "supernodal":
                 if "cholespy" in sys.modules:

@@ -117,6 +117,21 @@ def test_auto_factors_with_the_supernodal_cholmod():
     assert info.factorization == "supernodal"
 
 
+def test_a_matrix_the_supernodal_cholmod_refuses_goes_on_without_trying_cholespy(recwarn):
+    """An indefinite matrix: the supernodal CHOLMOD refuses it, and auto ends with SuperLU (or scikit-sparse);
+    cholespy, which cannot load next to sksparse_minimal, is skipped rather than imported (which would
+    fail with a RuntimeWarning)."""
+    from specdesc.spectrum.backend import factorize
+
+    A, B = get_operator("cotangent")(icosphere(3))
+    M = sp.csc_matrix(A - 5.0 * B)  # eigenvalues on both sides of 5
+    solve, used = factorize(M)
+    assert used in ("cholmod", "superlu")  # scikit-sparse's LDL' where it is installed, else SuperLU
+    b = np.random.default_rng(0).standard_normal(M.shape[0])
+    np.testing.assert_allclose(M @ solve(b), b, atol=1e-8 * np.abs(b).max())
+    assert not [w for w in recwarn if "already registered" in str(w.message)]
+
+
 _CHOLESPY_RUN = """
 import json, sys
 import numpy as np
