@@ -84,6 +84,28 @@ CASES = {
                             "collinear: a line has no tangent plane"),
     "cloud_too_few.xyz": ("shapedna", {"n_eigs": 2, "operator": "robust"}, "error",
                           "5 points: the robust point-cloud Laplacian with n_neighbors=30 needs at least 31"),
+    # the second trial's findings (issue 22)
+    "huge_index.off": ("lesi", SMALL, "error", r"line 16: face 7 has vertex index 99999999999999999999 out of range"),
+    "tristrips.ply": ("shapedna", SMALL, "ok", {"n_verts": 4, "n_faces": 2}),
+    "lines_only.obj": ("lesi", SMALL, "error", r"2 polyline \(l\) elements but no faces"),
+    "edges_only.ply": ("lesi", SMALL, "error", "2 edges but no faces"),
+    "obj_index_back.obj": ("lesi", SMALL, "error", "line 5: face index -5 counts back past the first vertex: 3 vertices"),
+    "obj_index_beyond.obj": ("lesi", SMALL, "error", "line 5: face index 7 out of range: the file defines 3 vertices"),
+    "gzipped.off.gz": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "gzip_named.off": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "many_components.off": ("lesi", SMALL, "error", r"70 connected components: .* at most 64 .*largest_component"),
+    "sliver.off": ("shapedna", SMALL, "ok", {"n_verts": 7, "n_faces": 10, "zero_area_faces": 0}),
+    "scale_1e-160.off": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "scale_1e150.off": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+    "scale_1e200.off": ("shapedna", SMALL, "error", r"extent is 2e\+200: .*beyond double precision"),
+}
+#: dataset folders (tests/data/bad/folders/<case>): case -> ("ok", {record name: class}) | ("error", pattern)
+FOLDERS = {
+    "same_stem": ("ok", {"blob1.off": "blob", "blob1.ply": "cube"}),
+    "same_stem_subfolders": ("ok", {"a/s0.off": "a", "a/s0.ply": "a", "b/s1.off": "b"}),
+    "listed_twice": ("error", r"x.off is listed twice, on lines 2 and 4 \(classes 'a' and 'b'\)"),
+    "labels_bom": ("ok", {"x.off": "a", "y.off": "b"}),
+    "hidden_folder": ("ok", {"a/x.off": "a", "b/y.off": "b"}),
 }
 OPERATOR = {"lesi": "graph", "shapedna": "cotangent"}
 
@@ -95,11 +117,36 @@ def test_the_corpus_is_what_make_corpus_writes(tmp_path):
         import make_corpus
     finally:
         sys.path.remove(str(BAD))
-    for name, content in make_corpus.corpus().items():
+    for name, content in {**make_corpus.corpus(), **make_corpus.folders()}.items():
         data = content.encode("utf-8") if isinstance(content, str) else content
         assert (BAD / name).read_bytes() == data, name
-    on_disk = {p.name for p in BAD.iterdir() if p.name != "make_corpus.py" and p.name != "__pycache__"}
+    on_disk = {p.name for p in BAD.iterdir() if p.name not in ("make_corpus.py", "__pycache__", "folders")}
     assert on_disk | {"missing.off"} == set(CASES)
+    assert {p.name for p in (BAD / "folders").iterdir()} == set(FOLDERS)
+    written = {str(p.relative_to(BAD)) for p in (BAD / "folders").rglob("*") if p.is_file()}
+    assert written == set(make_corpus.folders())
+
+
+@pytest.mark.parametrize("case", sorted(FOLDERS))
+def test_dataset_folders(case):
+    """Two files of one stem are two shapes, each with its own descriptor; a file listed twice is
+    refused naming both lines; a BOM before the header is read; hidden folders are not classes."""
+    from specdesc.compute import compute_features
+    from specdesc.datasets import FolderDataset
+
+    outcome, expect = FOLDERS[case]
+    root = BAD / "folders" / case
+    if outcome == "error":
+        with pytest.raises(SpecdescError, match=expect) as ei:
+            FolderDataset(root)
+        assert str(root / "labels.csv") in str(ei.value)
+        return
+    ds = FolderDataset(root)
+    assert {r.name: r.label for r in ds} == expect
+    fs = compute_features(ds, [specdesc.build_descriptor("lesi", n_eigs=2)], cache=False)["lesi"]
+    assert list(fs.names) == [r.name for r in ds] and fs.n_failed == 0
+    for r, x in zip(ds, fs.X):  # each row is its own file's descriptor
+        np.testing.assert_allclose(x, specdesc.describe(r.path, "lesi", n_eigs=2, cache=False), atol=1e-12)
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -127,6 +174,40 @@ def test_scale_is_only_a_scale():
                                    specdesc.describe(BAD / "utf8_bom.off", "lesi", cache=False, n_eigs=5), atol=1e-9)
 
 
+def test_extreme_scales_are_solved_at_a_safe_one(caplog):
+    """Issue 22, finding 14: a valid octahedron at 1e-160 or 1e150 was 'all faces are degenerate', and LESI
+    (scale invariant) drifted 1.4e-4 at 1e-160. The solve runs on a copy scaled by a power of two."""
+    ref = {d: specdesc.describe(BAD / "utf8_bom.off", d, cache=False, n_eigs=5) for d in ("lesi", "shapedna")}
+    for name, s in (("scale_1e-160.off", 1e-160), ("scale_1e150.off", 1e150)):
+        np.testing.assert_allclose(specdesc.describe(BAD / name, "lesi", cache=False, n_eigs=5), ref["lesi"],
+                                   atol=1e-12)
+    np.testing.assert_allclose(specdesc.describe(BAD / "scale_1e150.off", "shapedna", cache=False, n_eigs=5),
+                               ref["shapedna"] / 1e300, rtol=1e-9)
+    for name, what in (("scale_1e-160.off", "eigenvalues"), ("scale_1e200.off", "mass entries")):
+        with pytest.raises(SpecdescError, match=f"extent is .*: at that scale its cotangent {what} .* beyond double "
+                                                f"precision; scale the shape"):
+            specdesc.describe(BAD / name, "shapedna", cache=False, n_eigs=5)
+    # a power-of-two scale is exact: the scaled copy solved is the very mesh, bit for bit
+    m = specdesc.read_mesh(BAD / "utf8_bom.off")
+    tiny = m.with_verts(np.ldexp(m.verts, -400))
+    assert np.array_equal(specdesc.describe(tiny, "lesi", cache=False, n_eigs=5),
+                          specdesc.describe(m, "lesi", cache=False, n_eigs=5))
+    np.testing.assert_array_equal(specdesc.compute_spectrum(tiny, "graph", k=4, cache=False).evals,
+                                  specdesc.compute_spectrum(m, "graph", k=4, cache=False).evals)
+
+
+def test_sliver_triangles_warn_and_name_the_robust_operator(caplog):
+    """Issue 22, finding 17: slivers gave a 33rd cotangent eigenvalue of 7.6e13 without a word."""
+    with caplog.at_level("WARNING"):
+        specdesc.describe(BAD / "sliver.off", "shapedna", cache=False, n_eigs=3)
+    assert "largest cotangent weight is" in caplog.text and "operator='robust'" in caplog.text
+    caplog.clear()
+    with caplog.at_level("WARNING"):
+        specdesc.describe(BAD / "utf8_bom.off", "shapedna", cache=False, n_eigs=3)
+        specdesc.describe(blob(3, seed=4), "shapedna", cache=False)
+    assert "cotangent weight" not in caplog.text
+
+
 def test_command_line_reports_every_file_and_describes_the_rest():
     for descriptor in ("lesi", "shapedna"):
         names = sorted(n for n, c in CASES.items() if c[0] == descriptor and c[1] == SMALL)
@@ -139,8 +220,8 @@ def test_command_line_reports_every_file_and_describes_the_rest():
         described = {Path(line.split("\t")[0]).name for line in r.stdout.splitlines()}
         assert described == {n for n in names if CASES[n][2] == "ok"}
         for n in errors:
-            line = next(ln for ln in r.stderr.splitlines() if f"{BAD / n}:" in ln)
-            assert line.startswith("specdesc: error: ") and re.search(CASES[n][3], line), line
+            line = next(ln for ln in r.stderr.splitlines() if ln.startswith(f"specdesc: error: {BAD / n}:"))
+            assert re.search(CASES[n][3], line), line
 
 
 def test_a_folder_run_mixing_the_corpus_with_good_meshes(tmp_path):
@@ -181,9 +262,9 @@ def test_a_folder_run_mixing_the_corpus_with_good_meshes(tmp_path):
     assert m["n_shapes"] == 6 + len(names) - len(errors) and m["n_failed"] == len(errors)
     with open(tmp_path / "out_mixed" / "failures.csv") as fh:
         failures = {Path(r["name"]).name: r for r in csv.DictReader(fh)}
-    assert {n.rsplit(".", 1)[0] for n in errors} == set(failures)
+    assert errors == set(failures)  # records are named by their file, suffix included
     for n in errors:
-        f = failures[n.rsplit(".", 1)[0]]
+        f = failures[n]
         assert f["stage"] in ("load", "spectrum") and re.search(CASES[n][3], f["error"]), f
     go(clean, tmp_path / "out_clean")
     with np.load(tmp_path / "out_mixed" / "features.npz") as a, np.load(tmp_path / "out_clean" / "features.npz") as b:

@@ -23,13 +23,13 @@ def folder_with_bad_shapes(tmp_path):
 def test_failures_are_isolated_and_reported(folder_with_bad_shapes):
     out = compute_features(folder_with_bad_shapes, ["lesi", "shapedna"], cache=False)
     for label, fs in out.items():
-        assert fs.n_shapes == 4 and list(fs.names) == ["good0", "good1", "good2", "good3"]
+        assert fs.n_shapes == 4 and list(fs.names) == ["good0.off", "good1.off", "good2.off", "good3.off"]
         assert fs.X.shape == (4, 33)
         stages = {f.name: f.stage for f in fs.failures}
-        assert stages == {"broken": "load", "tiny": "spectrum"}
-        broken = next(f for f in fs.failures if f.name == "broken")
+        assert stages == {"broken.off": "load", "tiny.off": "spectrum"}
+        broken = next(f for f in fs.failures if f.name == "broken.off")
         assert "truncated" in broken.error and "broken.off" in broken.error and broken.descriptor == label
-        tiny = next(f for f in fs.failures if f.name == "tiny")
+        tiny = next(f for f in fs.failures if f.name == "tiny.off")
         assert "12 vertices" in tiny.error
 
 
@@ -79,7 +79,7 @@ def test_dask_local_cluster_equals_joblib():
 def test_dask_isolates_failures(folder_with_bad_shapes):
     pytest.importorskip("distributed")
     out = compute_features(folder_with_bad_shapes, ["lesi"], n_jobs=2, cache=False, backend="dask")["lesi"]
-    assert out.n_shapes == 4 and {f.name: f.stage for f in out.failures} == {"broken": "load", "tiny": "spectrum"}
+    assert out.n_shapes == 4 and {f.name: f.stage for f in out.failures} == {"broken.off": "load", "tiny.off": "spectrum"}
 
 
 def test_cleaning_reports_from_worker_processes_reach_the_log(tmp_path, caplog):
@@ -127,6 +127,34 @@ def test_failure_lines_are_not_written_onto_the_progress_bar(folder_with_bad_sha
         logging.getLogger().removeHandler(handler)
     err = capfd.readouterr().err
     assert "shape/s" in err  # the bar was drawn
-    for line in ("broken failed (*, load)", "tiny failed (lesi, spectrum)"):
+    for line in ("broken.off failed (*, load)", "tiny.off failed (lesi, spectrum)"):
         at = err.index(line)
         assert err[at - 1] in "\r\n", repr(err[max(0, at - 40) : at + 10])
+
+
+def test_bad_n_jobs_is_refused_in_one_line():
+    """Issue 22, finding 7: compute.n_jobs=0 gave a joblib traceback."""
+    ds = Synthetic(n_classes=1, per_class=2)
+    for bad in (0, 1.5, True, "2"):
+        with pytest.raises(specdesc.SpecdescError, match="n_jobs must be a number of worker processes"):
+            compute_features(ds, ["lesi"], n_jobs=bad, cache=False)
+
+
+def test_two_records_of_one_name_are_refused():
+    """Rows, failures and results are matched by name: a dataset naming two shapes alike is an error."""
+    from specdesc.datasets.base import ShapeRecord
+
+    ds = Synthetic(n_classes=1, per_class=2)
+    ds._records = [ShapeRecord("same", "a", "x.off"), ShapeRecord("same", "b", "x.ply")]
+    with pytest.raises(specdesc.SpecdescError, match="both named 'same' \\(x.off and x.ply\\)"):
+        compute_features(ds, ["lesi"], cache=False)
+
+
+def test_dask_leaves_no_scratch_folder(tmp_path, monkeypatch):
+    """Issue 22: compute=dask left a dask-scratch-space folder in the system temp directory."""
+    pytest.importorskip("distributed")
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    compute_features(Synthetic(n_classes=1, per_class=2), ["lesi"], n_jobs=1 + 1, cache=False, backend="dask")
+    assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())

@@ -40,7 +40,7 @@ class TOSCA(FolderDataset):
     archive = "tosca_hires"
 
     def __init__(self, root: str | os.PathLike | None = None, include_gorilla: bool = False,
-                 classes: list[str] | None = None):
+                 classes: str | list[str] | None = None):
         super().__init__(_locate(self.archive, root))
         if not include_gorilla:
             self._records = [r for r in self._records if r.label != "gorilla"]
@@ -64,7 +64,7 @@ class SHREC07(FolderDataset):
                    "tables, ...)")
     archive = "shrec07_watertight"
 
-    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
+    def __init__(self, root: str | os.PathLike | None = None, classes: str | list[str] | None = None):
         super().__init__(_locate(self.archive, root), classes=classes)
 
 
@@ -98,7 +98,7 @@ class SHREC07McGill(SHREC07):
     description = ("SHREC'07's 7 McGill articulated classes, 140 meshes (ant, glasses = McGill's spectacles, hand, "
                    "human, octopus, plier, teddy); McGill's crabs, snakes and spiders are missing")
 
-    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
+    def __init__(self, root: str | os.PathLike | None = None, classes: str | list[str] | None = None):
         super().__init__(root, classes=list(MCGILL_CLASSES))
         self.keep_classes(classes)
 
@@ -129,7 +129,7 @@ class McGill(FolderDataset):
 
     description = "McGill articulated shapes, 255 meshes in 10 classes (needs dataset.params.root)"
 
-    def __init__(self, root: str | os.PathLike | None = None, classes: list[str] | None = None):
+    def __init__(self, root: str | os.PathLike | None = None, classes: str | list[str] | None = None):
         if root is None:
             raise SpecdescError("dataset 'mcgill' needs a root: " + MCGILL_HELP)
         r = Path(root).expanduser()

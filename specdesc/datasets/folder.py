@@ -7,7 +7,7 @@ import csv
 import logging
 import os
 from collections import Counter
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from ..errors import SpecdescError
 from ..mesh.io import SUPPORTED
@@ -20,20 +20,40 @@ from .base import Dataset, ShapeRecord, register_dataset
 log = logging.getLogger(__name__)
 
 
-def read_labels_csv(path: Path) -> list[tuple[str, str]]:
-    """(file, class) rows of a labels CSV with header ``file,class``."""
-    with open(path, newline="") as fh:
+def read_labels_csv(path: Path) -> list[tuple[int, str, str]]:
+    """(line, file, class) rows of a labels CSV with header ``file,class``.
+
+    A UTF-8 byte-order mark (as Excel's "CSV UTF-8" writes) is skipped. ``file`` is normalized as a
+    relative POSIX path (``./a/b.off`` and ``a//b.off`` are ``a/b.off``), so that one file cannot
+    be listed twice under two spellings; a file listed twice is an error naming both lines.
+    """
+    with open(path, newline="", encoding="utf-8-sig") as fh:
         rows = list(csv.reader(fh))
     if not rows or [c.strip().lower() for c in rows[0][:2]] != ["file", "class"]:
-        raise SpecdescError("labels CSV must start with the header 'file,class'", str(path))
-    out = []
+        got = ",".join(rows[0])[:60] if rows else "an empty file"
+        raise SpecdescError(f"labels CSV must start with the header 'file,class', got {got!r}", str(path))
+    out, first = [], {}
     for i, row in enumerate(rows[1:], start=2):
         if not row or not "".join(row).strip():
             continue
         if len(row) < 2 or not row[0].strip() or not row[1].strip():
             raise SpecdescError(f"line {i}: expected 'file,class', got {','.join(row)!r}", str(path))
-        out.append((row[0].strip(), row[1].strip()))
+        f = PurePosixPath(os.path.normpath(row[0].strip().replace("\\", "/"))).as_posix()
+        if f.startswith("../") or f == ".." or PurePosixPath(f).is_absolute():
+            raise SpecdescError(f"line {i}: {row[0].strip()!r} is not inside the dataset folder", str(path))
+        if f in first:
+            j, c = first[f]
+            same = "the same class" if c == row[1].strip() else f"classes {c!r} and {row[1].strip()!r}"
+            raise SpecdescError(f"{f} is listed twice, on lines {j} and {i} ({same})", str(path))
+        first[f] = (i, row[1].strip())
+        out.append((i, f, row[1].strip()))
     return out
+
+
+def hidden(rel: Path) -> bool:
+    """Whether a path relative to the dataset root is hidden or inside a hidden folder
+    (``.ipynb_checkpoints/``, ``.git/``, ``.DS_Store``)."""
+    return any(part.startswith(".") for part in rel.parts)
 
 
 @register_dataset("folder")
@@ -41,7 +61,11 @@ class FolderDataset(Dataset):
     """Meshes or point clouds in a directory (a file without faces is read as a point cloud).
 
     Labels come from ``labels.csv`` in ``root`` when it exists (paths relative to ``root``), else
-    from the name of each file's parent folder (one subfolder per class, searched recursively).
+    from the name of each file's parent folder (one subfolder per class, searched recursively;
+    hidden files and folders, such as ``.ipynb_checkpoints``, are skipped).
+
+    A record is named by its file's path relative to ``root``, suffix included (``cat0.off``,
+    ``ant/1.off``), so that ``a.off`` and ``a.ply`` in one folder are two shapes.
 
     Parameters
     ----------
@@ -56,7 +80,7 @@ class FolderDataset(Dataset):
     description = "any directory of meshes or point clouds with labels.csv (file,class) or one subfolder per class"
 
     def __init__(self, root: str | os.PathLike | None = None, labels: str = "labels.csv", extensions=EXTENSIONS,
-                 classes: list[str] | None = None):
+                 classes: str | list[str] | None = None):
         super().__init__()
         if root is None:
             raise SpecdescError("dataset 'folder' needs a root: the folder of meshes "
@@ -67,11 +91,10 @@ class FolderDataset(Dataset):
         exts = tuple(e.lower() for e in extensions)
         lab = self.root / labels
         if lab.is_file():
-            for f, c in read_labels_csv(lab):
-                p = self.root / f
-                self._records.append(ShapeRecord(Path(f).stem if "/" not in f else f.rsplit(".", 1)[0], c, str(p)))
+            for _, f, c in read_labels_csv(lab):
+                self._records.append(ShapeRecord(f, c, str(self.root / f)))
         else:
-            every = [p for p in self.root.rglob("*") if p.is_file() and not p.name.startswith(".")]
+            every = [p for p in self.root.rglob("*") if p.is_file() and not hidden(p.relative_to(self.root))]
             files = sorted(p for p in every if p.suffix.lower() in exts)
             skipped = Counter(p.suffix.lower() or p.name for p in every if p.suffix.lower() not in exts)
             if skipped:
@@ -80,7 +103,7 @@ class FolderDataset(Dataset):
             for p in files:
                 if p.parent == self.root:
                     raise SpecdescError(f"{p.name} is not in a class subfolder and there is no {labels}", str(self.root))
-                self._records.append(ShapeRecord(str(p.relative_to(self.root).with_suffix("")), self.class_of(p), str(p)))
+                self._records.append(ShapeRecord(p.relative_to(self.root).as_posix(), self.class_of(p), str(p)))
         if not self._records:
             raise SpecdescError(f"no shapes ({', '.join(exts)}) found", str(self.root))
         self.keep_classes(classes)

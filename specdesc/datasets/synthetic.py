@@ -112,7 +112,7 @@ class Synthetic(Dataset):
     description = "generated tubes: 6 classes x 10 near-isometric variants with random scale and resolution"
 
     def __init__(self, n_classes: int = 6, per_class: int = 10, seed: int = 0, scale_range=(0.6, 1.7),
-                 classes: list[str] | None = None):
+                 classes: str | list[str] | None = None):
         super().__init__()
         if not 1 <= n_classes <= len(CLASSES):
             raise SpecdescError(f"synthetic: n_classes must be 1..{len(CLASSES)}, got {n_classes}")

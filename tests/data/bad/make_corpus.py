@@ -9,6 +9,7 @@ is in tests/test_bad_inputs.py. None of them comes from a benchmark.
 
 from __future__ import annotations
 
+import gzip
 import struct
 from pathlib import Path
 
@@ -139,12 +140,65 @@ def corpus() -> dict[str, str | bytes]:
         "cloud_wrong_count.pts": "20\n" + xyz(CLOUD),
         "cloud_collinear.xyz": xyz([[float(i), 0.0, 0.0] for i in range(40)]),
         "cloud_too_few.xyz": xyz(CLOUD[:5]),
+        # the second trial's findings
+        "huge_index.off": off(OCTA_V, OCTA_F[:-1]).replace("6 7 0", "6 8 0", 1) + "3 0 1 99999999999999999999\n",
+        "tristrips.ply": "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                         "property float z\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n1 1 0.5\n4 0 1 2 3\n",
+        "lines_only.obj": "".join(f"v {x} {y} {z}\n" for x, y, z in OCTA_V) + "l 1 2 3\nl 4 5 6\n",
+        "edges_only.ply": "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement edge 2\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+                          "0 0 0\n1 0 0\n0 1 0\n0 1\n1 2\n",
+        "obj_index_back.obj": "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf -1 -2 -5\n",
+        "obj_index_beyond.obj": "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n",
+        "gzipped.off.gz": gzip.compress(off(OCTA_V, OCTA_F).encode(), mtime=0),
+        "gzip_named.off": gzip.compress(off(OCTA_V, OCTA_F).encode(), mtime=0),
+        "many_components.off": off([[3.0 * i + dx, dy, 0.0] for i in range(70) for dx, dy in ((0, 0), (1, 0), (0, 1))],
+                                   [[3 * i, 3 * i + 1, 3 * i + 2] for i in range(70)]),
+        # the octahedron's face 0-2-4 split at a point 1e-7 off the midpoint of edge 0-2, towards 4, and the
+        # sliver 0-2-6 (an angle of nearly 180 degrees at 6) closing the surface
+        "sliver.off": off(OCTA_V + [[0.5 - 0.5e-7, 0.5 - 0.5e-7, 1e-7]], [f for f in OCTA_F if f != [0, 2, 4]]
+                          + [[0, 6, 4], [6, 2, 4], [0, 2, 6]]),
+        "scale_1e-160.off": off([[1e-160 * c for c in v] for v in OCTA_V], OCTA_F),
+        "scale_1e150.off": off([[1e150 * c for c in v] for v in OCTA_V], OCTA_F),
+        "scale_1e200.off": off([[1e200 * c for c in v] for v in OCTA_V], OCTA_F),
+    }
+
+
+def folders() -> dict[str, str | bytes]:
+    """Dataset folders (``folders/<case>/...``): layouts a folder dataset must read right or refuse."""
+    octa, cube = off(OCTA_V, OCTA_F), off(CUBE_V, CUBE_F)
+    cube_ply = ("ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+                "element face 6\nproperty list uchar int vertex_indices\nend_header\n"
+                + "".join(f"{x} {y} {z}\n" for x, y, z in CUBE_V) + "".join(f"4 {a} {b} {c} {d}\n" for a, b, c, d in CUBE_F))
+    return {
+        # two files of one stem, listed with two classes: two shapes, not one named twice
+        "folders/same_stem/labels.csv": "file,class\nblob1.off,blob\nblob1.ply,cube\n",
+        "folders/same_stem/blob1.off": octa,
+        "folders/same_stem/blob1.ply": cube_ply,
+        # the same in the subfolder layout
+        "folders/same_stem_subfolders/a/s0.off": octa,
+        "folders/same_stem_subfolders/a/s0.ply": cube_ply,
+        "folders/same_stem_subfolders/b/s1.off": cube,
+        # one file listed twice (under two spellings, with two classes): refused, naming both lines
+        "folders/listed_twice/labels.csv": "file,class\nx.off,a\ny.off,b\n./x.off,b\n",
+        "folders/listed_twice/x.off": octa,
+        "folders/listed_twice/y.off": cube,
+        # Excel's "CSV UTF-8": a byte-order mark before the header
+        "folders/labels_bom/labels.csv": "\ufefffile,class\nx.off,a\ny.off,b\n",
+        "folders/labels_bom/x.off": octa,
+        "folders/labels_bom/y.off": cube,
+        # a notebook's checkpoint folder beside the class folders: not a class
+        "folders/hidden_folder/a/x.off": octa,
+        "folders/hidden_folder/b/y.off": cube,
+        "folders/hidden_folder/.ipynb_checkpoints/x-checkpoint.off": octa,
     }
 
 
 def main() -> None:
-    for name, content in corpus().items():
+    for name, content in {**corpus(), **folders()}.items():
         data = content.encode("utf-8") if isinstance(content, str) else content
+        (HERE / name).parent.mkdir(parents=True, exist_ok=True)
         (HERE / name).write_bytes(data)
     (HERE / "a_directory.off").mkdir(exist_ok=True)
     (HERE / "a_directory.off" / ".keep").write_text("a directory named like a mesh\n")
