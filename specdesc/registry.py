@@ -8,7 +8,12 @@ A registered object's parameters are the keyword parameters of its signature (a 
 constructor, a function's keyword arguments), less the ``inputs`` the caller passes itself (an
 operator's mesh, a perturbation's mesh and seed). :meth:`Registry.resolve` and
 :meth:`Registry.build` check keyword arguments against them, so that every kind of plugin refuses
-an unknown parameter with the same message, listing the known ones with their defaults.
+an unknown parameter with the same message, listing the known ones with their defaults. The same
+check holds every value to the type its signature declares (:func:`check_types`): a ``bool``
+parameter takes only true or false, a ``Literal["a", "b"]`` one only its choices, an ``int`` one
+only an integer, so that ``normalize="no"`` is refused rather than read by its truthiness. A
+number's range is declared with :class:`Range` in ``typing.Annotated`` (``t: Annotated[float,
+Range(0, open_low=True)] | None``), so that ``t=-1`` is refused before any shape is read.
 """
 
 from __future__ import annotations
@@ -16,8 +21,12 @@ from __future__ import annotations
 import difflib
 import inspect
 import logging
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass
 from importlib.metadata import entry_points
-from typing import Any, Callable, Iterator
+from typing import Annotated, Any, Callable, Iterator, Literal, Union
 
 from .errors import SpecdescError
 
@@ -136,6 +145,7 @@ class Registry:
         missing = [k for k, v in known.items() if v is REQUIRED and k not in params]
         if missing:
             raise SpecdescError(f"{self.kind} {name!r} needs {', '.join(missing)}")
+        check_types(f"{self.kind} {name!r}", parameter_types(self.get(name)), params)
         return {**known, **params}
 
     def build(self, name: str, **params: Any) -> Any:
@@ -160,3 +170,117 @@ class Registry:
 def describe_parameters(params: dict[str, Any]) -> str:
     """``a=1, b='x', c (required)``: a parameter list for messages and listings."""
     return ", ".join(f"{k} (required)" if v is REQUIRED else f"{k}={v!r}" for k, v in params.items())
+
+
+# --- declared types: one check for every kind of plugin --------------------------------------------
+def parameter_types(obj: Any) -> dict[str, Any]:
+    """``{parameter: type}`` as ``obj``'s signature declares them (resolved annotations).
+
+    ``obj`` is a class (its constructor's annotations, then its class annotations: a descriptor's
+    fields), a function, or an object with a ``funcs`` mapping of functions (an operator, one
+    function per kind of shape). Annotations that cannot be resolved are left out (not checked).
+    """
+    funcs = getattr(obj, "funcs", None)
+    if isinstance(funcs, Mapping):
+        targets = list(funcs.values())
+    elif isinstance(obj, type):
+        targets = [obj.__init__, obj]
+    else:
+        targets = [inspect.unwrap(obj)]
+    out: dict[str, Any] = {}
+    for t in targets:
+        try:
+            hints = typing.get_type_hints(t, include_extras=True)
+        except Exception:  # an annotation naming something not importable here: not checked
+            continue
+        for k, v in hints.items():
+            if k != "return" and typing.get_origin(v) is not typing.ClassVar:
+                out.setdefault(k, v)
+    return out
+
+
+@dataclass(frozen=True)
+class Range:
+    """The range a numeric parameter takes, declared in its annotation:
+    ``Annotated[float, Range(0, 1)]``; ``low``/``high`` None for no bound, ``open_low``/``open_high``
+    to exclude the bound itself."""
+
+    low: float | None = None
+    high: float | None = None
+    open_low: bool = False
+    open_high: bool = False
+
+    def __str__(self) -> str:
+        if self.high is None:
+            return f"{'>' if self.open_low else '>='} {self.low:g}"
+        if self.low is None:
+            return f"{'<' if self.open_high else '<='} {self.high:g}"
+        return f"in {'(' if self.open_low else '['}{self.low:g}, {self.high:g}{')' if self.open_high else ']'}"
+
+    def holds(self, v) -> bool:
+        lo = self.low is None or (v > self.low if self.open_low else v >= self.low)
+        hi = self.high is None or (v < self.high if self.open_high else v <= self.high)
+        return bool(lo and hi)
+
+
+#: the common ranges
+POSITIVE = Range(0, open_low=True)
+NON_NEGATIVE = Range(0)
+AT_LEAST_ONE = Range(1)
+
+
+def type_problem(hint: Any, value: Any) -> str | None:
+    """None when ``value`` is of the declared type ``hint``, else what was expected ("true or false",
+    "one of 'dmax', 'median'", "an integer", "a number > 0", ...). Types this does not know are not
+    checked."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin is Annotated:
+        want = type_problem(args[0], value)
+        if want is not None:
+            return want
+        bad = [r for r in args[1:] if isinstance(r, Range) and not r.holds(value)]
+        if bad:
+            kind = "an integer" if args[0] is int else "a number"
+            return f"{kind} {bad[0]}"
+        return None
+    if origin is Union or origin is types.UnionType:
+        if value is None and type(None) in args:
+            return None
+        wants = [type_problem(a, value) for a in args if a is not type(None)]
+        if any(w is None for w in wants):
+            return None
+        return " or ".join(wants + (["null"] if type(None) in args else []))
+    if origin is Literal:
+        import numpy as np
+
+        v = int(value) if isinstance(value, np.integer) else value  # a numpy integer is its int
+        if any(v == a and type(v) is type(a) for a in args):
+            return None
+        return "one of " + ", ".join(map(repr, args))
+    import numpy as np  # the registry itself needs no numpy; values from arrays are numpy scalars
+
+    if hint is bool:
+        return None if isinstance(value, (bool, np.bool_)) else "true or false"
+    if hint is int:
+        return None if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) \
+            else "an integer"
+    if hint is float:
+        ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+        return None if ok else "a number"
+    if hint is str:
+        return None if isinstance(value, str) else "a string"
+    if hint in (tuple, list) or origin in (tuple, list):
+        return None if isinstance(value, (tuple, list, np.ndarray)) else "a list"
+    if hint is dict or origin in (dict, Mapping):
+        return None if isinstance(value, Mapping) else "a mapping"
+    return None
+
+
+def check_types(owner: str, types_: dict[str, Any], params: dict[str, Any]) -> None:
+    """Raise SpecdescError naming ``owner``, the parameter and the value when a value in ``params``
+    is not of its declared type (``types_``, from :func:`parameter_types`)."""
+    for k, v in params.items():
+        if k in types_:
+            want = type_problem(types_[k], v)
+            if want is not None:
+                raise SpecdescError(f"{owner}: {k} must be {want}, got {v!r}")

@@ -8,8 +8,9 @@ It builds the descriptor from its defaults and, on every registered operator it 
 a point cloud for every operator that takes one), checks:
 parameters stored verbatim, ``repr``, equality, hashing and pickling; a finite float vector of the
 documented length (:meth:`~specdesc.Descriptor.n_features`); the same vector twice; invariance to
-a rigid motion and to a renumbering of the vertices or points (to the class's ``rtol``); and a clear
-:class:`~specdesc.SpecdescError` for a bad ``n_eigs`` and for a spectrum holding too few
+a rigid motion and to a renumbering of the vertices or points (to the class's ``rtol``); a clear
+:class:`~specdesc.SpecdescError` for a bad ``n_eigs``, for a value of the wrong type for a
+boolean or choice parameter (``normalize="no"``), and for a spectrum holding too few
 eigenpairs. It needs no configuration file and nothing from this repository: a descriptor
 registered by entry point is checked the same way.
 """
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import inspect
 import pickle
+import typing
 from dataclasses import replace
 from typing import Iterable
 
@@ -30,6 +32,7 @@ from .mesh.pointcloud import PointCloud
 from .mesh.sampling import sample_points
 from .mesh.shapes import blob
 from .operators import get_operator
+from .registry import parameter_types
 from .spectrum.compute import compute_spectrum
 
 
@@ -165,6 +168,46 @@ def _check_parameters(cls, params) -> None:
         except SpecdescError:
             continue
         raise AssertionError(f"{name}(n_eigs={bad!r}).request() must raise SpecdescError")
+    _check_declared_types(cls, given)
+
+
+#: values of the wrong type for a declared bool (each truthy or falsy, none a bool)
+NOT_BOOLS = ("no", "false", "none", 0, 1)
+
+
+def _check_declared_types(cls, given: dict) -> None:
+    """Every boolean and every choice parameter is declared as such and refuses other values.
+
+    A parameter whose default is a bool must be annotated ``bool``; such a parameter must refuse
+    strings and integers (``normalize="no"`` is truthy); a ``Literal[...]`` parameter must accept
+    each of its choices and refuse anything else.
+    """
+    name = cls.__name__
+    types_ = parameter_types(cls)
+    for k, default in cls.defaults().items():
+        hint = types_.get(k)
+        if isinstance(default, bool) and hint is not bool:
+            raise AssertionError(f"{name}: parameter {k} defaults to {default!r} but is not declared bool "
+                                 f"(annotate it '{k}: bool = {default!r}')")
+        if hint is bool:
+            bads = NOT_BOOLS
+        elif typing.get_origin(hint) is typing.Literal:
+            for choice in typing.get_args(hint):
+                try:
+                    cls(**{**given, k: choice}).request()
+                except SpecdescError as exc:
+                    raise AssertionError(f"{name}: {k}={choice!r} is one of its declared choices but is refused: "
+                                         f"{exc}") from None
+            bads = ("not-a-choice", None)
+        else:
+            continue
+        for bad in bads:
+            try:
+                cls(**{**given, k: bad}).request()
+            except SpecdescError:
+                continue
+            raise AssertionError(f"{name}({k}={bad!r}).request() must raise SpecdescError: {k} is declared "
+                                 f"{getattr(hint, '__name__', hint)}")
 
 
 def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray:

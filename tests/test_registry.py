@@ -155,3 +155,47 @@ def test_cli_parameter_without_a_value_is_a_clear_error(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "-p takes NAME=VALUE" in r.stderr and "'n_eigs'" in r.stderr
+
+
+def test_every_boolean_and_choice_parameter_of_every_plugin_refuses_other_values():
+    """Issue 22, finding 2, for the other families: operators, transformations, datasets."""
+    import typing
+
+    from specdesc import OPERATORS
+    from specdesc.datasets import DATASETS
+    from specdesc.perturbations import PERTURBATIONS
+    from specdesc.registry import parameter_types
+
+    checked = 0
+    for registry in (OPERATORS, PERTURBATIONS, DATASETS):
+        for name in registry.names():
+            hints = parameter_types(registry.get(name))
+            for k, default in registry.parameters(name).items():
+                h = hints.get(k)
+                if isinstance(default, bool):
+                    assert h is bool, f"{registry.kind} {name}: {k} defaults to {default} but is declared {h}"
+                if h is bool:
+                    bads = ("no", 0)
+                elif typing.get_origin(h) is typing.Literal:
+                    bads = ("not-a-choice",)
+                else:
+                    continue
+                for bad in bads:
+                    with pytest.raises(SpecdescError, match=f"{k} must be"):
+                        registry.resolve(name, {k: bad})
+                checked += 1
+    assert checked >= 4  # cotangent's mass, graph's t_rule, sample_points' method, tosca's include_gorilla
+
+
+def test_numeric_ranges_are_refused_before_any_work():
+    """Issue 22, finding 15: t=-1 failed shape by shape with 'all edges of zero length?'."""
+    from specdesc.compute import compute_features
+    from specdesc.datasets import Synthetic
+
+    d = specdesc.build_descriptor("lesi", operator_params={"t": -1})
+    with pytest.raises(SpecdescError, match="t must be a number > 0 or null, got -1"):
+        compute_features(Synthetic(n_classes=1, per_class=2), [d], cache=False)
+    for params, msg in (({"alpha": 1.5}, r"alpha must be a number in \[0, 1\]"),
+                        ({"n_neighbors": 0}, "n_neighbors must be an integer >= 1")):
+        with pytest.raises(SpecdescError, match=msg):
+            specdesc.build_descriptor("lesi", operator_params=params).request()

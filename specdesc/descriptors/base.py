@@ -5,7 +5,9 @@ parameters. A subclass declares
 
 * its parameters, as annotated class attributes with defaults (``normalize: bool = True``), from
   which the base class makes a keyword-only constructor that stores each verbatim (scikit-learn
-  style; a subclass may instead write that ``__init__`` itself);
+  style; a subclass may instead write that ``__init__`` itself). The annotation is the parameter's
+  declared type, checked before any work (:func:`specdesc.registry.check_types`): ``bool`` takes
+  only true or false, ``Literal["a", "b"]`` only its choices, ``int`` only an integer;
 * ``default_operator``, the Laplacian it reads unless told otherwise, and ``needs_vectors``;
 * ``compute(spectrum) -> (d,) array``.
 
@@ -27,7 +29,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..operators import OPERATORS, Operator, get_operator
-from ..registry import Registry
+from ..registry import Registry, check_types, parameter_types
 from ..spectrum.request import SpectrumRequest
 
 DESCRIPTORS = Registry("descriptor", entry_point_group="specdesc.descriptors")
@@ -150,6 +152,11 @@ class Descriptor:
         """Length of the descriptor vector (``n_eigs`` unless a subclass says otherwise)."""
         return int(self.n_eigs)
 
+    def values_are_eigenvalues(self) -> bool:
+        """Whether the values are positive eigenvalues (or positive multiples of them), which the
+        spectral distances (``wesd``) compare; False unless a subclass says so."""
+        return False
+
     def operator_defaults(self) -> dict[str, Any]:
         """Operator parameters the descriptor sets unless ``operator_params`` does (the diffusion
         map's ``alpha``); none by default."""
@@ -168,6 +175,7 @@ class Descriptor:
     def request(self) -> SpectrumRequest | None:
         """The spectrum this descriptor reads, every parameter checked first (None for a descriptor
         that reads the shape itself, :attr:`needs_shape`)."""
+        check_types(type(self).__name__, parameter_types(type(self)), self.get_params())
         check_positive_int(self, "n_eigs")
         if not isinstance(self.operator_params, (Mapping, type(None))):
             raise SpecdescError(f"{self._label()}: operator_params must be a mapping, got {self.operator_params!r}")

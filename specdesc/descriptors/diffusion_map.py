@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_choice, register_descriptor
+from ..operators.graph import T_RULES
+from .base import Descriptor, register_descriptor
 from .lesi import log_normalize
 
 
@@ -50,16 +53,18 @@ class DiffusionMap(Descriptor):
     default_operator = "graph"
     n_eigs: int = 33
     alpha: float = 1.0
-    t_rule: str = "dmax"
+    t_rule: Literal[T_RULES] = "dmax"
     normalize: bool = True
 
     def check_params(self) -> None:
         if isinstance(self.alpha, bool) or not (isinstance(self.alpha, (int, float)) and 0 <= self.alpha <= 1):
             raise SpecdescError(f"DiffusionMap: alpha must be a number in [0, 1], got {self.alpha!r}")
-        check_choice(self, "t_rule", ("dmax", "median"))
 
     def operator_defaults(self) -> dict:
         return {"alpha": float(self.alpha), "t_rule": self.t_rule}
+
+    def values_are_eigenvalues(self) -> bool:
+        return not self.normalize
 
     def compute(self, spectrum) -> np.ndarray:
         mu = spectrum.nonzero(self.n_eigs)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from scipy.spatial.distance import cdist, pdist
 
@@ -73,7 +75,7 @@ class GPS(Descriptor):
     n_shells: int = 4
     n_bins: int = 16
     n_samples: int = 1024
-    sampling: str = "area"
+    sampling: Literal[SAMPLINGS] = "area"
     seed: int = 0
 
     def check_params(self) -> None:

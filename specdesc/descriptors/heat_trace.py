@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from .base import Descriptor, check_choice, register_descriptor
@@ -47,7 +49,7 @@ class HeatTrace(Descriptor):
     n_times: int = 16
     t_min: float = 0.01
     t_max: float = 1.0
-    normalization: str = "none"
+    normalization: Literal[NORMALIZATIONS] = "none"
 
     def check_params(self) -> None:
         check_grid(self, "t_min", "t_max", "n_times")

@@ -49,6 +49,9 @@ class LESI(Descriptor):
     n_eigs: int = 33
     normalize: bool = True
 
+    def values_are_eigenvalues(self) -> bool:
+        return not self.normalize
+
     def compute(self, spectrum) -> np.ndarray:
         lam = spectrum.nonzero(self.n_eigs)
         return log_normalize(lam) if self.normalize else lam.copy()

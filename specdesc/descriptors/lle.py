@@ -34,6 +34,9 @@ class LLE(Descriptor):
     n_eigs: int = 33
     normalize: bool = True
 
+    def values_are_eigenvalues(self) -> bool:
+        return not self.normalize
+
     def compute(self, spectrum) -> np.ndarray:
         m = spectrum.nonzero(self.n_eigs)
         return log_normalize(m) if self.normalize else m.copy()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from ..errors import SpecdescError
@@ -62,7 +64,7 @@ class ShapeDNA(Descriptor):
     """
 
     n_eigs: int = 33
-    normalize: str = "none"
+    normalize: Literal[NORMALIZATIONS] = "none"
 
     @property
     def needs_area_mass(self) -> bool:
@@ -70,6 +72,9 @@ class ShapeDNA(Descriptor):
 
     def check_params(self) -> None:
         check_choice(self, "normalize", NORMALIZATIONS)
+
+    def values_are_eigenvalues(self) -> bool:
+        return True
 
     def compute(self, spectrum) -> np.ndarray:
         lam = spectrum.nonzero(self.n_eigs)

@@ -30,5 +30,8 @@ class ShapeDNANormalized(Descriptor):
 
     n_eigs: int = 33
 
+    def values_are_eigenvalues(self) -> bool:
+        return True
+
     def compute(self, spectrum) -> np.ndarray:
         return normalize_evals(spectrum.nonzero(self.n_eigs), "first")

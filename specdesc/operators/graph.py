@@ -3,10 +3,13 @@ cloud's k-nearest-neighbour graph (Belkin and Niyogi's Laplacian Eigenmap graph)
 
 from __future__ import annotations
 
+from typing import Annotated, Literal
+
 import numpy as np
 import scipy.sparse as sp
 
 from ..errors import SpecdescError
+from ..registry import AT_LEAST_ONE, POSITIVE, Range
 from . import register_operator
 
 #: how ``t`` follows from the edge lengths when it is not given
@@ -51,8 +54,9 @@ def laplacian(n: int, edges: np.ndarray, w: np.ndarray, source: str | None,
     return (D - W).tocsc(), D
 
 
-@register_operator("graph", area_mass=False)
-def graph(mesh, *, t: float | None = None, t_rule: str = "dmax", alpha: float = 0.0):
+@register_operator("graph", area_mass=False, length_params={"t": 2})
+def graph(mesh, *, t: Annotated[float, POSITIVE] | None = None, t_rule: Literal[T_RULES] = "dmax",
+          alpha: Annotated[float, Range(0, 1)] = 0.0):
     """Heat-kernel graph Laplacian ``L = D - W`` and degree matrix ``D`` (Bashiri et al.).
 
     On a mesh the graph's edges are the unique undirected sides of its faces (a quad contributes
@@ -101,8 +105,9 @@ def knn_edges(points: np.ndarray, k: int) -> np.ndarray:
     return unique_rows(e, n)
 
 
-@register_operator("graph", kind="pointcloud", area_mass=False)
-def graph_knn(cloud, *, n_neighbors: int = 10, t: float | None = None, t_rule: str = "dmax", alpha: float = 0.0):
+@register_operator("graph", kind="pointcloud", area_mass=False, length_params={"t": 2})
+def graph_knn(cloud, *, n_neighbors: Annotated[int, AT_LEAST_ONE] = 10, t: Annotated[float, POSITIVE] | None = None,
+              t_rule: Literal[T_RULES] = "dmax", alpha: Annotated[float, Range(0, 1)] = 0.0):
     """The Laplacian Eigenmap graph of a point cloud (Belkin and Niyogi 2003): ``L = D - W``, ``D``.
 
     The graph joins each point to its ``k = n_neighbors`` nearest neighbours, symmetrized (an edge

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 import scipy.sparse as sp
 
 from ..errors import SpecdescError
+from ..registry import AT_LEAST_ONE, POSITIVE
 from . import register_operator
 
 #: sklearn's default regularization of the local Gram matrices
@@ -46,7 +49,7 @@ def lle_matrices(points: np.ndarray, indptr: np.ndarray, nbrs: np.ndarray, reg: 
 
 
 @register_operator("lle", area_mass=False)
-def lle(mesh, *, reg: float = LLE_REG):
+def lle(mesh, *, reg: Annotated[float, POSITIVE] = LLE_REG):
     """LLE's ``M = (I - W)^T (I - W)`` with each vertex rebuilt from its 1-ring, and ``B = I``.
 
     ``M`` is positive semidefinite and its rows of ``I - W`` sum to 0, so the constants (one per
@@ -66,7 +69,7 @@ def lle(mesh, *, reg: float = LLE_REG):
 
 
 @register_operator("lle", kind="pointcloud", area_mass=False)
-def lle_points(cloud, *, reg: float = LLE_REG, n_neighbors: int = 10):
+def lle_points(cloud, *, reg: Annotated[float, POSITIVE] = LLE_REG, n_neighbors: Annotated[int, AT_LEAST_ONE] = 10):
     """LLE's ``M`` with each point rebuilt from its ``n_neighbors`` nearest (not symmetrized, as in
     Roweis and Saul), and ``B = I``."""
     from scipy.spatial import cKDTree

@@ -3,14 +3,17 @@ on point clouds."""
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 
 from ..errors import SpecdescError
+from ..registry import AT_LEAST_ONE, NON_NEGATIVE
 from . import register_operator
 
 
 @register_operator("robust")
-def robust(mesh, *, mollify_factor: float = 1e-5):
+def robust(mesh, *, mollify_factor: Annotated[float, NON_NEGATIVE] = 1e-5):
     """Robust Laplacian and lumped mass for nonmanifold and badly triangulated meshes.
 
     Sharp, N. and Crane, K. (2020), "A Laplacian for Nonmanifold Triangle Meshes", SGP, through the
@@ -37,7 +40,8 @@ def robust(mesh, *, mollify_factor: float = 1e-5):
 
 
 @register_operator("robust", kind="pointcloud")
-def robust_points(cloud, *, mollify_factor: float = 1e-5, n_neighbors: int = 30):
+def robust_points(cloud, *, mollify_factor: Annotated[float, NON_NEGATIVE] = 1e-5,
+                  n_neighbors: Annotated[int, AT_LEAST_ONE] = 30):
     """The point-cloud Laplacian of Sharp & Crane (2020): a local Delaunay triangulation of each
     point's neighbours in its tangent plane, the tufted cover of their union, its intrinsic
     Delaunay Laplacian and lumped mass (which sums to about the surface's area).

@@ -10,7 +10,7 @@ from ..errors import SpecdescError
 from ..mesh.core import Mesh, edge_use
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
 from . import register_perturbation
-from .strength import at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
+from .strength import Strength, at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the number of holes
 HOLE_COUNTS = (1, 2, 4, 6, 8)
@@ -29,7 +29,7 @@ def _euler(tris: np.ndarray) -> int:
 
 
 @register_perturbation("holes")
-def holes(mesh: Mesh, *, strength: int = 3, n_holes: int | None = None, hole_area: float = 0.01,
+def holes(mesh: Mesh, *, strength: Strength = 3, n_holes: int | None = None, hole_area: float = 0.01,
           seed: int = 0) -> Mesh:
     """Cut ``n_holes`` geodesic disks out of the surface, each of ``hole_area`` of the total area.
 
@@ -116,7 +116,7 @@ def _connected(tris: np.ndarray) -> bool:
 
 
 @register_perturbation("microholes")
-def microholes(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
+def microholes(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """Remove a random ``fraction`` of the triangles one by one, each a hole of its own: no two
     removed triangles share a vertex, none touches a boundary, so every removal opens one
     three-edge boundary loop and no vertex is lost. Vertices, components and the rest of the
@@ -170,7 +170,7 @@ def microholes(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, 
 
 
 @register_perturbation("partial")
-def partial(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, tolerance: float = 0.05,
+def partial(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, tolerance: float = 0.05,
             seed: int = 0) -> Mesh:
     """Cut away ``fraction`` of the surface area with a plane of random direction and keep the
     largest piece that remains.

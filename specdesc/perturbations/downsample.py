@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
-from .strength import at_strength
+from .strength import Strength, at_strength
 
 
 @register_perturbation("downsample")
@@ -73,7 +73,7 @@ SAMPLING_FRACTIONS = (0.5, 0.2, 0.1, 0.05, 0.025)
 
 
 @register_perturbation("sampling")
-def sampling(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
+def sampling(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """:func:`downsample` at five strengths: quadric edge collapse to 50%, 20%, 10%, 5%, 2.5% of the
     vertices (topology kept; the vertex count within 5% of the target, checked).
 

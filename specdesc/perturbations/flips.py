@@ -7,14 +7,14 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, edge_use
 from . import register_perturbation
-from .strength import at_strength, triangle_mesh
+from .strength import Strength, at_strength, triangle_mesh
 
 #: fraction of the edges flipped per strength
 TABLE = (0.025, 0.05, 0.10, 0.15, 0.20)
 
 
 @register_perturbation("flips")
-def flips(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
+def flips(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """Flip ``round(fraction * n_edges)`` random interior edges, each independently of the others.
 
     Strengths, the fraction of the edges flipped: 1: 2.5%, 2: 5%, 3: 10%, 4: 15%, 5: 20%.

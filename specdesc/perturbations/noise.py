@@ -8,7 +8,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, vertex_normals
 from . import register_perturbation
-from .strength import at_strength
+from .strength import Strength, at_strength
 
 #: strength 1..5 -> ``level`` (fraction of the bounding-box diagonal); the paper's 0.005, 0.01, 0.02 among them
 NOISE_LEVELS = (0.001, 0.0025, 0.005, 0.01, 0.02)
@@ -17,7 +17,7 @@ SHOT_FRACTIONS = (0.002, 0.005, 0.01, 0.02, 0.05)
 
 
 @register_perturbation("noise")
-def noise(mesh: Mesh, *, level: float | None = None, strength: int = 4, seed: int = 0) -> Mesh:
+def noise(mesh: Mesh, *, level: float | None = None, strength: Strength = 4, seed: int = 0) -> Mesh:
     """Move every vertex along its area-weighted normal by ``U(-L, L) * diag``.
 
     Parameters
@@ -42,7 +42,7 @@ def noise(mesh: Mesh, *, level: float | None = None, strength: int = 4, seed: in
 
 
 @register_perturbation("shotnoise")
-def shotnoise(mesh: Mesh, *, strength: int = 3, fraction: float | None = None, distance: float = 0.05,
+def shotnoise(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, distance: float = 0.05,
               seed: int = 0) -> Mesh:
     """Move a random ``fraction`` of the vertices along their normals by ``+-distance * diag``
     (the sign random per vertex); the others stay where they are. Connectivity is unchanged.

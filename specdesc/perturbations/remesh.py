@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
-from .strength import at_strength, triangle_mesh
+from .strength import Strength, at_strength, triangle_mesh
 
 #: target edge length per strength, relative to sqrt(area): about 11.5k, 5.9k, 2.9k, 1.5k, 720 vertices
 TABLE = (0.010, 0.014, 0.020, 0.028, 0.040)
@@ -29,7 +29,7 @@ FEATURE_DEGREES = 90.0
 
 
 @register_perturbation("remesh")
-def remesh(mesh: Mesh, *, strength: int = 3, edge_length: float | None = None, seed: int = 0) -> Mesh:
+def remesh(mesh: Mesh, *, strength: Strength = 3, edge_length: float | None = None, seed: int = 0) -> Mesh:
     """Isotropic explicit remeshing to a target edge length ``L = c * sqrt(area)``.
 
     The vertices are new (the input's are not kept), the target does not depend on the input's

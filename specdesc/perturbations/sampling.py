@@ -3,16 +3,17 @@ dataset of meshes becomes one of point clouds, cached like the perturbed meshes.
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Annotated, Literal
 
 from ..mesh.core import Mesh
 from ..mesh.pointcloud import PointCloud
-from ..mesh.sampling import sample_points
+from ..mesh.sampling import METHODS, sample_points
+from ..registry import AT_LEAST_ONE
 from . import register_perturbation
 
 
 @register_perturbation("sample_points")
-def to_points(mesh: Mesh | PointCloud, *, n_points: int | None = 5000, method: str = "uniform",
+def to_points(mesh: Mesh | PointCloud, *, n_points: Annotated[int, AT_LEAST_ONE] | None = 5000, method: Literal[METHODS] = "uniform",
               seed: int = 0) -> PointCloud:
     """``n_points`` points on the surface of ``mesh`` (see :func:`specdesc.sample_points`).
 
@@ -27,9 +28,6 @@ def to_points(mesh: Mesh | PointCloud, *, n_points: int | None = 5000, method: s
     method : {"uniform", "poisson", "vertices"}, default "uniform"
     seed : int
     """
-    if isinstance(mesh, PointCloud):
-        if n_points is None or n_points >= mesh.n_points:
-            return mesh
-        keep = np.sort(np.random.default_rng(seed).choice(mesh.n_points, size=int(n_points), replace=False))
-        return mesh.select(keep)
+    if isinstance(mesh, PointCloud):  # a subset of its points, whatever the method
+        return sample_points(mesh, n_points, seed=seed, method="uniform")
     return sample_points(mesh, n_points, seed=seed, method=method)

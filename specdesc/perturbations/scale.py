@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from . import register_perturbation
-from .strength import at_strength
+from .strength import Strength, at_strength
 
 PAPER_FACTORS = (0.5, 0.875, 1.25, 1.625, 2.0)
 #: strength 1..5 -> the factor ``f``: the shape is multiplied by ``f`` or by ``1 / f`` (a coin per shape)
@@ -15,7 +15,7 @@ STRENGTH_FACTORS = (1.25, 1.5, 2.0, 3.0, 4.0)
 
 
 @register_perturbation("scale")
-def scale(mesh: Mesh, *, factors=PAPER_FACTORS, strength: int | None = None, seed: int = 0) -> Mesh:
+def scale(mesh: Mesh, *, factors=PAPER_FACTORS, strength: Strength | None = None, seed: int = 0) -> Mesh:
     """Multiply the shape (about its centroid) by a factor drawn uniformly from ``factors``.
 
     Parameters

@@ -2,13 +2,18 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from ..errors import SpecdescError
+from ..mesh.clean import largest_component as largest_piece  # noqa: F401  (the transformations' name)
 from ..mesh.core import Mesh
 
 #: the SHREC'10 robustness benchmark's strengths (Bronstein et al. 2010)
 STRENGTHS = (1, 2, 3, 4, 5)
+#: the declared type of a transformation's ``strength`` (checked by the registry before any work)
+Strength = Literal[1, 2, 3, 4, 5]
 
 
 def at_strength(name: str, table, strength) -> float:
@@ -22,16 +27,6 @@ def drop_unreferenced(mesh: Mesh) -> Mesh:
     """``mesh`` without the vertices no face uses (after faces were removed)."""
     used = mesh.referenced()
     return mesh if used.all() else mesh.submesh_vertices(used)[0]
-
-
-def largest_piece(mesh: Mesh) -> Mesh:
-    """The connected component of ``mesh`` with the largest area, unreferenced vertices dropped."""
-    n, label = mesh.components()
-    if n == 1:
-        return drop_unreferenced(mesh)
-    area = np.bincount(label[mesh.triangles[:, 0]], weights=mesh.triangle_areas(), minlength=n)
-    keep_v = label == int(np.argmax(area))
-    return drop_unreferenced(mesh.select_faces(keep_v[mesh.face_data[mesh.face_offsets[:-1]]]))
 
 
 def triangle_mesh(mesh: Mesh) -> Mesh:

@@ -2,6 +2,7 @@
 accepts, the check's own power to fail, and each descriptor's YAML."""
 
 import importlib
+import subprocess
 import re
 import sys
 from pathlib import Path
@@ -190,3 +191,77 @@ def test_readme_add_a_descriptor_example_is_one_short_file_that_passes_the_check
     cls = DESCRIPTORS.get(name)
     check_descriptor(cls)
     assert specdesc.describe(icosphere(3), name, cache=False).shape == (cls().n_features(),)
+
+
+# --- declared parameter types (issue 22, finding 2) ------------------------------------------------
+@pytest.mark.parametrize("name", ["lesi", "lle", "diffusion_map"])
+def test_normalize_takes_a_boolean_only(name):
+    """normalize=False, 'no' and 'none' all gave the normalized descriptor (their truthiness)."""
+    m = icosphere(3)
+    raw = describe(m, name, normalize=False, cache=False, n_eigs=5)
+    assert not np.allclose(raw, describe(m, name, cache=False, n_eigs=5))
+    for bad in ("no", "none", "False", 0, 1):
+        with pytest.raises(SpecdescError, match=r"normalize must be true or false, got"):
+            describe(m, name, normalize=bad, cache=False, n_eigs=5)
+    # the command line reads False / false / 0-free JSON as a boolean, and refuses a word it cannot read as one
+    cli = [sys.executable, "-m", "specdesc", "describe", str(ROOT / "tests/data/bad/utf8_bom.off"), "-d", name,
+           "-p", "n_eigs=2", "--no-cache"]
+    for spelling in ("False", "false"):
+        r = subprocess.run(cli + ["-p", f"normalize={spelling}"], capture_output=True, text=True, timeout=120)
+        off = describe(ROOT / "tests/data/bad/utf8_bom.off", name, normalize=False, n_eigs=2, cache=False)
+        assert r.returncode == 0 and np.allclose([float(v) for v in r.stdout.split()], off), r.stderr
+    r = subprocess.run(cli + ["-p", "normalize=no"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "normalize must be true or false, got 'no'" in r.stderr
+
+
+def test_hydra_refuses_a_word_for_a_boolean(tmp_path):
+    from hydra import compose, initialize_config_dir
+
+    from experiments.runner import run
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["descriptor.params.normalize=no"])
+    with pytest.raises(SpecdescError, match="normalize must be true or false, got 'no'"):
+        run(cfg, tmp_path)
+    assert not (tmp_path / "features.npz").exists()
+
+
+def test_every_choice_parameter_of_every_descriptor_is_declared_and_checked():
+    import typing
+
+    from specdesc.registry import parameter_types
+
+    choices = {}
+    for n in NAMES:
+        for k, h in parameter_types(DESCRIPTORS.get(n)).items():
+            if typing.get_origin(h) is typing.Literal:
+                choices[(n, k)] = typing.get_args(h)
+    # the choice parameters the built-ins have, each declared as a Literal (so the contract check tries each)
+    assert {("shapedna", "normalize"), ("heat_trace", "normalization"), ("gps", "sampling"),
+            ("diffusion_map", "t_rule")} <= set(choices)
+    with pytest.raises(SpecdescError, match="sampling must be one of 'area', 'vertex', got 'areas'"):
+        describe(icosphere(2), "gps", sampling="areas", cache=False)
+
+
+class LooseFlag(Descriptor):
+    """A flag declared as an int, so that "no" would pass: the contract check must say so."""
+
+    n_eigs: int = 3
+    flag: int = True
+
+    def compute(self, spectrum):
+        return spectrum.nonzero(self.n_eigs) * (2.0 if self.flag else 1.0)
+
+
+class StrictFlag(Descriptor):
+    n_eigs: int = 3
+    flag: bool = True
+
+    def compute(self, spectrum):
+        return spectrum.nonzero(self.n_eigs) * (2.0 if self.flag else 1.0)
+
+
+def test_the_contract_check_catches_an_undeclared_or_unchecked_boolean():
+    with pytest.raises(AssertionError, match="flag defaults to True but is not declared bool"):
+        check_descriptor(LooseFlag, operators=["graph"], pointcloud=False)
+    check_descriptor(StrictFlag, operators=["graph"], pointcloud=False)

@@ -48,7 +48,7 @@ def test_vertex_sampling_ignores_the_masses_and_area_sampling_follows_them():
     np.testing.assert_array_equal(vertex.compute(skewed), vertex.compute(spec))
     assert np.abs(area.compute(skewed) - area.compute(spec)).sum() > 0.05
     assert np.abs(vertex.compute(spec) - area.compute(spec)).sum() > 0
-    with pytest.raises(specdesc.SpecdescError, match="sampling must be one of area, vertex"):
+    with pytest.raises(specdesc.SpecdescError, match="sampling must be one of .area., .vertex."):
         build_descriptor("gps", sampling="uniform").request()
 
 

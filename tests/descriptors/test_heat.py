@@ -96,7 +96,7 @@ def test_weighted_quantiles_by_hand():
 
 @pytest.mark.parametrize("name,bad,match", [
     ("heat_trace", {"t_min": 1.0, "t_max": 0.5}, "needs 0 < t_min < t_max"),
-    ("heat_trace", {"normalization": "full"}, "normalization must be one of none, empty, complete"),
+    ("heat_trace", {"normalization": "full"}, "normalization must be one of 'none', 'empty', 'complete', got 'full'"),
     ("hks", {"quantiles": []}, "quantiles must be a non-empty list"),
     ("sihks", {"alpha": 1.0}, "alpha must be a number > 1"),
     ("sihks", {"n_freqs": 20}, "exceeds the 16 distinct Fourier terms"),

@@ -45,5 +45,5 @@ def test_lle_is_unchanged_by_scaling_and_fails_clearly(small_blob):
     a = describe(small_blob, "lle", cache=False)
     b = describe(small_blob.with_verts(5.0 * small_blob.verts + 1.0), "lle", cache=False)
     np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-10)
-    with pytest.raises(SpecdescError, match="LLE regularization must be a positive number"):
+    with pytest.raises(SpecdescError, match="operator .lle.: reg must be a number > 0, got 0"):
         describe(small_blob, "lle", cache=False, operator_params={"reg": 0})

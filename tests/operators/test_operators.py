@@ -67,7 +67,7 @@ def test_operator_parameter_errors():
     m = icosphere(1)
     with pytest.raises(SpecdescError, match="no parameter"):
         get_operator("graph")(m, sigma=3)
-    with pytest.raises(SpecdescError, match="unknown mass"):
+    with pytest.raises(SpecdescError, match="mass must be one of 'voronoi', 'barycentric', 'full', got 'lumpy'"):
         get_operator("cotangent")(m, mass="lumpy")
     with pytest.raises(SpecdescError, match="unknown operator"):
         get_operator("cotangant")

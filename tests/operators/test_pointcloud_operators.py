@@ -122,13 +122,23 @@ def test_cotangent_refuses_a_point_cloud_before_any_work(monkeypatch):
     (np.c_[np.arange(40.0), np.zeros(40), np.zeros(40)], "robust", {}, "the points are collinear"),
     (sphere_points(20).points, "robust", {}, "20 points: the robust point-cloud Laplacian with n_neighbors=30"),
     (sphere_points(8).points, "graph", {}, "8 points: a 10-nearest-neighbour graph needs at least 11"),
-    (sphere_points(40).points, "graph", {"n_neighbors": 0}, "n_neighbors must be a positive integer"),
-    (sphere_points(40).points, "graph", {"t_rule": "mean"}, "unknown t_rule 'mean'"),
 ])
 def test_degenerate_clouds_get_a_clear_error_naming_the_shape(points, operator, params, fault):
     with pytest.raises(SpecdescError) as ei:
         compute_spectrum(PointCloud(points, name="bad cloud"), operator, n_nonzero=3, cache=False, **params)
     assert str(ei.value).startswith("bad cloud: ") and fault in str(ei.value), str(ei.value)
+
+
+@pytest.mark.parametrize("params,fault", [
+    ({"n_neighbors": 0}, "operator 'graph': n_neighbors must be an integer >= 1, got 0"),
+    ({"t_rule": "mean"}, "operator 'graph': t_rule must be one of 'dmax', 'median', got 'mean'"),
+])
+def test_bad_operator_parameters_are_refused_before_the_cloud_is_read(params, fault, monkeypatch):
+    from specdesc.mesh import clean
+
+    monkeypatch.setattr(clean, "clean_points", lambda *a, **k: pytest.fail("the cloud was looked at"))
+    with pytest.raises(SpecdescError, match=fault):
+        compute_spectrum(sphere_points(40), "graph", n_nonzero=3, cache=False, **params)
 
 
 def test_fewer_points_than_eigenvalues_is_an_error_naming_the_cloud():
