@@ -11,6 +11,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from .descriptors.base import Descriptor, build_descriptor, descriptor_labels
+from .errors import SpecdescError
 from .spectrum.compute import CacheArg, as_shape
 from .spectrum.request import solve_requests
 
@@ -50,7 +51,9 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     """Several descriptors of one mesh or point cloud, each operator solved once.
 
     Descriptors reading the same operator with the same parameters share one eigen-solve, sized
-    for the most eigenpairs any of them needs (with eigenvectors if any needs them).
+    for the most eigenpairs any of them needs (with eigenvectors if any needs them). Sharing never
+    fails a descriptor that could be described alone; a descriptor that cannot be is named in the
+    error.
 
     Parameters
     ----------
@@ -64,6 +67,14 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
     mesh = as_shape(mesh_or_path)
-    spectra = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check))
-    # a descriptor without a request reads the shape itself (Isomap)
-    return OrderedDict((label, d(next(spectra) if r is not None else mesh)) for (label, d), r in zip(items, requests))
+    spectra = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check,
+                                  errors="return"))
+    out: OrderedDict[str, np.ndarray] = OrderedDict()
+    for (label, d), r in zip(items, requests):
+        spec = next(spectra) if r is not None else mesh  # a descriptor without a request reads the shape (Isomap)
+        if isinstance(spec, SpecdescError):  # among several, the descriptor that could not be served, by name
+            raise (SpecdescError(f"{label}: {spec.fault}", spec.source) if len(items) > 1 else spec) from spec
+        if isinstance(spec, BaseException):
+            raise spec
+        out[label] = d(spec)
+    return out

@@ -108,9 +108,12 @@ def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = T
     prefetch : list of SpectrumRequest, optional
         Further needs added to the solve of their group when it runs anyway, so that the cache then
         serves other consumers later (other jobs of a sweep). Requests of groups that nothing in
-        ``requests`` asks for are not solved. A prefetch never makes a shape fail: when the enlarged
-        solve fails (a mesh too small for the prefetched eigenvalues, say), the group is solved
-        again for ``requests``' own needs alone.
+        ``requests`` asks for are not solved.
+
+    A shared solve never fails a request that could be served alone: when the solve sized for the
+    group (and the prefetch) fails, a mesh too small for the largest need say, the group is solved
+    again for smaller needs, largest first, and each request gets the first spectrum that covers
+    it, or the error of the solve sized for its own need.
     errors : {"raise", "return"}
         ``"return"`` puts the exception of a failed group in place of its spectrum, so that one
         operator failing does not stop the others.
@@ -125,25 +128,51 @@ def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = T
     result: list[Any] = [None] * len(requests)
     for key, idx in groups.items():
         members = [requests[i] for i in idx]
-        own = (max(r.n_nonzero for r in members), max(r.n_vectors for r in members))
         extra = [r for r in prefetch or [] if r.group == key]
-        grown = (max([own[0]] + [r.n_nonzero for r in extra]), max([own[1]] + [r.n_vectors for r in extra]))
-        try:
-            try:
-                spec = _solve(mesh, members[0], grown, cache, check)
-            except SpecdescError as exc:
-                if grown == own:
-                    raise
-                log.info("%s: the solve enlarged by prefetching failed (%s); solving for the request alone",
-                         mesh.name, exc.fault)
-                spec = _solve(mesh, members[0], own, cache, check)
-        except Exception as exc:
-            if errors != "return":
-                raise
-            spec = exc
-        for i in idx:
+        for i, spec in zip(idx, _serve_group(mesh, members, extra, cache, check)):
+            if isinstance(spec, BaseException) and errors != "return":
+                raise spec
             result[i] = spec
     return result
+
+
+def _covers(have: tuple[int, int], need: tuple[int, int]) -> bool:
+    return have[0] >= need[0] and have[1] >= need[1]
+
+
+def _serve_group(mesh, members: list[SpectrumRequest], extra: list[SpectrumRequest], cache, check) -> list:
+    """One spectrum (or exception) per member of a group: one solve sized for the whole group and the
+    prefetch when it succeeds; when it fails, solves for smaller needs, largest first, so that every
+    member that can be served alone is (its own failure is the only one it is given)."""
+    need = [(r.n_nonzero, r.n_vectors) for r in members]
+    own = (max(n for n, _ in need), max(v for _, v in need))
+    grown = (max([own[0]] + [r.n_nonzero for r in extra]), max([own[1]] + [r.n_vectors for r in extra]))
+    out: list[Any] = [None] * len(members)
+    tried = set()
+    # the prefetch-enlarged solve, then the group's, then each remaining member's own need, largest first
+    plan = [grown, own] + sorted(set(need), reverse=True)
+    for size in plan:
+        todo = [j for j, n in enumerate(need) if out[j] is None and _covers(size, n)]
+        if size in tried or not todo:
+            continue
+        tried.add(size)
+        try:
+            spec = _solve(mesh, members[0], size, cache, check)
+        except SpecdescError as exc:
+            if size != grown or grown != own:
+                log.info("%s: a solve for %d eigenvalues (%d vectors) failed (%s); trying smaller ones", mesh.name,
+                         size[0], size[1], exc.fault)
+            for j in todo:
+                if need[j] == size:  # a member's own need failed: that is its answer
+                    out[j] = exc
+            continue
+        except Exception as exc:  # not a fault of the size: every member it covers fails with it
+            for j in todo:
+                out[j] = exc
+            continue
+        for j in todo:
+            out[j] = spec
+    return out
 
 
 def _solve(mesh, req: SpectrumRequest, need: tuple[int, int], cache, check) -> Spectrum:

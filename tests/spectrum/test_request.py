@@ -71,3 +71,40 @@ def test_prefetch_does_not_change_features_where_it_fits(tmp_path):
     b = compute_features(ds, ["shapedna", "lesi"], cache=tmp_path, prefetch=["cshapedna", "gps"])
     for k in a:
         np.testing.assert_allclose(b[k].X, a[k].X, rtol=1e-10)
+
+
+def test_a_shared_solve_never_fails_a_request_that_could_be_served_alone():
+    """Issue 22, finding 3: Shape-DNA (33) beside cShape-DNA (66) on a 42-vertex mesh was failed with
+    cShape-DNA's 'asked for 66'; each request now gets the first solve that covers it, or its own error."""
+    from specdesc.mesh.shapes import icosphere
+    from specdesc.spectrum.request import SpectrumRequest as R
+
+    m = icosphere(1)  # 42 vertices
+    reqs = [R.make("cotangent", n_nonzero=33), R.make("cotangent", n_nonzero=66), R.make("cotangent", n_nonzero=20, n_vectors=20)]
+    got = solve_requests(m, reqs, cache=False, errors="return")
+    assert got[0].n_nonzero == 33 and got[2].n_vectors == 21  # served by the solves of their own size
+    assert isinstance(got[1], SpecdescError) and "asked for 66 nonzero eigenvalues" in str(got[1])
+    alone = solve_requests(m, reqs[:1], cache=False)[0]
+    np.testing.assert_allclose(got[0].evals, alone.evals, rtol=1e-12)
+    # the notebook API names the descriptor that cannot be described, and serves the one that can alone
+    with pytest.raises(SpecdescError, match="cshapedna: asked for 66 nonzero eigenvalues"):
+        from specdesc import describe_many
+
+        describe_many(m, ["shapedna", "cshapedna"], cache=False)
+    assert describe(m, "shapedna", cache=False).shape == (33,)
+    # and a dataset run: Shape-DNA and GPS described on the small shape, cShape-DNA failed there alone
+    from specdesc.datasets.base import Dataset, ShapeRecord
+
+    class Tiny(Dataset):
+        name = "tiny"
+
+        def __init__(self):
+            super().__init__()
+            self._records = [ShapeRecord("ico1", "a")]
+
+        def load(self, record):
+            return m
+
+    out = compute_features(Tiny(), ["shapedna", "cshapedna", "gps"], cache=False, prefetch=["hks"])
+    assert out["shapedna"].n_shapes == 1 and out["gps"].n_shapes == 1
+    assert out["cshapedna"].n_failed == 1 and "66" in out["cshapedna"].failures[0].error
