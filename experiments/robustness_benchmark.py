@@ -32,10 +32,11 @@ from omegaconf import DictConfig, OmegaConf
 from specdesc import SpecdescError, build_descriptor, plotting
 from specdesc.descriptors import DESCRIPTORS
 from specdesc.evaluation import check_distance
-from specdesc.perturbations import PerturbedDataset
+from specdesc.perturbations import PERTURBATIONS, PerturbedDataset
 
 from .common import CONF_DIR, compute, dataset_from_cfg, mesh_cache_from_cfg, plain
 from .paper import NAMES
+from .plugins import perturbation_node
 from .report import Report, fmt
 from .retrieval import evaluate
 from .robustness import against_clean, within_class_scale
@@ -54,6 +55,8 @@ def transformation_cfg(name: str) -> DictConfig:
     """``conf/perturbation/<name>.yaml``: a transformation's name, its settings and seed."""
     path = CONF_DIR / "perturbation" / f"{name}.yaml"
     if not path.is_file():
+        if name in PERTURBATIONS and "strength" in PERTURBATIONS.parameters(name):  # a plugin: its own strengths
+            return OmegaConf.create(perturbation_node(name))
         known = sorted(p.stem for p in (CONF_DIR / "perturbation").glob("*.yaml"))
         raise SpecdescError(f"unknown transformation {name!r} in task.transformations; known: {', '.join(known)}")
     return OmegaConf.load(path)
@@ -79,8 +82,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     check_distance(task.distance)
     rows = rows_of(task)
     descs = {label: build_descriptor(r["name"], **r["params"]) for label, r in rows.items()}  # bad ones fail here
-    for d in descs.values():
+    for label, d in descs.items():
         d.request()
+        check_distance(task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
     tcfgs = {name: transformation_cfg(name) for name in task.transformations}
     strengths = [int(s) for s in task.strengths]
     for name, tc in tcfgs.items():
@@ -140,9 +144,36 @@ def _write_cells(results: dict, path: Path) -> None:
                                                                   "displacement_median", "n_queries", "n_failed"))])
 
 
-def _mean(xs) -> float | None:
-    xs = [x for x in xs if x is not None and np.isfinite(x)]
-    return float(np.mean(xs)) if xs else None
+#: how a cell of a table reads: every shape described, some failed (flagged), none described
+OK, PARTIAL, FAILED = "ok", "partial", "failed"
+#: the legend every table with flagged cells gets
+FLAG_NOTE = ("`*`: some shapes failed in this cell, or in a cell this mean is over (the value is over the shapes "
+             "described; see Failures); *failed*: no shape was described; *incomplete*: a mean over cells one of "
+             "which failed, not printed as a mean.")
+
+
+def state(e: dict | None) -> str:
+    """Whether a cell is complete (:data:`OK`), has failures (:data:`PARTIAL`) or has no value
+    (:data:`FAILED`: every shape failed, or the cell is missing)."""
+    if not e or not e.get("n_queries") or e.get("mAP") is None or not np.isfinite(e.get("mAP")):
+        return FAILED
+    return PARTIAL if e.get("n_failed") else OK
+
+
+def summary(cells: list, key: str = "mAP") -> tuple[float | None, str]:
+    """The mean of ``key`` over ``cells`` and its state: :data:`FAILED` ("incomplete", no value)
+    when any cell has no value, :data:`PARTIAL` when any has failures."""
+    states = [state(e) for e in cells]
+    if not cells or FAILED in states:
+        return None, FAILED
+    return float(np.mean([e[key] for e in cells])), PARTIAL if PARTIAL in states else OK
+
+
+def flagged(value: float | None, st: str, *, mean: bool = False, nd: int = 4) -> str:
+    """A table entry: the value, ``*`` when partial, *failed* / *incomplete* when there is none."""
+    if st == FAILED:
+        return "incomplete" if mean else "failed"
+    return fmt(value, nd) + ("*" if st == PARTIAL else "")
 
 
 def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
@@ -160,15 +191,21 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
           f"of one class ({task.distance} distance), averaged over the shapes: 0 means the descriptor did not "
           f"move, 1 that it moved as far as a classmate is.")
     by_mean, at_top = [], []
+    results["summary"] = {}
     for label in labels:
         mean_row, top_row = [label], [label]
         for t in tnames:
             by_s = cells[t].get(label)
-            mean_row.append(fmt(_mean(by_s[s].get("mAP") for s in strengths)) if by_s else "")
-            top_row.append(fmt(by_s[top].get("mAP")) if by_s else "")
-        overall = [_mean(cells[t][label][s].get("mAP") for s in strengths) for t in tnames if label in cells[t]]
-        mean_row.append(fmt(_mean(overall)))
-        top_row.append(fmt(_mean([cells[t][label][top].get("mAP") for t in tnames if label in cells[t]])))
+            mean_row.append(flagged(*summary([by_s.get(s) for s in strengths]), mean=True) if by_s else "")
+            top_row.append(flagged(by_s.get(top, {}).get("mAP"), state(by_s.get(top))) if by_s else "")
+        mine = [t for t in tnames if label in cells[t]]
+        every = [cells[t][label].get(s) for t in mine for s in strengths]
+        overall, overall_state = summary(every)
+        top_all, top_state = summary([cells[t][label].get(top) for t in mine])
+        mean_row.append(flagged(overall, overall_state, mean=True))
+        top_row.append(flagged(top_all, top_state, mean=True))
+        results["summary"][label] = {"mean_mAP": overall, "mean_state": overall_state, "top_mAP": top_all,
+                                     "top_state": top_state}
         for r in (mean_row, top_row):
             r[1:1] = [fmt(results["clean"][label].get("mAP")), fmt(results["clean"][label].get("mAP_strength0"))]
         by_mean.append(mean_row)
@@ -179,18 +216,23 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
           f"{', '.join(map(str, strengths))} (SHREC'10's 'strength <= 5' row); *clean*: the clean shapes' own "
           f"leave-one-out mAP; *strength 0*: the clean shapes as queries under the same protocol (their own at "
           f"distance 0: the value every curve starts from); *all*: the mean over the transformations. A row restricted to some transformations "
-          f"is blank elsewhere.")
+          f"is blank elsewhere. " + FLAG_NOTE)
     rep.table(cols, by_mean)
     rep.h(f"mAP at strength {top}")
     rep.table(cols, at_top)
     if task.figures:
-        panels = {t: {label: (strengths, [cells[t][label][s].get("mAP") for s in strengths])
+        panels = {t: {label: (strengths, [cells[t][label][s].get("mAP") if state(cells[t][label].get(s)) != FAILED
+                                          else None for s in strengths])
+                      for label in labels if label in cells[t]} for t in tnames}
+        failed = {t: {label: [s for s in strengths if state(cells[t][label].get(s)) == FAILED]
                       for label in labels if label in cells[t]} for t in tnames}
         refs = {t: {label: results["clean"][label].get("mAP_strength0") for label in labels} for t in tnames}
         for t in tnames:
             rep.figure(plotting.curves({t: panels[t]}, xlabel="strength", ylabel="mAP against the clean shapes",
-                                       references={t: refs[t]}, title=f"{t} on {cfg.dataset.name}"),
-                       f"map_{t}.png", f"mAP against strength under {t}; dashed: strength 0 (the clean shapes as queries).")
+                                       references={t: refs[t]}, failed={t: failed[t]},
+                                       title=f"{t} on {cfg.dataset.name}"),
+                       f"map_{t}.png", f"mAP against strength under {t}; dashed: strength 0 (the clean shapes as "
+                                       f"queries); a cross on the axis: every shape failed at that strength.")
     rep.h("Every cell: mAP / displacement, and failures")
     for t in tnames:
         rrows = []
@@ -198,7 +240,7 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
             by_s = cells[t].get(label)
             if not by_s:
                 continue
-            rrows.append([label, *[_cell(by_s[s]) for s in strengths]])
+            rrows.append([label, *[_cell(by_s.get(s)) for s in strengths]])
         secs = sum(results["seconds"].get(f"{t} {s}", 0) for s in strengths)
         rep.p(f"**{t}** ({secs:.0f} s for its {len(strengths)} strengths, transformations and spectra together)")
         rep.table(["descriptor", *[f"strength {s}" for s in strengths]], rrows)
@@ -208,9 +250,10 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
     _gps(results, rows, strengths, rep)
 
 
-def _cell(e: dict) -> str:
-    """``mAP / displacement (n failed)`` of one cell, a dash when nothing was described."""
-    txt = "-" if not e.get("n_queries") else f"{fmt(e.get('mAP'), 3)} / {fmt(e.get('displacement'), 3)}"
+def _cell(e: dict | None) -> str:
+    """``mAP / displacement (n failed)`` of one cell, *failed* when nothing was described."""
+    e = e or {}
+    txt = "failed" if state(e) == FAILED else f"{fmt(e.get('mAP'), 3)} / {fmt(e.get('displacement'), 3)}"
     return txt + (f" ({e['n_failed']} failed)" if e.get("n_failed") else "")
 
 
@@ -266,13 +309,14 @@ def _triangulation(results, labels, strengths, rep: Report) -> None:
           "tight (LESI on a dataset whose classes share a triangulation, as TOSCA's do) shows a larger displacement "
           "for the same move: read the mAP, which needs no scale, beside it.")
     verdict = {}
+    gaps = []
     for t in have:
         trows = []
         for label in [lesi, *cot]:
             by_s = cells[t][label]
-            trows.append([label, *[f"{fmt(by_s[s].get('displacement'), 3)} ({fmt(by_s[s].get('mAP'), 3)})"
-                                   for s in strengths]])
-        rep.p(f"**{t}**: displacement (mAP)")
+            trows.append([label, *[_cell(by_s.get(s)) for s in strengths]])
+            gaps += [f"{label} at {t} {s}" for s in strengths if state(by_s.get(s)) != OK]
+        rep.p(f"**{t}**: mAP / displacement")
         rep.table(["descriptor", *[f"strength {s}" for s in strengths]], trows)
         wins = {c: sum(1 for s in strengths if _lt(cells[t][lesi][s].get("displacement"),
                                                    cells[t][c][s].get("displacement"))) for c in cot}
@@ -281,6 +325,11 @@ def _triangulation(results, labels, strengths, rep: Report) -> None:
         verdict[t] = {"lesi_less_displaced_than": wins, "lesi_higher_mAP_than": map_wins,
                       "holds": all(v == len(strengths) for v in wins.values())}
     results["triangulation_claim"] = verdict
+    if gaps:  # no verdict from incomplete data
+        rep.p(f"**No verdict**: the claim is judged on complete cells only, and {len(gaps)} have failures "
+              f"({', '.join(gaps[:6])}{', ...' if len(gaps) > 6 else ''}; see Failures).")
+        results["triangulation_claim_holds"] = None
+        return
     holds = all(v["holds"] for v in verdict.values())
     lines = []
     for t, v in verdict.items():
@@ -311,15 +360,22 @@ def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
     rep.p("The paper remarks that LESI's loss under downsampling \"could also be improved by increasing the size "
           "of the output vector\". LESI with d eigenvalues, mAP (FT) against the clean shapes at each strength "
           "(50%, 20%, 10%, 5%, 2.5% of the vertices kept):")
-    trows, out = [], {}
+    trows, out, gaps = [], {}, []
     for label, d in sorted(sized.items(), key=lambda kv: kv[1]):
         by_s = cells.get(label, {})
+        mean, st = summary([by_s.get(s) for s in strengths])
+        gaps += [f"d = {d} at strength {s}" for s in strengths if state(by_s.get(s)) != OK]
         trows.append([f"d = {d}", fmt(results["clean"][label].get("mAP")),
-                      *[f"{fmt(by_s[s].get('mAP'), 3)} ({fmt(by_s[s].get('FT'), 3)})" if by_s.get(s, {}).get("n_queries")
-                        else "-" for s in strengths], fmt(_mean(by_s[s].get("mAP") for s in by_s))])
+                      *[flagged(by_s[s].get("mAP"), state(by_s[s]), nd=3) + f" ({fmt(by_s[s].get('FT'), 3)})"
+                        if state(by_s.get(s)) != FAILED else "failed" for s in strengths], flagged(mean, st, mean=True)])
         out[d] = {"clean_mAP": results["clean"][label].get("mAP"),
-                  "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": _mean(by_s[s].get("mAP") for s in by_s)}
+                  "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": mean, "mean_state": st}
     rep.table(["LESI", "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
+    if gaps:  # no verdict from incomplete data
+        results["lesi_sizes"] = {"by_d": out, "larger_d_better": None, "incomplete": gaps}
+        rep.p(f"{FLAG_NOTE} **No verdict**: the remark is judged on complete cells only, and {len(gaps)} have "
+              f"failures ({', '.join(gaps[:6])}{', ...' if len(gaps) > 6 else ''}; see Failures).")
+        return
     ds = sorted(out)
     steps = [(out[b]["mean_mAP"] or 0) - (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:])]
     better = all(x >= SIZE_GAIN for x in steps)
@@ -347,12 +403,15 @@ def _gps(results, rows, strengths, rep: Report) -> None:
     trows = []
     for label in variants:
         trows.append([label, fmt(results["clean"][label].get("mAP")),
-                      *[fmt(_mean(results["cells"][t][label][s].get("mAP") for s in strengths))
+                      *[flagged(*summary([results["cells"][t][label].get(s) for s in strengths]), mean=True)
                         if label in results["cells"][t] else "" for t in tnames]])
     rep.table(["GPS", "clean", *tnames], trows)
+    rep.p(FLAG_NOTE)
     if "noise" in results["cells"]:
         nrows = [[label, fmt(results["clean"][label].get("FT")),
-                  *[fmt(results["cells"]["noise"][label][s].get("within_FT")) for s in strengths]] for label in variants]
+                  *[flagged(results["cells"]["noise"][label][s].get("within_FT"),
+                            state(results["cells"]["noise"][label].get(s)))
+                    for s in strengths]] for label in variants]
         rep.p("The paper's protocol under noise (retrieval within the noisy set, FT), where the rise showed:")
         rep.table(["GPS", "clean FT", *[f"noise {s}" for s in strengths]], nrows)
         results["gps_noise_within_FT"] = {r[0]: r[1:] for r in nrows}

@@ -1,7 +1,10 @@
 """Figures (matplotlib, Agg): PCA scatter, distance matrix, confusion matrix, spectra.
 
 Every function returns a Figure and draws nothing on import; callers save it (``fig.savefig``)
-and close it (:func:`save`).
+and close it (:func:`save`). Classes get a colour and a marker of their own (two classes are told
+apart in print and where their points overlap), PCA axes say how much variance they hold, and
+distance matrices use a perceptually uniform colour map (:data:`DISTANCE_CMAP`). Grids of panels
+are laid out by matplotlib's constrained layout, so a title sits right above its panels.
 """
 
 from __future__ import annotations
@@ -30,32 +33,46 @@ def _interactive() -> bool:
         return False
 
 
+#: distance matrices: perceptually uniform (equal steps of distance look like equal steps of colour)
+DISTANCE_CMAP = "viridis"
+#: one marker per class, cycled (filled shapes, each distinct from the others at 5 points)
+MARKERS = "osD^vP<>Xph*"
+
+
 def class_colors(classes):
     plt = _plt()
     cmap = plt.get_cmap("tab10" if len(classes) <= 10 else "tab20")
     return {c: cmap(i % cmap.N) for i, c in enumerate(classes)}
 
 
-def pca_scatter(X, labels, *, title: str = "", classes=None):
-    """2-D PCA projection of the rows of ``X``, coloured by class, with a legend."""
+def class_markers(classes):
+    """A marker per class, in the classes' order (two neighbouring classes never share one)."""
+    return {c: MARKERS[i % len(MARKERS)] for i, c in enumerate(classes)}
+
+
+def _pca(X):
+    """(n, 2) PCA coordinates of the rows of ``X`` and the fraction of variance of each axis."""
     from sklearn.decomposition import PCA
 
-    plt = _plt()
     X = np.asarray(X, dtype=np.float64)
+    if len(X) >= 2 and X.shape[1] >= 2 and np.ptp(X, axis=0).any():
+        pca = PCA(n_components=2)
+        return pca.fit_transform(X), pca.explained_variance_ratio_
+    return np.zeros((len(X), 2)), np.zeros(2)
+
+
+def pca_scatter(X, labels, *, title: str = "", classes=None):
+    """2-D PCA projection of the rows of ``X``, a colour and a marker per class, with a legend."""
+    plt = _plt()
     labels = np.asarray(labels)
     classes = list(dict.fromkeys(labels)) if classes is None else list(classes)
     fig, ax = plt.subplots(figsize=(6.4, 5.2))
-    if len(X) >= 2 and X.shape[1] >= 2:
-        pca = PCA(n_components=2)
-        Y = pca.fit_transform(X)
-        ev = pca.explained_variance_ratio_
-    else:
-        Y, ev = np.zeros((len(X), 2)), (0.0, 0.0)
-    colors = class_colors(classes)
+    Y, ev = _pca(X)
+    colors, markers = class_colors(classes), class_markers(classes)
     for c in classes:
         sel = labels == c
-        ax.scatter(Y[sel, 0], Y[sel, 1], s=28, color=colors[c], label=f"{c} ({int(sel.sum())})",
-                   edgecolor="k", linewidth=0.3)
+        ax.scatter(Y[sel, 0], Y[sel, 1], s=30, color=colors[c], marker=markers[c], label=f"{c} ({int(sel.sum())})",
+                   edgecolor="k", linewidth=0.3, alpha=0.85)
     ax.set_xlabel(f"PC 1 ({100 * ev[0]:.1f}% of variance)")
     ax.set_ylabel(f"PC 2 ({100 * ev[1]:.1f}% of variance)")
     ax.set_title(title)
@@ -73,7 +90,7 @@ def distance_matrix(D, labels, *, title: str = "", classes=None):
     rank = {c: i for i, c in enumerate(classes)}
     order = np.argsort([rank[x] for x in labels], kind="stable")
     fig, ax = plt.subplots(figsize=(6.4, 5.6))
-    im = ax.imshow(D[np.ix_(order, order)], cmap="jet", interpolation="nearest")
+    im = ax.imshow(D[np.ix_(order, order)], cmap=DISTANCE_CMAP, interpolation="nearest")
     cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
     cb.set_label("distance")
     sl = labels[order]
@@ -126,40 +143,40 @@ def save(fig, path: str | Path, dpi: int = 120) -> Path:
 
 
 def _grid(n: int, ncols: int | None = None, size=(3.6, 3.3)):
+    """A figure of ``n`` panels in rows of ``ncols`` (constrained layout: titles, colour bars and
+    legends placed without overlap and without blank bands)."""
     plt = _plt()
     ncols = ncols or min(n, 5)
     nrows = (n + ncols - 1) // ncols
-    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0] * ncols + 1.6, size[1] * nrows + 0.6), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0] * ncols + 1.6, size[1] * nrows + 0.4), squeeze=False,
+                             layout="constrained")
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     return fig, axes.ravel()[:n]
 
 
 def pca_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None = None):
-    """One 2-D PCA panel per entry ``title -> (X, labels)``, one shared class legend; ``ncols`` per row."""
-    from sklearn.decomposition import PCA
-
+    """One 2-D PCA panel per entry ``title -> (X, labels)``, a colour and a marker per class, one
+    shared class legend; ``ncols`` per row; each axis labelled with its share of the variance."""
     fig, axes = _grid(len(panels), ncols)
     all_labels = np.concatenate([np.asarray(l) for _, l in panels.values()]) if panels else np.array([])
     classes = list(dict.fromkeys(all_labels)) if classes is None else list(classes)
-    colors = class_colors(classes)
+    colors, markers = class_colors(classes), class_markers(classes)
     for ax, (name, (X, labels)) in zip(axes, panels.items()):
-        X, labels = np.asarray(X, dtype=np.float64), np.asarray(labels)
-        if len(X) >= 2 and X.shape[1] >= 2:
-            Y = PCA(n_components=2).fit_transform(X)
-        else:
-            Y = np.zeros((len(X), 2))
+        labels = np.asarray(labels)
+        Y, ev = _pca(X)
         for c in classes:
             sel = labels == c
-            ax.scatter(Y[sel, 0], Y[sel, 1], s=14, color=colors[c], edgecolor="k", linewidth=0.2)
+            ax.scatter(Y[sel, 0], Y[sel, 1], s=16, color=colors[c], marker=markers[c], edgecolor="k", linewidth=0.2,
+                       alpha=0.85)
         ax.set_title(name, fontsize=10)
-        ax.set_xlabel("PC 1", fontsize=8)
-        ax.set_ylabel("PC 2", fontsize=8)
+        ax.set_xlabel(f"PC 1 ({100 * ev[0]:.0f}%)", fontsize=8)
+        ax.set_ylabel(f"PC 2 ({100 * ev[1]:.0f}%)", fontsize=8)
         ax.tick_params(labelsize=7)
-    handles = [_plt().Line2D([], [], marker="o", ls="", color=colors[c], markeredgecolor="k", label=c) for c in classes]
-    fig.legend(handles=handles, title="class", loc="center right", fontsize=8, title_fontsize=9)
+    handles = [_plt().Line2D([], [], marker=markers[c], ls="", color=colors[c], markeredgecolor="k", label=c)
+               for c in classes]
+    fig.legend(handles=handles, title="class", loc="outside right center", fontsize=8, title_fontsize=9)
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 0.88, 0.95))
     return fig
 
 
@@ -171,7 +188,7 @@ def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | N
         cls = list(dict.fromkeys(labels)) if classes is None else [c for c in classes if c in set(labels)]
         rank = {c: i for i, c in enumerate(cls)}
         order = np.argsort([rank[x] for x in labels], kind="stable")
-        im = ax.imshow(D[np.ix_(order, order)], cmap="jet", interpolation="nearest")
+        im = ax.imshow(D[np.ix_(order, order)], cmap=DISTANCE_CMAP, interpolation="nearest")
         cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
         cb.ax.tick_params(labelsize=7)
         sl = labels[order]
@@ -181,14 +198,15 @@ def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | N
         ax.set_yticks(mids, [sl[a] for a in bounds[:-1]], fontsize=6)
         ax.set_title(name, fontsize=10)
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig
 
 
 def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: bool = False,
-           references: dict | None = None, ncols: int | None = None):
+           references: dict | None = None, ncols: int | None = None, failed: dict | None = None):
     """One panel per entry ``title -> {line: (x, y)}``; ``references`` (``title -> {line: y}``) draws
-    each line's reference value as a dashed horizontal line of the same colour."""
+    each line's reference value as a dashed horizontal line of the same colour; ``failed``
+    (``title -> {line: [x, ...]}``) marks the x where a line has no value because the computation
+    failed, as a cross of its colour on the x axis (a missing point is never left unexplained)."""
     plt = _plt()
     fig, axes = _grid(len(panels), ncols, size=(4.6, 3.6))
     names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
@@ -197,7 +215,12 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
     marker = {k: "osD^v<>px*hH"[i % 12] for i, k in enumerate(names)}  # no two lines alike in print either
     for ax, (name, lines) in zip(axes, panels.items()):
         for k, (x, y) in lines.items():
+            y = np.array([np.nan if v is None else v for v in y], dtype=float)
             ax.plot(x, y, marker=marker[k], ms=4, color=color[k], label=k)
+            bad = (failed or {}).get(name, {}).get(k) or []
+            if bad:  # at the foot of the axes, whatever the y range
+                ax.plot(bad, [0.02] * len(bad), "x", ms=7, mew=1.6, color=color[k], clip_on=False,
+                        transform=ax.get_xaxis_transform())
             ref = (references or {}).get(name, {}).get(k)
             if ref is not None and np.isfinite(ref):
                 ax.axhline(ref, color=color[k], ls="--", lw=0.9, alpha=0.8)
@@ -209,9 +232,10 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
         ax.tick_params(labelsize=8)
         ax.grid(alpha=0.3)
     handles = [plt.Line2D([], [], marker=marker[k], color=color[k], label=k) for k in names]
+    if any(xs for lines in (failed or {}).values() for xs in lines.values()):
+        handles.append(plt.Line2D([], [], marker="x", ls="", mew=1.6, color="0.3", label="every shape failed"))
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
-    fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8)  # outside: saved tight
+    fig.legend(handles=handles, loc="outside right center", fontsize=8)
     return fig
 
 
@@ -222,7 +246,7 @@ def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     ``rows``: name -> (evals_original, evals_scaled), nonzero eigenvalues.
     """
     plt = _plt()
-    fig, axes = plt.subplots(len(rows), 3, figsize=(12, 3.2 * len(rows)), squeeze=False)
+    fig, axes = plt.subplots(len(rows), 3, figsize=(12, 3.2 * len(rows)), squeeze=False, layout="constrained")
     for r, (name, (a, b)) in enumerate(rows.items()):
         a, b = np.asarray(a, float), np.asarray(b, float)
         i = np.arange(1, len(a) + 1)
@@ -237,5 +261,4 @@ def scale_spectra(rows: dict, *, factor: float, title: str = ""):
             ax.set_title(f"{name}: {what}", fontsize=10)
             ax.legend(fontsize=8)
     fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
     return fig

@@ -75,6 +75,10 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
     s5 = res["cells"]["sampling"]["cShape-DNA"][5]
     assert s5["n_queries"] + s5["n_failed"] == 9 and s5["n_failed"] > 0
     assert "asked for 66 nonzero eigenvalues" in text
+    # the cells' descriptors share solves: the ones that fit a small mesh are never failed by one that does not
+    for label in ("GPS", "Shape-DNA", "LESI"):
+        assert res["cells"]["sampling"][label][5]["n_failed"] == 0, (label, res["cells"]["sampling"][label][5])
+    assert res["summary"]["cShape-DNA"]["mean_state"] in ("partial", "failed")  # flagged, not averaged silently
 
 
 def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
@@ -84,3 +88,42 @@ def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
         run(cfg_with(["experiment=robustness_benchmark_quick", "task.transformations=[warp]"]), tmp_path)
     with pytest.raises(SpecdescError, match="not strengths"):
         run(cfg_with(["experiment=robustness_benchmark_quick", "task.transformations=[noise]"]), tmp_path)
+
+
+# --- incomplete cells (issue 22, finding 4) ---------------------------------------------------------
+def _cell(mAP, n_queries=4, n_failed=0, displacement=0.5):
+    return {"mAP": mAP, "FT": mAP, "n_queries": n_queries, "n_failed": n_failed, "displacement": displacement}
+
+
+def test_a_mean_over_a_failed_cell_is_not_a_mean():
+    from experiments.robustness_benchmark import FAILED, OK, PARTIAL, flagged, state, summary
+
+    ok, part, gone = _cell(0.8), _cell(0.6, n_queries=3, n_failed=1), _cell(float("nan"), n_queries=0, n_failed=4)
+    assert [state(c) for c in (ok, part, gone, None)] == [OK, PARTIAL, FAILED, FAILED]
+    assert summary([ok, ok]) == (0.8, OK)
+    assert summary([ok, part]) == (pytest.approx(0.7), PARTIAL)
+    assert summary([ok, gone]) == (None, FAILED)  # "mean over strengths 1, 5" was strength 1 alone
+    assert flagged(*summary([ok, part]), mean=True) == "0.7000*"
+    assert flagged(*summary([ok, gone]), mean=True) == "incomplete" and flagged(None, FAILED) == "failed"
+
+
+def test_no_verdict_is_drawn_from_incomplete_cells(tmp_path):
+    from experiments.report import Report
+    from experiments.robustness_benchmark import _lesi_sizes, _triangulation
+
+    strengths = [1, 5]
+    rows = {"LESI": {"name": "lesi", "params": {}}, "LESI d=66": {"name": "lesi", "params": {"n_eigs": 66}},
+            "Shape-DNA": {"name": "shapedna", "params": {}}}
+    clean = {k: {"mAP": 0.9} for k in rows}
+    cells = {"sampling": {"LESI": {1: _cell(0.5), 5: _cell(float("nan"), 0, 4)},
+                          "LESI d=66": {1: _cell(0.6), 5: _cell(0.4)}, "Shape-DNA": {1: _cell(0.7), 5: _cell(0.6)}},
+             "remesh": {"LESI": {1: _cell(0.5, displacement=0.1), 5: _cell(0.5, n_queries=3, n_failed=1)},
+                        "Shape-DNA": {1: _cell(0.5, displacement=0.9), 5: _cell(0.4, displacement=0.9)}}}
+    results = {"cells": cells, "clean": clean}
+    rep = Report(tmp_path)
+    _lesi_sizes(results, rows, strengths, rep)
+    _triangulation(results, list(rows), strengths, rep)
+    text = "\n".join(rep.parts)
+    assert results["lesi_sizes"]["larger_d_better"] is None and "d = 33 at strength 5" in text
+    assert results["triangulation_claim_holds"] is None
+    assert text.count("**No verdict**") == 2 and "does not hold" not in text and "holds here" not in text
