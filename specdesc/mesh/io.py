@@ -10,7 +10,9 @@ every facet with its own corners: cleaning welds it.
 
 The format is read off the file's first bytes where they say it (``ply``, ``OFF`` and its
 variants), else off the suffix; a UTF-8 byte-order mark is skipped, and bytes that are not UTF-8
-in a comment do not make a text file "binary".
+in a comment do not make a text file "binary". A gzip-compressed file (``cat0.off.gz``, or any
+file starting with gzip's magic bytes) is read as the file it holds, its format sniffed the same way
+(its suffix is the name's without ``.gz``).
 
 :func:`read_mesh` always returns a :class:`Mesh` and refuses a file without faces;
 :func:`read_shape` returns a :class:`PointCloud` for one.
@@ -18,10 +20,12 @@ in a comment do not make a text file "binary".
 
 from __future__ import annotations
 
+import gzip
 import io
 import os
 import re
 import warnings
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -63,10 +67,10 @@ def read_mesh(path: PathLike) -> Mesh:
         out of range), has NaN/inf coordinates or no faces (the message then says that
         :func:`read_shape` reads it as a point cloud). The message names the file.
     """
-    p, ext = _format(path, SUPPORTED)
+    p, raw, ext = _format(path, SUPPORTED)
     if ext in POINT_FORMATS:
         raise SpecdescError(f"{ext} files hold points, not a mesh {NO_FACES_HINT}", str(p))
-    verts, faces, _ = _READERS[ext](p)
+    verts, faces, _ = _READERS[ext](str(p), raw)
     if faces is None:
         raise SpecdescError(f"mesh has no faces {NO_FACES_HINT}", str(p))
     return Mesh(verts, faces, name=str(p))
@@ -86,33 +90,46 @@ def read_shape(path: PathLike) -> Mesh | PointCloud:
     SpecdescError
         As :func:`read_mesh`; the message names the file and the fault.
     """
-    p, ext = _format(path, SHAPE_FORMATS)
-    verts, faces, normals = _READERS[ext](p)
+    p, raw, ext = _format(path, SHAPE_FORMATS)
+    verts, faces, normals = _READERS[ext](str(p), raw)
     if faces is None:
         return PointCloud(verts, normals, name=str(p))
     return Mesh(verts, faces, name=str(p))
 
 
-def _format(path: PathLike, supported) -> tuple[Path, str]:
+#: gzip's first two bytes
+GZIP_MAGIC = b"\x1f\x8b"
+
+
+def _format(path: PathLike, supported) -> tuple[Path, bytes, str]:
+    """The file, its bytes (decompressed when gzipped) and its format."""
     p = Path(path)
     src = str(p)
     if not p.is_file():
         raise SpecdescError("file not found" if not p.exists() else "not a regular file", src)
-    ext = _sniff(p) or p.suffix.lower()
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise SpecdescError(f"cannot read: {exc}", src) from None
+    suffix = p.suffix.lower()
+    if raw.startswith(GZIP_MAGIC):
+        try:
+            raw = gzip.decompress(raw)
+        except (OSError, EOFError, zlib.error) as exc:
+            raise SpecdescError(f"gzip-compressed, but cannot be decompressed ({exc})", src) from None
+        if suffix == ".gz":
+            suffix = Path(p.stem).suffix.lower()
+    ext = _sniff(raw) or suffix
     if ext not in _READERS:
         raise SpecdescError(f"unknown {'shape' if supported is SHAPE_FORMATS else 'mesh'} format "
-                            f"{p.suffix.lower() or '(no suffix)'!r}; supported: {', '.join(supported)}", src)
-    return p, ext
+                            f"{suffix or '(no suffix)'!r}; supported: {', '.join(supported)} "
+                            f"(each may be gzipped)", src)
+    return p, raw, ext
 
 
-def _sniff(p: Path) -> str | None:
+def _sniff(raw: bytes) -> str | None:
     """The format the file's first bytes name (``.ply`` or ``.off``), or None."""
-    try:
-        with open(p, "rb") as fh:
-            head = fh.read(256)
-    except OSError as exc:
-        raise SpecdescError(f"cannot read: {exc}", str(p)) from None
-    head = head.removeprefix(b"\xef\xbb\xbf")
+    head = raw[:256].removeprefix(b"\xef\xbb\xbf")
     first = head.split(None, 1)[0] if head.split() else b""
     if first == b"ply":
         return ".ply"
@@ -122,14 +139,10 @@ def _sniff(p: Path) -> str | None:
     return None
 
 
-def _text(p: Path, what: str) -> str:
+def _text(raw: bytes, src: str, what: str) -> str:
     """The file as text: a UTF-8 BOM skipped, bytes that are not UTF-8 replaced (comments may hold them)."""
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise SpecdescError(f"cannot read {what}: {exc}", str(p)) from None
     if b"\x00" in raw:
-        raise SpecdescError(f"not a text {what} file (it holds NUL bytes: binary {what} is not supported)", str(p))
+        raise SpecdescError(f"not a text {what} file (it holds NUL bytes: binary {what} is not supported)", src)
     return raw.removeprefix(b"\xef\xbb\xbf").decode("utf-8", errors="replace")
 
 
@@ -149,10 +162,9 @@ def write_mesh(mesh: Mesh, path: PathLike) -> Path:
     return p
 
 
-def _read_off(p: Path):
+def _read_off(src: str, raw: bytes):
     """OFF and its variants: (verts, faces or None when there are none, normals of an NOFF or None)."""
-    src = str(p)
-    text = _text(p, "OFF")
+    text = _text(raw, src, "OFF")
     fast = _read_off_uniform(text)
     if fast is not None:
         return (*fast, None)
@@ -223,6 +235,10 @@ def _read_off(p: Path):
                 else f"line {no}: a face needs at least 3 vertices, got {k}",
                 src,
             )
+        bad = [i for i in idx if not 0 <= i < n_verts]  # before any conversion (an index may exceed int64)
+        if bad:
+            raise SpecdescError(f"line {no}: face {len(faces)} has vertex index {bad[0]} out of range "
+                                f"[0, {n_verts - 1}]", src)
         faces.append(idx)
     if n_faces == 0:
         normals = None
@@ -270,30 +286,37 @@ def _read_off_uniform(text: str):
             warnings.simplefilter("ignore")  # loadtxt warns on empty input
             verts = np.loadtxt(io.StringIO(rest[:cut]), dtype=np.float64, ndmin=2)
             faces = np.loadtxt(io.StringIO(rest[cut + 1 :]), dtype=np.int64, ndmin=2)
-    except ValueError:
+    except (ValueError, OverflowError):  # the line parser says which line is at fault
         return None
     if verts.shape != (n, 3) or faces.shape[0] != m or faces.shape[1] < 4:
         return None
     k = faces.shape[1] - 1
-    if (faces[:, 0] != k).any():
-        return None
+    if (faces[:, 0] != k).any() or faces[:, 1:].min() < 0 or faces[:, 1:].max() >= n:
+        return None  # the line parser names the line of a bad index
     return verts, faces[:, 1:]
 
 
-def _read_ply(p: Path):
+def _read_ply(src: str, raw: bytes):
+    """PLY through plyfile: a ``face`` element of vertex lists, or a ``tristrips`` one (strips of
+    vertex indices separated by -1, each made into triangles of alternating orientation); without
+    either it is a point cloud, unless it has an ``edge`` element (a wireframe is refused)."""
     import plyfile
 
-    src = str(p)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # numpy's "input contained no data" on an empty element
-            ply = plyfile.PlyData.read(str(p))
+            ply = plyfile.PlyData.read(io.BytesIO(raw))
         v = ply["vertex"].data
         verts = np.column_stack([v["x"], v["y"], v["z"]]).astype(np.float64)
     except Exception as exc:  # plyfile's parse errors, missing elements or properties
         raise SpecdescError(f"cannot read PLY: {type(exc).__name__}: {exc}", src) from None
     names = [e.name for e in ply.elements]
+    if ("face" not in names or ply["face"].count == 0) and "tristrips" in names and ply["tristrips"].count:
+        return verts, _strip_triangles(ply["tristrips"].data, src), None
     if "face" not in names or ply["face"].count == 0:
+        if "edge" in names and ply["edge"].count:
+            raise SpecdescError(f"the PLY has {ply['edge'].count} edges but no faces: a wireframe is not a surface "
+                                f"(specdesc reads meshes with faces, and point clouds without edges)", src)
         normals = None
         if {"nx", "ny", "nz"} <= set(v.dtype.names):
             normals = np.column_stack([v["nx"], v["ny"], v["nz"]]).astype(np.float64)
@@ -305,21 +328,48 @@ def _read_ply(p: Path):
     return verts, [np.asarray(f, dtype=np.int64) for f in fd[prop]], None
 
 
-def _read_obj(p: Path):
+def _strip_triangles(data, src: str) -> np.ndarray:
+    """(n, 3) triangles of PLY triangle strips (``vertex_indices`` lists, -1 ending a strip);
+    triangles repeating a vertex (the joints of stitched strips) are dropped."""
+    prop = next((n for n in ("vertex_indices", "vertex_index") if n in data.dtype.names), None)
+    if prop is None:
+        raise SpecdescError(f"PLY tristrips have no vertex_indices property (have: {', '.join(data.dtype.names)})",
+                            src)
+    tris = []
+    for lst in data[prop]:
+        seq = np.asarray(lst, dtype=np.int64)
+        for strip in np.split(seq, np.flatnonzero(seq < 0)):
+            strip = strip[strip >= 0]
+            for i in range(len(strip) - 2):
+                a, b, c = strip[i], strip[i + 1], strip[i + 2]
+                if a != b and b != c and a != c:
+                    tris.append((a, b, c) if i % 2 == 0 else (b, a, c))
+    if not tris:
+        raise SpecdescError("PLY tristrips hold no triangle", src)
+    return np.asarray(tris, dtype=np.int64)
+
+
+def _read_obj(src: str, raw: bytes):
     """Wavefront OBJ: ``v x y z [w]`` and ``f i[/t][/n] ...`` lines; negative indices count back.
     Without ``f`` lines it is a point cloud, its ``vn`` lines the normals when one per vertex.
 
     Texture, normal, group and material lines are ignored (meshio's OBJ reader rejects files whose
-    texture-coordinate count differs from the vertex count, which is most textured OBJs).
+    texture-coordinate count differs from the vertex count, which is most textured OBJs). An index
+    out of range is reported as the file writes it, with its line. A file of ``l`` (polyline) lines
+    and no faces is refused: a wireframe is not a surface.
     """
-    src = str(p)
-    text = _text(p, "OBJ")
+    text = _text(raw, src, "OBJ")
     verts: list[list[str]] = []
     vnormals: list[list[str]] = []
     faces: list[list[int]] = []
+    forward: list[tuple[int, int]] = []  # (line, index) of positive indices, checked against the final count
+    n_lines = 0
     for no, raw in enumerate(text.splitlines(), start=1):
         t = raw.split("#", 1)[0].split()
         if not t:
+            continue
+        if t[0] == "l":
+            n_lines += 1
             continue
         if t[0] == "vn" and len(t) >= 4:
             vnormals.append(t[1:4])
@@ -337,11 +387,23 @@ def _read_obj(p: Path):
             if 0 in idx:
                 raise SpecdescError(f"line {no}: OBJ indices start at 1, found 0", src)
             n = len(verts)
+            back = [i for i in idx if i < -n]
+            if back:
+                raise SpecdescError(f"line {no}: face index {back[0]} counts back past the first vertex: "
+                                    f"{n} vertices are defined before this line", src)
+            forward += [(no, i) for i in idx if i > 0]
             faces.append([i - 1 if i > 0 else n + i for i in idx])
     try:
         v = np.array(verts, dtype=np.float64).reshape(-1, 3)
     except ValueError:
         raise SpecdescError("vertex coordinates are not numbers", src) from None
+    beyond = [(no, i) for no, i in forward if i > len(v)]
+    if beyond:
+        raise SpecdescError(f"line {beyond[0][0]}: face index {beyond[0][1]} out of range: the file defines "
+                            f"{len(v)} vertices (OBJ indices run 1..{len(v)}, or -1..-{len(v)} counting back)", src)
+    if not faces and n_lines:
+        raise SpecdescError(f"the OBJ has {n_lines} polyline (l) elements but no faces: a wireframe is not a surface "
+                            f"(specdesc reads meshes with faces, and point clouds without lines)", src)
     if not faces:
         normals = None
         if vnormals and len(vnormals) == len(v):
@@ -353,10 +415,8 @@ def _read_obj(p: Path):
     return v, faces, None
 
 
-def _read_stl(p: Path):
+def _read_stl(src: str, raw: bytes):
     """STL, binary (80-byte header, a count, 50-byte facets) or ASCII (``facet ... vertex x y z``)."""
-    src = str(p)
-    raw = p.read_bytes()
     if len(raw) >= 84:
         n = int(np.frombuffer(raw, dtype="<u4", count=1, offset=80)[0])
         if len(raw) == 84 + 50 * n:  # binary: the size is exact
@@ -388,10 +448,9 @@ def _read_stl(p: Path):
 _SEP = re.compile(r"[\s,;]+")
 
 
-def _read_xyz(p: Path):
+def _read_xyz(src: str, raw: bytes):
     """Point columns: ``x y z`` or ``x y z nx ny nz`` per line (a PTS may add intensity and colour)."""
-    src = str(p)
-    text = _text(p, "point")
+    text = _text(raw, src, "point")
     rows: list[tuple[int, list[str]]] = []
     for no, raw in enumerate(text.splitlines(), start=1):
         body = raw.split("#", 1)[0].split("//", 1)[0].strip()
@@ -413,7 +472,7 @@ def _read_xyz(p: Path):
         if not rows:
             raise SpecdescError("point cloud has no points", src)
     ncol = len(rows[0][1])
-    pts = p.suffix.lower() == ".pts"
+    pts = src.lower().removesuffix(".gz").endswith(".pts")
     allowed = (3, 4, 6, 7) if pts else (3, 6)
     if ncol not in allowed:
         raise SpecdescError(f"line {rows[0][0]}: expected {' or '.join(map(str, allowed))} columns "
