@@ -15,7 +15,7 @@ from .api import describe, describe_many
 from .descriptors import DESCRIPTORS, Descriptor, build_descriptor, register_descriptor
 from .errors import SpecdescError
 from .mesh import Mesh, PointCloud, read_mesh, read_shape, sample_points, write_mesh, write_shape
-from .mesh.clean import CleanReport, clean_mesh, clean_points
+from .mesh.clean import CleanReport, clean_mesh, clean_points, largest_component
 from .operators import OPERATORS, register_operator
 from .spectrum import Spectrum, SpectrumCache, SpectrumRequest, compute_spectrum, eigensolve
 
@@ -24,6 +24,6 @@ __version__ = "0.1.0"
 __all__ = [
     "CleanReport", "DESCRIPTORS", "Descriptor", "Mesh", "OPERATORS", "PointCloud", "SpecdescError", "Spectrum",
     "SpectrumCache", "SpectrumRequest", "build_descriptor", "clean_mesh", "clean_points", "compute_spectrum",
-    "describe", "describe_many", "eigensolve", "read_mesh", "read_shape", "register_descriptor",
+    "describe", "describe_many", "eigensolve", "largest_component", "read_mesh", "read_shape", "register_descriptor",
     "register_operator", "sample_points", "write_mesh", "write_shape",
 ]

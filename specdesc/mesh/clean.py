@@ -239,6 +239,22 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     return out, rep
 
 
+def largest_component(mesh: Mesh) -> Mesh:
+    """The connected component of ``mesh`` with the largest area, unreferenced vertices dropped
+    (``mesh`` itself when it is one piece and uses every vertex).
+
+    For a mesh of many pieces (a scan with loose fragments) whose zero modes would be too many
+    to solve for; a soup of unwelded faces wants :func:`clean_mesh` with ``weld_tolerance``.
+    """
+    n, label = mesh.components()
+    if n > 1:
+        area = np.bincount(label[mesh.triangles[:, 0]], weights=mesh.triangle_areas(), minlength=n)
+        keep_v = label == int(np.argmax(area))
+        mesh = mesh.select_faces(keep_v[mesh.face_data[mesh.face_offsets[:-1]]])
+    used = mesh.referenced()
+    return mesh if used.all() else mesh.submesh_vertices(used)[0]
+
+
 def _face_areas(mesh: Mesh) -> np.ndarray:
     """(n_faces,) area of each face's fan triangulation."""
     sizes = mesh.face_sizes

@@ -46,6 +46,9 @@ class Operator:
         1/length^2 and follow Weyl's law ``lambda_i ~ 4 pi i / area``), as a Laplace-Beltrami
         discretization's does. The graph Laplacian's ``B`` is the degree matrix: its eigenvalues
         are dimensionless, in [0, 2].
+    length_params : dict name -> int
+        Parameters given in units of a power of length (the graph's absolute ``t``: 2), so that a
+        shape solved at another scale (see :mod:`specdesc.spectrum.compute`) gets them rescaled.
     """
 
     name: str
@@ -53,6 +56,7 @@ class Operator:
     drop_zero_area: bool = False
     area_mass: bool = True
     instead: dict[str, str] = field(default_factory=dict)
+    length_params: dict[str, int] = field(default_factory=dict)
 
     @property
     def func(self) -> Callable:
@@ -127,7 +131,7 @@ class Operator:
 
 
 def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = False, area_mass: bool = True,
-                      instead: dict[str, str] | None = None):
+                      instead: dict[str, str] | None = None, length_params: dict[str, int] | None = None):
     """Decorator registering ``func(shape, *, **params) -> (A, B)`` as operator ``name`` for ``kind``.
 
     Registering a second kind under a registered name adds its function to that operator; the two
@@ -138,7 +142,8 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
 
     def deco(func):
         if name not in OPERATORS:
-            OPERATORS.add(name, Operator(name, {kind: func}, drop_zero_area, area_mass, dict(instead or {})))
+            OPERATORS.add(name, Operator(name, {kind: func}, drop_zero_area, area_mass, dict(instead or {}),
+                                         dict(length_params or {})))
             return func
         op = get_operator(name)
         if kind in op.funcs:
@@ -152,6 +157,7 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
                                     f"{shared[p.name]!r} for the other kind")
         op.funcs[kind] = func
         op.instead.update(instead or {})
+        op.length_params.update(length_params or {})
         return func
 
     return deco

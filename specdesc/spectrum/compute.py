@@ -2,11 +2,20 @@
 
 :func:`compute_spectrum` is the public entry point (``specdesc.compute_spectrum``): a mesh, a point
 cloud or a file, an operator and its parameters, how many eigenpairs.
+
+A shape whose largest extent lies outside ``[2**-SAFE_EXPONENT, 2**SAFE_EXPONENT]`` (about 1e-30 to
+1e30) is cleaned and solved as a copy scaled by a power of two to an extent in ``[0.5, 1)``: such a
+scaling is exact in floating point, and it keeps areas (length squared) and cross products (length
+to the fourth) clear of underflow and overflow, so that a valid mesh at 1e-160 or 1e200 is not
+taken for a degenerate one. The spectrum is scaled back (eigenvalues of an area mass by the square
+of the factor, mass and area by its inverse, eigenvectors to stay B-orthonormal); a value that
+cannot be represented in double precision then is an error that names the scale.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 import os
 from dataclasses import replace
 from typing import Any
@@ -28,6 +37,11 @@ from .record import Spectrum, wanted
 log = logging.getLogger(__name__)
 
 CacheArg = bool | str | os.PathLike | SpectrumCache | None
+
+#: shapes whose largest extent is outside [2^-SAFE_EXPONENT, 2^SAFE_EXPONENT] are solved rescaled
+SAFE_EXPONENT = 100
+#: at most this many connected components (zero modes) are solved for; more is refused up front
+MAX_COMPONENTS = 64
 
 
 def resolve_cache(cache: CacheArg) -> SpectrumCache | None:
@@ -114,7 +128,11 @@ def compute_spectrum(
         if hit is not None:
             return replace(hit, source=mesh.name)
     try:
-        spec = _solve(mesh, op, params, k, n_nonzero, vectors, check, solver or {})
+        e = scale_exponent(mesh)
+        if e:
+            spec = _solve_rescaled(mesh, op, params, e, k, n_nonzero, vectors, check, solver or {})
+        else:
+            spec = _solve(mesh, op, params, k, n_nonzero, vectors, check, solver or {})
     except SpecdescError as exc:
         if exc.source is None and mesh.name:
             raise SpecdescError(exc.fault, mesh.name) from exc
@@ -122,6 +140,63 @@ def compute_spectrum(
     if store is not None:
         store.store(key, spec)
     return spec
+
+
+def scale_exponent(shape) -> int:
+    """0 when the shape's largest extent is within ``[2**-SAFE_EXPONENT, 2**SAFE_EXPONENT]``, else the
+    power of two ``e`` that brings it into ``[0.5, 1)`` (the shape is solved as ``verts * 2**e``)."""
+    v = shape.verts
+    if not len(v):
+        return 0
+    ext = float(np.max(v.max(axis=0) - v.min(axis=0)))
+    if not (np.isfinite(ext) and ext > 0):
+        return 0
+    e = math.frexp(ext)[1]
+    return -e if abs(e) > SAFE_EXPONENT else 0
+
+
+def _scaled(shape, e: int):
+    """``shape`` with its coordinates times ``2**e`` (exact), same name."""
+    if isinstance(shape, PointCloud):
+        return PointCloud._from_arrays(np.ldexp(shape.points, e), shape.normals, shape.name)
+    return shape.with_verts(np.ldexp(shape.verts, e))
+
+
+def _solve_rescaled(mesh, op, params, e, k, n_nonzero, vectors, check, solver) -> Spectrum:
+    """:func:`_solve` on ``mesh * 2**e``, its spectrum scaled back to ``mesh``'s units."""
+    scaled_params = {p: (np.ldexp(float(v), power * e) if p in op.length_params and v is not None else v)
+                     for p, v in params.items() for power in [op.length_params.get(p, 0)]}
+    spec = _solve(_scaled(mesh, e), op, scaled_params, k, n_nonzero, vectors, check, solver)
+    ext = float(np.max(mesh.verts.max(axis=0) - mesh.verts.min(axis=0)))
+    if op.area_mass:  # lengths times 2^e: eigenvalues times 2^-2e, mass (area) times 2^2e
+        with np.errstate(over="ignore", under="ignore"):
+            evals, mass = np.ldexp(spec.evals, 2 * e), np.ldexp(spec.mass, -2 * e)
+            evecs = None if spec.evecs is None else np.ldexp(spec.evecs, e)
+    else:  # a graph's weights and degrees do not change with the scale
+        evals, mass, evecs = spec.evals, spec.mass, spec.evecs
+    tiny = np.finfo(np.float64).tiny
+    for what, x in (("eigenvalues", evals), ("mass entries", mass), ("eigenvectors", evecs)):
+        if x is None:
+            continue
+        if not np.isfinite(x).all() or ((x != 0) & (np.abs(x) < tiny)).any() or (what == "mass entries" and not (x > 0).all()):
+            raise SpecdescError(
+                f"the shape's extent is {ext:.3g}: at that scale its {op.name} {what} (computed at extent 1 and "
+                f"scaled back) are beyond double precision; scale the shape to an extent between 1e-30 "
+                f"and 1e30 (operators whose spectrum does not depend on the scale, such as graph and lle, are not "
+                f"affected)", mesh.name)
+
+    def back(x: float, power: int) -> float:
+        with np.errstate(over="ignore", under="ignore"):
+            y = float(np.ldexp(x, power)) if np.isfinite(x) else x
+        if np.isfinite(x) and x != 0 and (not np.isfinite(y) or abs(y) < tiny):
+            log.info("%s: at extent %.3g the shape's %s is beyond double precision (NaN)", mesh.name, ext,
+                        "area" if power == -2 * e else "volume")
+            return float("nan")
+        return y
+
+    log.info("%s: extent %.3g, solved as a copy scaled by 2^%d", mesh.name, ext, e)
+    return replace(spec, evals=evals, evecs=evecs, mass=mass, area=back(spec.area, -2 * e),
+                   volume=back(spec.volume, -3 * e), params=params)
 
 
 def _check_size(total, k, n_nonzero, c, cleaned, source) -> None:
@@ -150,6 +225,14 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
                         "eigenvalue each is dropped; if the cloud is one surface, raise n_neighbors", mesh.name,
                         op.name, report.n_components, ", ".join(f"{k}={v}" for k, v in params.items()))
     c = report.n_components
+    if c > MAX_COMPONENTS:
+        what = "the point cloud's neighbourhood graph" if cloud else "the mesh"
+        fix = ("raise n_neighbors, or remove outlying points" if cloud else
+               "weld it (specdesc.clean_mesh(mesh, weld_tolerance=...)) if it is a soup of unwelded faces, or keep "
+               "its largest component (specdesc.largest_component(mesh))")
+        asked = f"{k} eigenvalues" if k is not None else f"{n_nonzero} nonzero eigenvalues"
+        raise SpecdescError(f"{what} has {c} connected components: one zero eigenvalue each would be solved for "
+                            f"before the {asked} asked, and at most {MAX_COMPONENTS} are; {fix}", mesh.name)
     total, n_vec = wanted(c, k, n_nonzero, vectors)
     _check_size(total, k, n_nonzero, c, cleaned, mesh.name)
     if not cloud:
