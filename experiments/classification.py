@@ -49,9 +49,10 @@ def classify(fs: FeatureSet, t) -> dict:
 
 
 def compare(a: FeatureSet, b: FeatureSet, t) -> dict:
-    """Paired t-test of ``a`` against ``b`` on one set of folds over the shapes both hold."""
+    """Corrected resampled t-test of ``a`` against ``b`` on one set of repeated folds over the shapes
+    both hold."""
     a, b = align(a, b)
-    tt = paired_ttest(a.X, b.X, a.labels, n_splits=int(t.n_splits), **_svm(t))
+    tt = paired_ttest(a.X, b.X, a.labels, n_splits=int(t.n_splits), n_repeats=int(t.n_repeats), **_svm(t))
     return {"against": b.descriptor, "n_shapes": a.n_shapes, **tt}
 
 

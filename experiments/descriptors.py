@@ -6,7 +6,7 @@
 For every dataset of ``task.datasets``: the retrieval table (NN, FT, ST, E, DCG, mAP) of every
 descriptor (``task.descriptors``, default every registered one) with the distance each reads best
 beside Euclidean (``task.distances``: WESD for eigenvalue sequences, chi2 for histograms), the
-linear-SVM accuracy with a paired t-test against ``task.reference`` (LESI) on one set of folds, the
+linear-SVM accuracy with a corrected resampled t-test against ``task.reference`` (LESI), Holm-adjusted, the
 precision-recall curves, and the cold time per shape of each descriptor alone on a fixed sample of
 shapes. All descriptors of a dataset are computed in one pass, so each (shape, operator) spectrum
 is solved once, for the largest need among the descriptors that read it.
@@ -23,7 +23,7 @@ from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.compute import align, compute_features
-from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS
+from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, holm
 
 from .classification import check_folds, classify, compare
 from .common import compute, descriptor_for, plain
@@ -58,7 +58,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
           f"(`python -m specdesc list`), on {', '.join(datasets)}. Retrieval with Euclidean distances"
           + (", and " + ", ".join(f"{_label(n)} also with {d}" for n, d in extra.items()) if extra else "")
           + f"; linear SVM, {task.n_repeats} x {task.n_splits}-fold stratified cross-validation, with a "
-          f"two-tailed paired t-test against {_label(ref)} on one set of folds.")
+          f"two-tailed corrected resampled t-test against {_label(ref)} on the same folds (Holm-adjusted).")
     pr_panels = {}
     for dname, ds in datasets.items():
         res = results["datasets"][dname] = {"retrieval": {}, "svm": {}, "seconds_per_shape": {}}
@@ -102,17 +102,26 @@ def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
         rep.p(f"No SVM table for {dname}: {exc}")
         return
     fsets = dict(zip(names, align(*(feats[n] for n in names))))  # the same shapes in every row
-    rows = []
+    rows, tests = [], {}
     for n in names:
         cv = classify(fsets[n], task)
         tt = compare(fsets[ref], fsets[n], task) if n != ref else None
+        if tt is not None:
+            tests[n] = tt
         res["svm"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
                          f"ttest_vs_{ref}": tt}
         rows.append([_label(n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
-                     "" if tt is None else f"{tt['p']:.3g}"])
+                     "" if tt is None else f"{tt['p']:.3g}", ""])
+    adjusted = dict(zip(tests, holm([tt["p"] for tt in tests.values()])))
+    for n, row in zip(names, rows):
+        if n in adjusted:
+            row[-1] = f"{adjusted[n]:.3g}"
+            tests[n]["p_holm"] = adjusted[n]
     rep.h(f"{dname}: linear-SVM classification", 3)
-    rep.p(f"{fsets[names[0]].n_shapes} shapes held by every descriptor.")
-    rep.table(["descriptor", "accuracy", f"p vs {_label(ref)}"], rows)
+    rep.p(f"{fsets[names[0]].n_shapes} shapes held by every descriptor. p: corrected resampled t-test (Nadeau and "
+          f"Bengio 2003) against {_label(ref)} on the same {task.n_repeats} x {task.n_splits} folds; Holm: adjusted "
+          f"for the {len(tests)} comparisons.")
+    rep.table(["descriptor", "accuracy", f"p vs {_label(ref)}", "p (Holm)"], rows)
     res["best_svm"] = max(res["svm"], key=lambda n: res["svm"][n]["accuracy_mean"])
 
 

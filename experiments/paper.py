@@ -28,7 +28,7 @@ from omegaconf import DictConfig
 
 from specdesc import SpecdescError, build_descriptor, describe, plotting
 from specdesc.compute import align
-from specdesc.evaluation import METRIC_NAMES
+from specdesc.evaluation import METRIC_NAMES, holm
 
 from .classification import classify, compare
 from .report import Report
@@ -156,28 +156,40 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     rep.h("Table 2: linear-SVM classification")
     fsets = dict(zip(names, align(*(feats[svm_ds][n] for n in names))))  # the same shapes in every row
     ref_name = "lesi" if "lesi" in names else names[0]
-    rows, ref_cv = [], None
+    rows, ref_cv, tests = [], None, {}
+    same = svm_ds == "mcgill"  # the published values are McGill's: a difference means something only there
     for n in names:
         cv = classify(fsets[n], task)
         tt = compare(fsets[ref_name], fsets[n], task) if n != ref_name else None
         if n == ref_name:
             ref_cv = cv
+        if tt is not None:
+            tests[n] = tt
         paper = PAPER_TABLE2.get(n)
         results["table2"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
                                 "paper_mcgill": paper, f"ttest_vs_{ref_name}": tt}
         rows.append([NAMES.get(n, n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
                      f"{paper:.2f}%" if paper is not None else "",
-                     f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else "",
-                     "" if tt is None else f"{tt['p']:.3g}"])
+                     *([f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else ""] if same else []),
+                     "" if tt is None else f"{tt['p']:.3g}", ""])
+    adjusted = dict(zip(tests, holm([tt["p"] for tt in tests.values()])))
+    for n, row in zip(names, rows):
+        if n in adjusted:
+            row[-1] = f"{adjusted[n]:.3g}"
+            results["table2"][n][f"ttest_vs_{ref_name}"]["p_holm"] = adjusted[n]
     label = {"mcgill": "McGill",
              "shrec07_mcgill": "shrec07_mcgill, the McGill stand-in (the paper's values are McGill's)"}.get(
         svm_ds, f"{svm_ds} (the paper's values are for McGill, a different dataset)")
     rep.p(f"Dataset: {label}; {fsets[names[0]].n_shapes} shapes; {task.n_repeats} x {task.n_splits}-fold stratified "
           f"cross-validation; linear SVM{' on standardized features' if task.scale else ''}. The p-value is a "
-          f"two-tailed paired t-test of {NAMES.get(ref_name)} against each descriptor on one set of "
-          f"{task.n_splits} folds.")
-    rep.table(["descriptor", "accuracy (ours)", "accuracy (paper, McGill)", "diff (points)",
-               f"p vs {NAMES.get(ref_name)}"], rows)
+          f"two-tailed corrected resampled t-test (Nadeau and Bengio 2003) of {NAMES.get(ref_name)} against each "
+          f"descriptor on the same {task.n_repeats} x {task.n_splits} folds, whose overlapping training sets the "
+          f"plain paired t-test ignores; *Holm*: adjusted for the {len(tests)} comparisons (Holm 1979)."
+          + ("" if same else " The paper's accuracies are McGill's, another dataset than this one: they are "
+                             "shown for reference, with no difference column."))
+    rep.table(["descriptor", "accuracy (ours)", "accuracy (paper, McGill)" if same else
+               "accuracy (paper, on McGill: another dataset)", *(["diff (points)"] if same else []),
+               f"p vs {NAMES.get(ref_name)}", "p (Holm)"], rows)
     rep.figure(plotting.confusion(ref_cv["confusion"], ref_cv["classes"],
                                   title=f"{NAMES.get(ref_name)} linear-SVM confusion on {svm_ds}"),
                "fig11_confusion.png", f"Figure 11: confusion matrix of the linear SVM on {NAMES.get(ref_name)} "

@@ -1,8 +1,18 @@
-"""Linear-SVM classification with repeated stratified cross-validation, and a paired t-test.
+"""Linear-SVM classification with repeated stratified cross-validation, and paired comparisons.
 
 As in the LESI paper (Section 4.3): a linear multi-class SVM, 10-fold cross-validation repeated 3
-times, mean accuracy; and a two-tailed paired t-test of two descriptors on one set of 10 folds (the
-same splits for both), to keep the folds independent.
+times, mean accuracy. Two descriptors are compared on the same folds by the corrected resampled
+t-test (Nadeau and Bengio 2003): the folds' training sets overlap, so their accuracy differences
+are not independent, and the plain paired t-test over them is overconfident (two descriptors at
+100% against one at 98-99% get p ~ 0.001 from ten folds). The variance of the mean difference is
+inflated by ``n_test / n_train``: ``t = mean(d) / sqrt((1/J + n_test/n_train) var(d))`` over the ``J``
+folds of all repeats, ``J - 1`` degrees of freedom. Several comparisons in one table are adjusted
+together by Holm's step-down method (:func:`holm`).
+
+References
+----------
+Nadeau, C., Bengio, Y. "Inference for the generalization error." Machine Learning 52, 239-281 (2003).
+Holm, S. "A simple sequentially rejective multiple test procedure." Scand. J. Statist. 6, 65-70 (1979).
 """
 
 from __future__ import annotations
@@ -12,7 +22,7 @@ import warnings
 import numpy as np
 from scipy import stats
 from sklearn.metrics import confusion_matrix
-from sklearn.model_selection import RepeatedStratifiedKFold, StratifiedKFold
+from sklearn.model_selection import RepeatedStratifiedKFold
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC
@@ -65,25 +75,60 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
     }
 
 
-def paired_ttest(X1, X2, y, *, n_splits: int = 10, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
-    """Two-tailed paired t-test of two feature matrices (same shapes, same order) on one set of folds.
+def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True,
+                 C: float = 1.0) -> dict:
+    """Two-tailed corrected resampled t-test of two feature matrices (same shapes, same order) on one
+    set of repeated stratified folds (Nadeau and Bengio 2003; see the module docstring).
 
-    Returns ``t``, ``p``, and both per-fold accuracy lists. A ``p`` of NaN means the two accuracy
-    vectors are identical on every fold (the test is undefined).
+    Returns
+    -------
+    dict with ``t``, ``p``, ``mean_difference`` (accuracy of ``X1`` minus that of ``X2``), both
+    per-fold accuracy lists (repeat-major), ``n_splits``, ``n_repeats`` and ``test``. A ``p`` of NaN
+    means the two accuracy vectors are identical on every fold (the test is undefined).
     """
     X1, X2, y = np.asarray(X1, float), np.asarray(X2, float), np.asarray(y)
     if len(X1) != len(X2) or len(X1) != len(y):
         raise SpecdescError("paired t-test needs both descriptors on the same shapes")
     _check(X1, y, n_splits)
+    cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
     with warnings.catch_warnings():  # a class smaller than n_splits is fine: its shapes spread over fewer folds
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
-        splits = list(StratifiedKFold(n_splits=n_splits, shuffle=True, random_state=seed).split(X1, y))
+        splits = list(cv.split(X1, y))
         a1, _, _ = _fold_accuracies(X1, y, splits, scale, C)
         a2, _, _ = _fold_accuracies(X2, y, splits, scale, C)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        res = stats.ttest_rel(a1, a2)
-    return {"t": float(res.statistic), "p": float(res.pvalue), "accuracies_a": a1.tolist(),
-            "accuracies_b": a2.tolist(), "n_splits": n_splits}
+    n_test = float(np.mean([len(te) for _, te in splits]))
+    t, p = corrected_resampled_t(a1 - a2, n_test / (len(y) - n_test))
+    return {"t": t, "p": p, "mean_difference": float(np.mean(a1 - a2)), "accuracies_a": a1.tolist(),
+            "accuracies_b": a2.tolist(), "n_splits": n_splits, "n_repeats": n_repeats,
+            "test": "corrected resampled t-test (Nadeau and Bengio 2003)"}
+
+
+def corrected_resampled_t(d, test_over_train: float) -> tuple[float, float]:
+    """(t, two-sided p) of the per-fold differences ``d`` by Nadeau and Bengio's corrected resampled
+    t-test: ``t = mean(d) / sqrt((1/J + test_over_train) var(d))`` with ``J - 1`` degrees of freedom.
+    NaN, NaN when the differences do not vary (equal on every fold)."""
+    d = np.asarray(d, dtype=np.float64)
+    J = len(d)
+    var = float(np.var(d, ddof=1)) if J > 1 else 0.0
+    if not var > 0:
+        return float("nan"), float("nan")
+    t = float(np.mean(d) / np.sqrt((1.0 / J + test_over_train) * var))
+    return t, float(2 * stats.t.sf(abs(t), J - 1))
+
+
+def holm(pvalues) -> list[float]:
+    """Holm's step-down adjusted p-values, in the order given (NaN stays NaN and is not counted):
+    the i-th smallest of m is multiplied by ``m - i + 1``, made monotone, capped at 1."""
+    p = np.asarray(pvalues, dtype=np.float64)
+    out = np.full(len(p), np.nan)
+    ok = np.flatnonzero(np.isfinite(p))
+    m = len(ok)
+    order = ok[np.argsort(p[ok], kind="stable")]
+    running = 0.0
+    for i, j in enumerate(order):
+        running = max(running, min(1.0, (m - i) * p[j]))
+        out[j] = running
+    return out.tolist()
 
 
 def _check(X, y, n_splits):

@@ -23,14 +23,27 @@ METRICS = (*SCIPY, "chi2", "wesd", "nwesd")
 WESD_P = 2.0
 
 
-def check_distance(metric: str) -> str:
-    """``metric`` if it is a known distance, else an error listing them (with the closest)."""
+#: the distances between spectra, which need positive eigenvalues
+SPECTRAL = ("wesd", "nwesd")
+
+
+def check_distance(metric: str, *, eigenvalues: bool | None = None, what: str = "the descriptor") -> str:
+    """``metric`` if it is a known distance, else an error listing them (with the closest).
+
+    ``eigenvalues=False`` says that the features to be compared are not positive eigenvalues
+    (:meth:`specdesc.Descriptor.values_are_eigenvalues`): a spectral distance is then refused
+    before any work, naming ``what``.
+    """
     if metric not in METRICS:
         import difflib
 
         close = difflib.get_close_matches(str(metric), list(METRICS), n=1)
         raise SpecdescError(f"unknown distance {metric!r}; choose one of euclidean, l1, cosine, chi2, wesd, nwesd"
                             + (f". Did you mean {close[0]!r}?" if close else ""))
+    if metric in SPECTRAL and eigenvalues is False:
+        raise SpecdescError(f"{metric} is a distance between spectra (positive eigenvalues); {what}'s values are not "
+                            f"eigenvalues (a log-normalized spectrum starts at 0; LESI, LLE and the diffusion map "
+                            f"give their eigenvalues with normalize=false): choose another distance")
     return metric
 
 

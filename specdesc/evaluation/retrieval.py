@@ -17,7 +17,12 @@ index), and with ``r = class size - 1``:
   recall or beyond (interpolated), and the curve is its mean over the queries.
 
 Each is averaged over all queries. Shapes alone in their class (``r = 0``) have nothing to
-retrieve; they are left out of the averages, and the count is reported.
+retrieve; they are left out of the averages, and the count is reported. A dataset of one class
+scores 1 everywhere by construction: that is warned about and recorded (``warnings``).
+
+Each average comes with a bootstrap confidence interval over the queries (``ci``: the 2.5% and
+97.5% quantiles of the mean over :data:`BOOTSTRAP` resamples of the queries, seeded), which says
+how far a difference between two descriptors on one dataset can be read.
 
 :func:`cross_retrieval_metrics` scores queries against a separate database (point clouds against
 meshes, transformed shapes against clean ones): nothing is excluded, ``r`` is the number of
@@ -27,10 +32,17 @@ shape is the query's own.
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 
 from ..errors import SpecdescError
 from .distances import pairwise_distances
+
+log = logging.getLogger(__name__)
+
+#: bootstrap resamples of the queries for the confidence intervals
+BOOTSTRAP = 1000
 
 METRIC_NAMES = ("NN", "FT", "ST", "E", "DCG")
 #: the recall levels of the precision-recall curve
@@ -55,6 +67,11 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
         raise SpecdescError("distance matrix has non-finite entries")
     _, lab = np.unique(labels, return_inverse=True)
     sizes = np.bincount(lab)
+    warn = []
+    if len(sizes) == 1:
+        warn.append(f"all {n} shapes are of one class ({labels[0]!r}): every result is relevant, so every score is 1 "
+                    f"by construction and says nothing of the descriptor")
+        log.warning("%s", warn[-1])
     per = _empty()
     m_e = min(e_count, n - 1)
     for q in range(n):
@@ -65,7 +82,11 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
         order = others[np.argsort(D[q, others], kind="stable")]
         _score((lab[order] == lab[q]).astype(np.float64), r, m_e, per)
         per["_class"].append(labels[q])
-    return _averages(per)
+    out = _averages(per)
+    out["n_classes"] = int(len(sizes))
+    if warn:
+        out["warnings"] = warn
+    return out
 
 
 def cross_retrieval_metrics(D: np.ndarray, query_labels, db_labels, *, own=None,
@@ -142,12 +163,26 @@ def _averages(per: dict) -> dict:
         raise SpecdescError("every class has a single shape: nothing to retrieve")
     out = {k: float(np.mean(per[k])) for k in (*METRIC_NAMES, "mAP")}
     out["n_queries"] = len(per["NN"])
+    out["ci"] = {k: bootstrap_ci(per[k]) for k in (*METRIC_NAMES, "mAP")}
     out["pr"] = [float(x) for x in np.mean(per["pr"], axis=0)]
     cls = np.asarray(per["_class"])
     out["per_class"] = {str(c): {"NN": float(np.mean(np.asarray(per["NN"])[cls == c])),
                                  "FT": float(np.mean(np.asarray(per["FT"])[cls == c])), "n": int((cls == c).sum())}
                         for c in dict.fromkeys(per["_class"])}
     return out
+
+
+def bootstrap_ci(values, *, level: float = 0.95, n_boot: int = BOOTSTRAP, seed: int = 0) -> list[float]:
+    """``[low, high]``: the percentile bootstrap interval of the mean of ``values`` (per-query
+    scores), from ``n_boot`` resamples with replacement (seeded, so a report is repeatable)."""
+    v = np.asarray(values, dtype=np.float64)
+    if len(v) < 2:
+        return [float(v.mean()), float(v.mean())] if len(v) else [float("nan")] * 2
+    rng = np.random.default_rng(seed)
+    means = v[rng.integers(0, len(v), size=(n_boot, len(v)))].mean(axis=1)
+    a = (1 - level) / 2
+    lo, hi = np.quantile(means, [a, 1 - a])
+    return [float(lo), float(hi)]
 
 
 def evaluate_retrieval(X: np.ndarray, labels, distance: str = "euclidean") -> tuple[dict[str, float], np.ndarray]:

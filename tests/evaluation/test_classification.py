@@ -39,10 +39,12 @@ def test_paired_ttest_uses_the_same_folds():
     assert same["accuracies_a"] == same["accuracies_b"] and np.isnan(same["p"])
     noise = np.random.default_rng(5).normal(size=X.shape) * 5
     r = paired_ttest(X, X + noise, y)
-    assert len(r["accuracies_a"]) == 10 and r["p"] < 0.05 and r["t"] > 0
-    from scipy import stats
+    assert len(r["accuracies_a"]) == 30 and r["p"] < 0.05 and r["t"] > 0  # 3 x 10 folds, the same for both
+    assert r["accuracies_a"] == cross_validate(X, y)["fold_accuracies"]  # the folds cross_validate reports
+    from specdesc.evaluation import corrected_resampled_t
 
-    assert r["p"] == pytest.approx(stats.ttest_rel(r["accuracies_a"], r["accuracies_b"]).pvalue)
+    d = np.subtract(r["accuracies_a"], r["accuracies_b"])
+    assert (r["t"], r["p"]) == pytest.approx(corrected_resampled_t(d, 6 / 54))  # 60 shapes: 6 test, 54 train
 
 
 def test_errors():
@@ -51,3 +53,39 @@ def test_errors():
         cross_validate(X, y)
     with pytest.raises(SpecdescError, match="two classes"):
         cross_validate(X, np.zeros(len(X)))
+
+
+def test_the_corrected_resampled_t_test_by_hand():
+    """Nadeau and Bengio: t = mean(d) / sqrt((1/J + n_test/n_train) var(d)), J - 1 degrees of freedom."""
+    from scipy import stats
+
+    from specdesc.evaluation import corrected_resampled_t
+
+    d = np.array([0.0, 0.1, 0.0, 0.1, 0.05, 0.0, 0.1, 0.0, 0.05, 0.1])  # mean 0.05, var (ddof 1) 0.0020
+    t, p = corrected_resampled_t(d, 1 / 9)
+    assert t == pytest.approx(0.05 / np.sqrt((0.1 + 1 / 9) * np.var(d, ddof=1)))
+    assert p == pytest.approx(2 * stats.t.sf(t, 9))
+    t_plain = stats.ttest_1samp(d, 0).statistic  # the uncorrected paired test: larger t, smaller p
+    assert t < t_plain and p > stats.ttest_1samp(d, 0).pvalue
+    assert np.isnan(corrected_resampled_t(np.zeros(10), 1 / 9)[1])  # identical on every fold: undefined
+
+
+def test_perfect_against_near_perfect_is_no_longer_p_0_001():
+    """The trial's finding: every descriptor at 100% got p = 0.00121 against the reference."""
+    X, y = blobs(sep=6.0, n=20)
+    noisy = X + np.random.default_rng(1).normal(size=X.shape) * 6.0
+    r = paired_ttest(X, noisy, y, n_splits=5, n_repeats=3)
+    assert len(r["accuracies_a"]) == 15 and r["test"].startswith("corrected resampled")
+    assert np.mean(r["accuracies_a"]) > np.mean(r["accuracies_b"])
+    from scipy import stats
+
+    plain = stats.ttest_rel(r["accuracies_a"], r["accuracies_b"]).pvalue
+    assert r["p"] > plain  # the correction widens the variance
+
+
+def test_holm_by_hand():
+    from specdesc.evaluation import holm
+
+    # sorted 0.01, 0.02, 0.04 of m = 3: 0.03, 0.04, 0.04 (monotone); NaN is not counted
+    assert holm([0.04, 0.01, float("nan"), 0.02]) == pytest.approx([0.04, 0.03, float("nan"), 0.04], nan_ok=True)
+    assert holm([0.9, 0.8]) == [1.0, 1.0]

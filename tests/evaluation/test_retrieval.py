@@ -100,3 +100,26 @@ def test_chi2_and_wesd_by_hand():
         pairwise_distances(np.array([[0.0, 1.0], [1.0, 2.0]]), "wesd")
     with pytest.raises(SpecdescError, match="chi2 distance is for non-negative histograms"):
         pairwise_distances(-h, "chi2")
+
+
+def test_a_single_class_is_warned_about(caplog):
+    """Issue 22, finding 18: one class scored perfect retrieval without a word."""
+    X = np.arange(8, dtype=float)[:, None]
+    with caplog.at_level("WARNING"):
+        m = retrieval_metrics(np.abs(X - X.T), ["a"] * 8)
+    assert m["NN"] == 1.0 and m["n_classes"] == 1
+    assert "one class" in caplog.text and "by construction" in m["warnings"][0]
+    assert "warnings" not in retrieval_metrics(np.abs(X - X.T), list("aaaabbbb"))
+
+
+def test_bootstrap_intervals_over_queries():
+    from specdesc.evaluation.retrieval import bootstrap_ci
+
+    assert bootstrap_ci([0.5] * 10) == [0.5, 0.5]
+    lo, hi = bootstrap_ci([0.0] * 50 + [1.0] * 50)
+    # the mean of 100 Bernoulli(1/2): standard error 0.05, so about 0.5 -+ 0.098
+    assert 0.38 < lo < 0.43 and 0.57 < hi < 0.62
+    X = np.random.default_rng(0).normal(size=(20, 3))
+    m = retrieval_metrics(np.linalg.norm(X[:, None] - X[None], axis=2), list("ab") * 10)
+    for k in ("NN", "FT", "mAP"):
+        assert m["ci"][k][0] <= m[k] <= m["ci"][k][1]
