@@ -3,6 +3,8 @@
 Thin on purpose: the work is in ``experiments/``; the library (``specdesc``) knows nothing of Hydra.
 """
 
+import sys
+
 import hydra
 from omegaconf import DictConfig
 
@@ -15,4 +17,16 @@ def main(cfg: DictConfig):
 
 
 if __name__ == "__main__":
-    main()
+    from experiments.plugins import load_plugins, register_nodes
+    from specdesc import SpecdescError
+
+    try:  # plugins=[module, ...] are imported before composition, so that what they register is selectable
+        load_plugins(sys.argv[1:])
+        register_nodes()
+    except SpecdescError as exc:
+        sys.exit(f"error: {exc}")
+    try:
+        main()
+    except KeyboardInterrupt:  # Ctrl-C: what is cached stays cached; no traceback
+        print("specdesc: interrupted", file=sys.stderr)
+        sys.exit(130)

@@ -12,6 +12,9 @@ defaults:
   - paths: default
   - experiment: null          # presets: experiment=paper, experiment=paper_quick
 
+plugins: []                  # modules imported first (plugins=[my_descriptors]): their descriptors, operators,
+                             # datasets and transformations are selectable without a yaml
+
 hydra:
   run:
     dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
@@ -20,3 +23,6 @@ hydra:
     subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
   job:
     chdir: false
+  callbacks:
+    sweep_summary:           # a multirun with failed jobs lists them and exits non-zero
+      _target_: experiments.runner.SweepSummary

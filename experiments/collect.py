@@ -4,6 +4,10 @@
 
 Reads every ``metrics.json`` (and ``error.json`` of failed jobs) below the folder and writes
 ``results.md`` and ``results.csv`` there (or in ``--out``), one row per run, and prints the Markdown.
+Every key a sweep overrode with more than one value (``descriptor.params.n_eigs=10,33``,
+``task.distance=euclidean,wesd``) gets a column, read from each job's ``.hydra/overrides.yaml``,
+so that no two rows look alike; keys overridden with one value for every run are listed above the
+table; the last column is each run's directory.
 """
 
 from __future__ import annotations
@@ -18,13 +22,38 @@ RETRIEVAL = ["NN", "FT", "ST", "E", "DCG", "mAP"]
 CLASSIFICATION = ["accuracy_mean", "accuracy_std"]
 
 
+def overrides_of(run_dir: Path) -> dict[str, str]:
+    """``key -> value`` of the overrides Hydra recorded for a job (``.hydra/overrides.yaml``), else {}."""
+    f = run_dir / ".hydra" / "overrides.yaml"
+    if not f.is_file():
+        return {}
+    import yaml
+
+    out = {}
+    for item in yaml.safe_load(f.read_text()) or []:
+        key, _, value = str(item).partition("=")
+        out[key.lstrip("+~")] = value
+    return out
+
+
 def gather(root: Path) -> list[dict]:
     rows = []
     for p in sorted(root.rglob("metrics.json")) + sorted(root.rglob("error.json")):
         m = json.loads(p.read_text())
         m["run_dir"] = str(p.parent.relative_to(root)) if p.parent != root else "."
+        m["_overrides"] = overrides_of(p.parent)
         rows.append(m)
     return rows
+
+
+def swept(rows: list[dict]) -> tuple[list[str], dict[str, str]]:
+    """The override keys whose values differ between runs (columns), and those set to one value in
+    every run (a note)."""
+    keys = list(dict.fromkeys(k for r in rows for k in r.get("_overrides", {})))
+    varying = [k for k in keys if len({r.get("_overrides", {}).get(k, "") for r in rows}) > 1]
+    fixed = {k: rows[0]["_overrides"][k] for k in keys if k not in varying
+             and all(k in r.get("_overrides", {}) for r in rows)}
+    return varying, fixed
 
 
 def _fmt(v, key):
@@ -52,15 +81,19 @@ def table(rows: list[dict]) -> tuple[list[str], list[list[str]]]:
         seen.setdefault(r.get("operator"), set()).add(_fmt(r.get("operator_params"), "operator_params"))
     if any(len(v) > 1 for v in seen.values()):
         cols.append("operator_params")
+    varying, _ = swept(rows)
+    over = [k for k in varying if k not in cols]  # a swept group (descriptor=...) is a column already
+    cols += over
     cols += (RETRIEVAL if has_r else []) + (CLASSIFICATION if has_c else [])
     if any("ttest" in r for r in rows):
         cols += ["t-test vs", "p"]
-    cols += ["n_shapes", "n_failed", "wall_time_s", "error"]
+    cols += ["n_shapes", "n_failed", "wall_time_s", "error", "run_dir"]
     body = []
     order = ("task", "dataset", "descriptor", "operator")
     for r in sorted(rows, key=lambda r: tuple(str(r.get(k) or "") for k in order)):
         tt = r.get("ttest") or {}
-        vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", "")}
+        vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", ""),
+                **{k: r.get("_overrides", {}).get(k, "") for k in over}}
         body.append([_fmt(vals.get(c, ""), c) for c in cols])
     return cols, body
 
@@ -84,7 +117,10 @@ def main(argv=None) -> int:
     cols, body = table(rows)
     out = Path(args.out) if args.out else root
     out.mkdir(parents=True, exist_ok=True)
+    _, fixed = swept(rows)
     md = markdown(cols, body)
+    if fixed:
+        md = "Every run: " + ", ".join(f"`{k}={v}`" for k, v in fixed.items()) + "\n\n" + md
     (out / "results.md").write_text(md)
     with open(out / "results.csv", "w", newline="") as fh:
         w = csv.writer(fh)

@@ -27,7 +27,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from specdesc import build_descriptor, plotting
-from specdesc.evaluation import METRIC_NAMES
+from specdesc.evaluation import METRIC_NAMES, check_distance
 
 from .common import compute, descriptor_for, represent
 from .paper import NAMES
@@ -59,7 +59,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     reps = {n: cloud_rep(task, n) for n in sizes}
     for rp in (MESH, *reps.values()):
         for n in names:
-            descriptor_for(n, rp).request()  # bad parameters fail before any work
+            d = descriptor_for(n, rp)
+            d.request()  # bad parameters fail before any work
+            check_distance(task.distance, eigenvalues=d.values_are_eigenvalues(), what=n)
     results: dict = {"task": "pointclouds", "method": task.method, "seed": int(task.seed), "datasets": {},
                      "knn_sweep": {}, "notes": []}
     datasets = report_datasets(cfg, results, "point-cloud report")

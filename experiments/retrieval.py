@@ -81,6 +81,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     ds = represent(cfg, base, rep)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)
+    check_distance(cfg.task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
     fs = compute(cfg, {label: d}, dataset=ds)[label]
     write_features(fs, outdir)
     metrics = {**run_info("retrieval", label, d, cfg.dataset.name, rep), "distance": cfg.task.distance}

@@ -33,6 +33,7 @@ from .common import (
     represent,
     representation_cfg,
     run_info,
+    write_features,
     write_json,
 )
 from .retrieval import draw, evaluate, evaluate_cross, scores
@@ -114,6 +115,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     base = dataset_from_cfg(cfg)
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor)
+    check_distance(cfg.task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
     results = {**run_info("robustness", label, d, cfg.dataset.name, representation_cfg(cfg)), "perturbation": cfg.perturbation.name,
                "settings": {}}
     lines = []
@@ -122,6 +124,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     scale = within_class_scale(clean, cfg.task.distance) if clean.n_shapes >= 2 else None
     for tag, feats in swept.items():
         fs = feats[label]
+        write_features(fs, outdir, "features" if tag == "clean" else f"features_{slug(tag)}")
         entry, D = evaluate(fs, cfg.task.distance)
         entry["failures"] = [f.as_row() for f in fs.failures]
         if tag != "clean" and scale is not None:

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import ast
+import csv
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -13,9 +16,15 @@ from .registry import describe_parameters
 
 
 def _parse_value(s: str):
+    """A ``-p`` value: JSON (``true``, ``50``, ``{"t": 1}``), else a Python literal (``False``,
+    ``None``, ``(0.1, 0.9)``), else the string itself. The descriptor checks its type."""
     try:
         return json.loads(s)
     except json.JSONDecodeError:
+        pass
+    try:
+        return ast.literal_eval(s)
+    except (ValueError, SyntaxError):
         return s
 
 
@@ -47,8 +56,20 @@ def cmd_list(args) -> int:
     return 0
 
 
+def _describe_file(path: str, d, cache: bool):
+    """(path, vector) or (path, error message) for one file; never raises for a bad file."""
+    try:
+        return path, describe_many(path, [d], cache=cache)[d.name]
+    except SpecdescError as exc:
+        return path, str(exc)
+    except Exception as exc:  # not an input fault we know: still one line, and the other files go on
+        return path, f"{path}: unexpected {type(exc).__name__}: {exc}"
+
+
 def cmd_describe(args) -> int:
-    """One descriptor of each file: its values (one file), or ``path<TAB>values`` rows (several).
+    """One descriptor of each file: its values (one file), or ``path<TAB>values`` rows (several), or
+    a table written to ``--out`` (``.csv``: a ``file`` column and one per value; ``.npy``: the
+    matrix of the files described, in the order given; ``.npz``: the matrix and the file names).
 
     A file that cannot be described is reported on stderr with the fault; the others are still
     described, and the exit status is 2 if any failed.
@@ -59,21 +80,57 @@ def cmd_describe(args) -> int:
     params = dict(kv.split("=", 1) for kv in args.param)
     d = build_descriptor(args.descriptor, **{k: _parse_value(v) for k, v in params.items()})
     d.request()  # bad parameters fail once, before any file is read
-    failed = 0
-    for path in args.paths:
-        try:
-            x = describe_many(path, [d], cache=not args.no_cache)[d.name]
-        except SpecdescError as exc:
-            print(f"specdesc: error: {exc}", file=sys.stderr)
+    out = Path(args.out) if args.out else None
+    if out is not None and out.suffix.lower() not in OUT_FORMATS:
+        raise SpecdescError(f"--out takes a .csv, .npy or .npz file, got {out.name!r}")
+    if out is not None and not out.parent.is_dir():
+        raise SpecdescError(f"--out: the folder {out.parent} does not exist")
+    if args.jobs == 0 or args.jobs < -1:
+        raise SpecdescError(f"--jobs takes a number of processes (1, 2, ...; -1 for one per core), got {args.jobs}")
+    cache = not args.no_cache
+    if args.jobs != 1 and len(args.paths) > 1:
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=args.jobs)(delayed(_describe_file)(p, d, cache) for p in args.paths)
+    else:
+        results = (_describe_file(p, d, cache) for p in args.paths)
+    rows, failed = [], 0
+    for path, x in results:
+        if isinstance(x, str):
+            print(f"specdesc: error: {x}", file=sys.stderr)
             failed += 1
             continue
-        row = np.array2string(x, separator=" ", max_line_width=1 << 30, formatter={"float_kind": "{:.10g}".format})
-        print(row.strip("[]").strip() if len(args.paths) == 1 else f"{path}\t{row.strip('[]').strip()}")
+        rows.append((path, x))
+        if out is None:
+            row = np.array2string(x, separator=" ", max_line_width=1 << 30, formatter={"float_kind": "{:.10g}".format})
+            print(row.strip("[]").strip() if len(args.paths) == 1 else f"{path}\t{row.strip('[]').strip()}")
+    if out is not None:
+        _write_rows(out, rows)
+        print(f"specdesc: {len(rows)} of {len(args.paths)} files described ({d.name}) -> {out}", file=sys.stderr)
     return 2 if failed else 0
 
 
+#: what ``describe --out`` writes
+OUT_FORMATS = (".csv", ".npy", ".npz")
+
+
+def _write_rows(out: Path, rows: list) -> None:
+    X = np.vstack([x for _, x in rows]) if rows else np.zeros((0, 0))
+    names = np.array([p for p, _ in rows])
+    if out.suffix.lower() == ".npy":
+        np.save(out, X)
+    elif out.suffix.lower() == ".npz":
+        np.savez(out, X=X, names=names)
+    else:
+        with open(out, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["file", *[f"x{i}" for i in range(X.shape[1] if rows else 0)]])
+            for p, x in rows:
+                w.writerow([p, *[f"{v:.17g}" for v in x]])
+
+
 def cmd_demo(args) -> int:
-    """Compute and print the five paper descriptors of one generated mesh."""
+    """Compute and print every registered descriptor of one generated mesh."""
     from .mesh.shapes import blob
 
     mesh = blob(4, seed=args.seed)
@@ -96,8 +153,11 @@ def main(argv=None) -> int:
                    help="descriptor parameter NAME=VALUE (repeatable), e.g. -p n_eigs=50 -p operator=robust; "
                         "the operator's parameters as JSON: -p 'operator_params={\"n_neighbors\": 6}'")
     p.add_argument("--no-cache", action="store_true", help="do not read or write the spectrum cache")
+    p.add_argument("-o", "--out", metavar="FILE", help="write the descriptors to FILE (.csv: a file column and one "
+                                                        "per value; .npy: the matrix; .npz: matrix and file names)")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes for several files (-1: one per core)")
     p.set_defaults(func=cmd_describe)
-    p = sub.add_parser("demo", help="the five paper descriptors of one generated mesh")
+    p = sub.add_parser("demo", help="every registered descriptor of one generated mesh")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_demo)
     args = ap.parse_args(argv)

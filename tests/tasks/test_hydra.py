@@ -81,7 +81,8 @@ def test_multirun_collect_and_failed_job_isolation(tmp_path):
     cmd = [sys.executable, "run.py", "-m", "descriptor=lesi,shapedna", "dataset.params.n_classes=3,9",
            *tiny, "task.figures=false", f"hydra.sweep.dir={sweep}", f"paths.output={tmp_path}"]
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.returncode == 2, r.stderr[-2000:]  # some jobs failed: the sweep says so (all failed: 1)
+    assert "2 of 4 jobs failed:" in r.stderr and "Traceback" not in r.stderr, r.stderr[-2000:]
     errors = sorted(sweep.rglob("error.json"))
     assert len(errors) == 2 and "n_classes must be 1..8" in json.loads(errors[0].read_text())["error"]
     c = subprocess.run([sys.executable, "-m", "experiments.collect", str(sweep)], cwd=ROOT, capture_output=True,
@@ -184,3 +185,98 @@ def test_a_folder_or_mcgill_without_root_names_the_override():
             dataset_from_cfg(cfg_with([f"dataset={name}"]))
         msg = str(ei.value)
         assert "dataset.params.root=" in msg and not msg.startswith("???") and "dataset.root=" not in msg
+
+
+def test_a_sweep_whose_jobs_all_fail_says_so_in_one_line_each_and_exits_non_zero(tmp_path):
+    """Issue 22, finding 5: such a sweep exited 0, with a whole traceback for a config error."""
+    sweep = tmp_path / "sweep"
+    r = subprocess.run([sys.executable, "run.py", "-m", "descriptor=lesi,shapedna", "descriptor.params.n_eigs=-1",
+                        *TINY, f"hydra.sweep.dir={sweep}", f"paths.output={tmp_path}"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 1, r.stderr[-2000:]
+    assert "Traceback" not in r.stderr and "2 of 2 jobs failed:" in r.stderr
+    assert r.stderr.count("n_eigs must be an integer >= 1, got -1") >= 2
+
+
+def test_collect_puts_every_swept_key_in_a_column(tmp_path):
+    """Issue 22: a sweep over n_eigs x distance gave four identical-looking rows."""
+    sweep = tmp_path / "sweep"
+    cmd = [sys.executable, "run.py", "-m", "descriptor=shapedna", "descriptor.params.n_eigs=5,10",
+           "task.distance=euclidean,wesd", *TINY, "task.figures=false", f"hydra.sweep.dir={sweep}",
+           f"paths.output={tmp_path}"]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    c = subprocess.run([sys.executable, "-m", "experiments.collect", str(sweep)], cwd=ROOT, capture_output=True,
+                       text=True, check=True)
+    lines = c.stdout.splitlines()
+    head = next(ln for ln in lines if ln.startswith("| task"))
+    cols = [x.strip() for x in head.strip("|").split("|")]
+    assert "descriptor.params.n_eigs" in cols and "task.distance" in cols and cols[-1] == "run_dir"
+    rows = [ln for ln in lines if ln.startswith("| retrieval")]
+    assert len(rows) == 4 and len(set(rows)) == 4
+    keyed = {tuple(x.strip() for x in (row.strip("|").split("|")[cols.index("descriptor.params.n_eigs")],
+                                       row.strip("|").split("|")[cols.index("task.distance")])) for row in rows}
+    assert keyed == {("5", "euclidean"), ("5", "wesd"), ("10", "euclidean"), ("10", "wesd")}
+    assert "Every run: " in c.stdout and "dataset.params.n_classes=3" in c.stdout
+
+
+def test_a_plugin_module_is_selectable_without_a_yaml(tmp_path):
+    """Issue 22: a plugin had to be packaged with an entry point before run.py could use it."""
+    (tmp_path / "my_plugin.py").write_text(
+        "from specdesc import Descriptor, register_descriptor\n\n"
+        "@register_descriptor('first_two')\n"
+        "class FirstTwo(Descriptor):\n"
+        "    n_eigs: int = 2\n\n"
+        "    def compute(self, spectrum):\n"
+        "        return spectrum.nonzero(self.n_eigs).copy()\n")
+    r = subprocess.run([sys.executable, str(ROOT / "run.py"), "plugins=[my_plugin]", "descriptor=first_two",
+                        "descriptor.operator=graph", *TINY, "task.figures=false", f"paths.output={tmp_path / 'out'}"],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    (m,) = (tmp_path / "out").rglob("metrics.json")
+    saved = json.loads(m.read_text())
+    assert saved["descriptor"] == "first_two" and saved["operator"] == "graph" and saved["n_shapes"] == 12
+    r = subprocess.run([sys.executable, str(ROOT / "run.py"), "plugins=[no_such_module]"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and "plugin module 'no_such_module' could not be imported" in r.stderr
+
+
+def test_late_checks_fail_before_any_work(tmp_path, monkeypatch):
+    """Issue 22, finding 15: representation.n_points=0 failed once per shape, wesd on LESI after every
+    descriptor was computed."""
+    import specdesc.compute
+
+    monkeypatch.setattr(specdesc.compute, "describe_shape", lambda *a, **k: pytest.fail("work was done"))
+    with pytest.raises(SpecdescError, match="n_points must be an integer >= 1 or null, got 0"):
+        run(cfg_with([*TINY, "representation=pointcloud", "representation.n_points=0"]), tmp_path)
+    with pytest.raises(SpecdescError, match="wesd is a distance between spectra .*lesi's values are not eigenvalues"):
+        run(cfg_with([*TINY, "task.distance=wesd"]), tmp_path)
+    with pytest.raises(SpecdescError, match="t must be a number > 0 or null, got -1"):
+        run(cfg_with([*TINY, "descriptor.operator_params.t=-1"]), tmp_path)
+    with pytest.raises(SpecdescError, match="n_jobs must be a number of worker processes"):
+        run(cfg_with([*TINY, "compute.n_jobs=0"]), tmp_path)
+
+
+def test_robustness_runs_write_their_features(tmp_path):
+    run(cfg_with([*TINY, "task=robustness", "perturbation=noise", "task.figures=false"]), tmp_path)
+    names = sorted(p.name for p in tmp_path.glob("features*.npz"))
+    assert names[0] == "features.npz" and len(names) == 4, names  # clean + three noise levels
+
+
+def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
+    """Issue 22: Ctrl-C printed a joblib traceback (and one per worker). SIGINT to the whole process group,
+    as a terminal sends it, at several moments: while the workers start, and while they compute."""
+    import os
+    import signal
+    import time
+
+    for delay in (2.5, 6.0):
+        p = subprocess.Popen([sys.executable, "run.py", "compute.cache=false", "compute.n_jobs=2",
+                              f"paths.output={tmp_path}"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, start_new_session=True)
+        time.sleep(delay)
+        if p.poll() is not None:
+            pytest.skip("the run ended before it could be interrupted")
+        os.killpg(p.pid, signal.SIGINT)
+        _, err = p.communicate(timeout=120)
+        assert p.returncode == 130 and "Traceback" not in err and "specdesc: interrupted" in err, err[-2000:]
