@@ -26,5 +26,9 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_michael.py
 
-clean-cache:
-	rm -rf $${SPECDESC_CACHE:-$$HOME/.cache/specdesc}/spectra
+# Everything specdesc cached: spectra, transformed meshes and point clouds, unpacked benchmark archives.
+clean-cache: $(STAMP)
+	@root=$$($(BIN)/python -c "from specdesc.store import cache_root; print(cache_root())"); \
+	  for d in spectra meshes data; do \
+	    if [ -d "$$root/$$d" ]; then echo "removing $$root/$$d ($$(du -sh "$$root/$$d" | cut -f1))"; rm -rf "$$root/$$d"; fi; \
+	  done

@@ -160,6 +160,30 @@ def _describe_in_worker(dataset, record, items, **kw) -> tuple[str, dict[str, An
     return name, out, rec.records
 
 
+@contextlib.contextmanager
+def _sigint_ignored():
+    """SIGINT ignored while the block runs (in the main thread; elsewhere a no-op)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def quiet_worker() -> None:
+    """A worker process ignores SIGINT: on Ctrl-C the parent stops the run and its workers, and says so
+    in one line, instead of every worker printing a KeyboardInterrupt traceback."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _failure(name: str, descriptor: str, stage: str, exc: BaseException) -> Failure:
     if isinstance(exc, SpecdescError):
         msg = str(exc)
@@ -220,8 +244,12 @@ def compute_features(
     for _, d in items:
         d.request()  # fail on bad parameters before any work
     records = dataset.records()
+    check_unique_names(dataset, records)
     if backend not in BACKENDS:
         raise SpecdescError(f"unknown compute backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if isinstance(n_jobs, bool) or not isinstance(n_jobs, (int, np.integer)) or n_jobs == 0:
+        raise SpecdescError(f"n_jobs must be a number of worker processes (1, 2, ...; -1 for one per core), got "
+                            f"{n_jobs!r} (Hydra: compute.n_jobs=2)")
     show = progress if progress is not None else len(records) > 20
     t0 = time.perf_counter()
     results: dict[str, dict[str, Any]] = {}
@@ -233,10 +261,12 @@ def compute_features(
         elif backend == "dask":
             done = _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, **kw)
         else:
-            from joblib import Parallel, delayed
+            from joblib import Parallel, delayed, parallel_config
 
-            par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
-            done = par(delayed(_describe_in_worker)(dataset, r, items, **kw) for r in records)
+            with parallel_config(backend="loky", initializer=quiet_worker):  # Ctrl-C is the parent's to handle
+                par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
+            with _sigint_ignored():  # workers spawned now inherit it, so none is interrupted while it starts
+                done = par(delayed(_describe_in_worker)(dataset, r, items, **kw) for r in records)
         for name, out, logged in done:
             for logger, level, msg in logged:  # what the worker logged, into this process's log
                 logging.getLogger(logger).log(level, "%s", msg)
@@ -247,16 +277,35 @@ def compute_features(
     return {label: _collect(label, d, records, results) for label, d in items}
 
 
+def check_unique_names(dataset, records) -> None:
+    """Refuse a dataset whose records share a name: rows, failures and cached results are matched
+    to shapes by name, so two shapes of one name would be mixed up."""
+    seen: dict[str, Any] = {}
+    for r in records:
+        if r.name in seen:
+            where = f" ({seen[r.name].path} and {r.path})" if r.path or seen[r.name].path else ""
+            raise SpecdescError(f"two shapes of dataset {dataset.name or type(dataset).__name__!r} are both named "
+                                f"{r.name!r}{where}: every shape needs a name of its own")
+        seen[r.name] = r
+
+
 def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
     """(name, result) of every record, computed on a Dask cluster, in completion order."""
     dist = require("distributed", "dask[distributed]", "compute backend 'dask'")
     Client, LocalCluster, as_completed = dist.Client, dist.LocalCluster, dist.as_completed
-    cluster = None
+    cluster, scratch = None, None
     if address:
         client = Client(address)
     else:
+        import tempfile
+
+        import dask
+
         workers = n_jobs if n_jobs and n_jobs > 0 else None
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        scratch = tempfile.TemporaryDirectory(prefix="specdesc-dask-")  # the cluster's spill space, removed after
+        with dask.config.set({"temporary-directory": scratch.name}):
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   local_directory=scratch.name)
         client = Client(cluster)
     try:
         ds = client.scatter(dataset, broadcast=True)
@@ -267,6 +316,8 @@ def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
         client.close()
         if cluster is not None:
             cluster.close()
+        if scratch is not None:
+            scratch.cleanup()
 
 
 def _collect(label: str, d: Descriptor, records, results) -> FeatureSet:

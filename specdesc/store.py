@@ -24,6 +24,9 @@ log = logging.getLogger(__name__)
 
 T = TypeVar("T")
 
+#: stores this process could not write to (warned about once)
+_UNWRITABLE: set[str] = set()
+
 
 def cache_root() -> Path:
     """``$SPECDESC_CACHE`` if set, else ``$XDG_CACHE_HOME/specdesc`` (default ``~/.cache/specdesc``)."""
@@ -65,7 +68,7 @@ class NpzStore:
         What an entry holds ("spectrum", "perturbed mesh"), for log messages.
     """
 
-    def __init__(self, root: str | os.PathLike, what: str = "cache entry"):
+    def __init__(self, root: str | os.PathLike, what: str = "cache"):
         self.root = Path(root)
         self.what = what
 
@@ -92,7 +95,7 @@ class NpzStore:
                 return reader(meta, z)
         except Exception as exc:  # corrupt, torn or foreign file: recompute
             if not quiet:
-                log.warning("ignoring unreadable %s %s (%s: %s)", self.what, p, type(exc).__name__,
+                log.warning("ignoring unreadable %s cache entry %s (%s: %s)", self.what, p, type(exc).__name__,
                             str(exc).splitlines()[0] if str(exc) else "")
             return None
 
@@ -105,7 +108,12 @@ class NpzStore:
         try:
             atomic_savez(self.path(key), meta=blob, **arrays)
         except OSError as exc:
-            log.warning("could not write the %s cache in %s: %s", self.what, self.root, exc)
+            if str(self.root) in _UNWRITABLE:  # said once per store and process, not once per entry
+                return
+            _UNWRITABLE.add(str(self.root))
+            log.warning("cannot write to the %s store %s (%s): the run goes on without caching them; set "
+                        "SPECDESC_CACHE (Hydra: paths.cache=...) to a writable folder", self.what, self.root,
+                        exc.strerror or exc)
 
     def clear(self) -> int:
         """Delete every entry; returns how many were removed."""

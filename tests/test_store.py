@@ -33,8 +33,33 @@ def test_write_failure_is_logged_not_raised(tmp_path, caplog):
     blocker.write_text("")
     s = NpzStore(blocker / "sub", "thing")  # a directory that cannot be made
     with caplog.at_level(logging.WARNING):
-        s.write(store_key(1, a=1), {}, data=np.zeros(2))
-    assert "could not write the thing cache" in caplog.text
+        for i in range(5):  # once per store, not once per entry (issue 22, finding 8)
+            s.write(store_key(1, a=i), {}, data=np.zeros(2))
+    assert caplog.text.count("cannot write to the thing store") == 1
+    assert "SPECDESC_CACHE" in caplog.text
+
+
+def test_an_unwritable_cache_gives_a_clear_error_for_a_benchmark_archive(tmp_path, monkeypatch):
+    """Issue 22, finding 8: a read-only cache gave a PermissionError traceback for a benchmark dataset."""
+    import tarfile
+
+    import pytest
+
+    from specdesc import SpecdescError
+    from specdesc.datasets import benchmark_dir
+
+    data = tmp_path / "data"
+    data.mkdir()
+    with tarfile.open(data / "toy.tar.xz", "w:xz") as tf:
+        src = tmp_path / "toy"
+        src.mkdir()
+        (src / "labels.csv").write_text("file,class\n")
+        tf.add(src, arcname="toy")
+    blocker = tmp_path / "cache"
+    blocker.write_text("")  # the cache root is a file: nothing can be made under it (as root, too)
+    monkeypatch.setenv("SPECDESC_CACHE", str(blocker))
+    with pytest.raises(SpecdescError, match="cannot unpack toy.tar.xz into the cache .* set SPECDESC_CACHE"):
+        benchmark_dir("toy", data)
 
 
 def test_spectra_and_perturbed_meshes_share_the_store_layout(tmp_path):

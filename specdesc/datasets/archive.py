@@ -53,8 +53,13 @@ def benchmark_dir(name: str, root: str | os.PathLike | None = None) -> Path:
     dest = dest_parent / name
     if dest.is_dir():
         return dest
-    dest_parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=dest_parent))
+    try:
+        dest_parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=dest_parent))
+    except OSError as exc:  # a read-only or full cache: say where and what to do
+        raise SpecdescError(f"benchmark {name!r}: cannot unpack {archive.name} into the cache {dest_parent} "
+                            f"({exc.strerror or exc}); set SPECDESC_CACHE (Hydra: paths.cache=...) to a writable "
+                            f"folder, or unpack the archive yourself and point the dataset's root at it") from None
     try:
         with tarfile.open(archive) as tf:
             try:

@@ -17,13 +17,16 @@ POISSON_POOL = 10
 POISSON_DENSITY = 0.7
 
 
-def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str = "uniform") -> PointCloud:
+def sample_points(mesh: Mesh | PointCloud, n: int | None = None, seed: int = 0,
+                  method: str = "uniform") -> PointCloud:
     """A point cloud of ``n`` points on the surface of ``mesh``, seeded and reproducible.
 
     Parameters
     ----------
-    mesh : Mesh
-        Polygons are fan-triangulated.
+    mesh : Mesh or PointCloud
+        Polygons are fan-triangulated. A point cloud has no surface to sample: it gives a seeded
+        random subset of ``n`` of its points (all of them for ``n=None`` or ``n`` at least its
+        size) for ``uniform`` and ``vertices``; ``poisson`` needs a mesh.
     n : int
         Number of points (``method="vertices"``: None keeps every vertex a face uses; a number
         below that keeps a seeded random subset of them).
@@ -55,6 +58,8 @@ def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str =
     if n is not None and (isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1):
         raise SpecdescError(f"the number of points must be a positive integer, got {n!r}", mesh.name)
     rng = np.random.default_rng(seed)
+    if isinstance(mesh, PointCloud):
+        return subsample(mesh, n, rng, method)
     if method == "vertices":
         out = _vertices(mesh, n, rng)
     elif n is None:
@@ -67,6 +72,17 @@ def sample_points(mesh: Mesh, n: int | None = None, seed: int = 0, method: str =
     # named for what it is, so that an error about the cloud does not seem to be about the mesh file
     what = "vertices" if method == "vertices" else f"{method} samples"
     return out.renamed(f"{mesh.name or 'mesh'} ({out.n_points} {what})")
+
+
+def subsample(cloud: PointCloud, n: int | None, rng: np.random.Generator, method: str = "uniform") -> PointCloud:
+    """A seeded random subset of ``n`` points of ``cloud`` (itself when ``n`` is None or not below
+    its size), for :func:`sample_points` of a point cloud."""
+    if method == "poisson":
+        raise SpecdescError("Poisson-disk sampling needs a mesh's surface; a point cloud takes method='uniform' "
+                            "(a random subset of its points)", cloud.name)
+    if n is None or n >= cloud.n_points:
+        return cloud
+    return cloud.select(np.sort(rng.choice(cloud.n_points, size=int(n), replace=False)))
 
 
 def _triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:

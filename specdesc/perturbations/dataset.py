@@ -34,7 +34,7 @@ class PerturbedDataset(Dataset):
         self.seed = int(seed)
         self.name = f"{base.name}+{perturbation}"
         root = None if cache is False or cache is None else (default_mesh_cache_dir() if cache is True else Path(cache))
-        self.store = None if root is None else NpzStore(root, "perturbed-mesh cache entry")
+        self.store = None if root is None else NpzStore(root, "perturbed-mesh")
         self._records = base.records()
 
     @property

@@ -42,7 +42,7 @@ class SpectrumCache:
 
     def __init__(self, root: str | os.PathLike | None = None):
         self.root = Path(root) if root is not None else default_cache_dir()
-        self._store = NpzStore(self.root, "spectrum cache entry")
+        self._store = NpzStore(self.root, "spectrum")
 
     def path(self, key: str) -> Path:
         return self._store.path(key)

@@ -130,3 +130,14 @@ def test_a_sampled_cloud_is_named_for_what_it_is(tmp_path):
         write_points(sample_points(m, 10), tmp_path / "missing" / "c.xyz")
     with pytest.raises(SpecdescError, match="the folder .*missing does not exist"):
         specdesc.write_mesh(m, tmp_path / "missing" / "m.off")
+
+
+def test_sampling_a_point_cloud_takes_a_subset_of_its_points():
+    """Issue 22, finding 10: sample_points(point_cloud, 50) raised AttributeError."""
+    cloud = sample_points(icosphere(3), 500, seed=0)
+    sub = sample_points(cloud, 50, seed=1)
+    assert sub.n_points == 50 and set(map(tuple, sub.points)) <= set(map(tuple, cloud.points))
+    assert sample_points(cloud, 5000) is cloud and sample_points(cloud, method="vertices") is cloud
+    np.testing.assert_array_equal(sample_points(cloud, 50, seed=1).points, sub.points)  # seeded
+    with pytest.raises(SpecdescError, match="Poisson-disk sampling needs a mesh's surface"):
+        sample_points(cloud, 50, method="poisson")
