@@ -11,9 +11,12 @@ Method
   (:func:`dense_wins`).
 * Larger ones use shift-invert with the shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below
   zero relative to the matrices' own scale, over a sparse Cholesky factorization of
-  ``A - sigma B``: CHOLMOD's supernodal factorization (the sksparse_minimal wheel) first, cholespy's
-  simplicial one (another wheel bundling CHOLMOD) next, scikit-sparse's CHOLMOD when it imports,
-  SuperLU as the last resort.
+  ``A - sigma B``: scikit-sparse's CHOLMOD where it is installed (supernodal, on the system's BLAS),
+  else cholespy's (the wheel LaPy uses too), SuperLU as the last resort. sksparse_minimal's
+  supernodal CHOLMOD is used only when asked for (``factorization="supernodal"``, or
+  ``SPECDESC_FACTORIZATION=supernodal``): it and cholespy register one compiled type under one name,
+  so loading it breaks cholespy, and LaPy's CHOLMOD path with it, for the rest of the process
+  (:func:`factorize`).
 * ``method="block"`` (the default when ``B`` is diagonal, i.e. a lumped mass): the symmetric
   operator ``S = B^1/2 (A - sigma B)^-1 B^1/2`` goes to the block Lanczos of
   :mod:`specdesc.spectrum.lanczos` (blocks of 8 columns, multi-right-hand-side solves,
@@ -37,6 +40,7 @@ Method
 from __future__ import annotations
 
 import logging
+import os
 import sys
 from dataclasses import dataclass
 
@@ -65,7 +69,9 @@ DENSE_MAX = 1200
 DENSE_PER_EIGENVALUE = 12
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
-FACTORIZATIONS = ("auto", "supernodal", "cholespy", "cholmod", "superlu")
+FACTORIZATIONS = ("auto", "cholmod", "cholespy", "supernodal", "superlu")
+#: what ``factorization="auto"`` means unless this environment variable names another
+FACTORIZATION_ENV = "SPECDESC_FACTORIZATION"
 METHODS = ("auto", "block", "arpack")
 #: block size of the block Lanczos
 BLOCK = 8
@@ -152,7 +158,9 @@ def eigensolve(
     check : bool, default False
         Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
         missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
-    factorization : {"auto", "supernodal", "cholespy", "cholmod", "superlu"}
+    factorization : {"auto", "cholmod", "cholespy", "supernodal", "superlu"}
+        ``auto``: ``$SPECDESC_FACTORIZATION`` when set, else scikit-sparse's CHOLMOD, cholespy,
+        SuperLU, the first that works (see :func:`factorize`).
     method : {"auto", "block", "arpack"}
         Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
     tol : float, default 0
@@ -179,8 +187,11 @@ def eigensolve(
         raise SpecdescError(f"A and B must be square and of one size, got {A.shape} and {B.shape}")
     if not 1 <= k <= n:
         raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; at most {n} exist")
+    if factorization == "auto":
+        factorization = os.environ.get(FACTORIZATION_ENV) or "auto"
     if factorization not in FACTORIZATIONS:
-        raise SpecdescError(f"unknown factorization {factorization!r}; choose one of {', '.join(FACTORIZATIONS)}")
+        raise SpecdescError(f"unknown factorization {factorization!r}; choose one of {', '.join(FACTORIZATIONS)}"
+                            + (f" (from ${FACTORIZATION_ENV})" if os.environ.get(FACTORIZATION_ENV) else ""))
     if method not in METHODS:
         raise SpecdescError(f"unknown eigensolver method {method!r}; choose one of {', '.join(METHODS)}")
     if n_zero is None:
@@ -405,32 +416,31 @@ def _arpack(A, B, m, vectors, sigma, solve, tol, info):
 def factorize(M: sp.csc_matrix, method: str = "auto"):
     """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
 
-    ``auto`` tries CHOLMOD's supernodal factorization (sksparse_minimal), then cholespy, then
-    scikit-sparse's CHOLMOD, then SuperLU. A Cholesky factor is accepted only when a test solve has a
-    small residual. Returns ``(solve, name)``.
+    ``auto`` tries scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built
+    against the system's SuiteSparse; supernodal on the system's BLAS), then cholespy, then SuperLU.
+    A Cholesky factor is accepted only when a test solve has a small residual. Returns
+    ``(solve, name)``.
 
-    sksparse_minimal and cholespy cannot both be loaded in one process (each registers a compiled type
-    named ``CholeskySolver``; the second import fails), so ``auto`` uses cholespy only where
-    sksparse_minimal is missing or failed, and asking for the other one after one of them was used
-    is an error that says so.
+    ``supernodal`` (sksparse_minimal's CHOLMOD, ``pip install specdesc[supernodal]``) only when asked
+    for: sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
+    second fails, and specdesc must not break cholespy for another library in the same process
+    (LaPy's ``use_cholmod=True``). Measured (benchmarks/README.md): the default cholespy costs
+    1.18x the supernodal solve time end to end at 41k and 164k vertices.
     """
-    order = {"auto": ["supernodal", "cholespy", "cholmod", "superlu"]}.get(method, [method])
+    order = {"auto": ["cholmod", "cholespy", "superlu"]}.get(method, [method])
     errors = []
     for name in order:
         if name == "cholmod" and not available("sksparse.cholmod"):
             if method == "cholmod":
-                raise SpecdescError("factorization 'cholmod' needs scikit-sparse: pip install scikit-sparse")
+                raise SpecdescError("factorization 'cholmod' needs scikit-sparse (built against SuiteSparse: "
+                                    "apt-get install libsuitesparse-dev; pip install 'scikit-sparse<0.5')")
             continue
         if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
-            continue  # its import would fail (and warn): the supernodal factorization was tried instead
-        if name == "supernodal" and not available("sksparse_minimal"):
-            if method == "supernodal":
-                if "cholespy" in sys.modules:
-                    raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy"))
-                raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install sksparse_minimal")
-            continue
+            continue  # the supernodal CHOLMOD was asked for earlier: cholespy can no longer load here
         try:
             solve = _FACTORIZERS[name](M)
+        except SpecdescError:
+            raise
         except Exception as exc:
             errors.append(f"{name}: {type(exc).__name__}: {exc}")
             continue
@@ -447,6 +457,8 @@ _CONFLICT = ("cholespy and sksparse_minimal cannot both be loaded in one process
 
 
 def _cholespy(M):
+    """cholespy's CHOLMOD (simplicial), given the matrix as CSR arrays of its own (as LaPy does: cholespy
+    copies CSR input, while it may reallocate CSC input it was handed)."""
     try:
         from cholespy import CholeskySolverD, MatrixType
     except ImportError as exc:
@@ -455,10 +467,10 @@ def _cholespy(M):
         raise
 
     n = M.shape[0]
-    M = M.tocsc()
+    M = sp.csr_matrix(M)
     M.sort_indices()
     fac = CholeskySolverD(n, M.indptr.astype(np.int32), M.indices.astype(np.int32),
-                          np.ascontiguousarray(M.data), MatrixType.CSC)
+                          np.array(M.data, dtype=np.float64), MatrixType.CSR)
 
     def solve(b):
         b = np.ascontiguousarray(b, dtype=np.float64)
@@ -469,9 +481,13 @@ def _cholespy(M):
     return solve
 
 
+_WARNED_SUPERNODAL = []
+
+
 def _supernodal(M):
     """CHOLMOD's supernodal factorization (sksparse_minimal's bundled CHOLMOD with its default
-    orderings, AMD or METIS), turned into a simplicial LL' factor for the solves.
+    orderings, AMD or METIS), turned into a simplicial LL' factor for the solves. Only on request:
+    loading it breaks cholespy in this process (see :func:`factorize`).
 
     Against cholespy's simplicial factorization (nested dissection), on the shifted cotangent problem of
     the 41k / 164k spheres: factor 0.32 / 2.2 s against 0.69 / 5.4 s; a block of 8 solved in 25 / 76-89 ms
@@ -479,12 +495,17 @@ def _supernodal(M):
     0.70-0.90 of cholespy's time on TOSCA meshes and spheres (michael0's graph problem 0.80, its cotangent
     one 0.90; the 164k sphere 0.70).
     """
+    if "cholespy" in sys.modules:
+        raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy"))
     try:
         from sksparse_minimal._cholespy_core import CholeskySolver
-    except ImportError as exc:
-        if "cholespy" in sys.modules:
-            raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy")) from exc
-        raise
+    except ImportError:
+        raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install 'specdesc[supernodal]' "
+                            "(it cannot share a process with cholespy, which LaPy uses)") from None
+    if not _WARNED_SUPERNODAL:
+        _WARNED_SUPERNODAL.append(True)
+        log.warning("factorization 'supernodal' loaded sksparse_minimal: cholespy, and LaPy's use_cholmod=True, "
+                    "cannot be imported in this process any more")
 
     M = M.tocsc()
     M.sort_indices()

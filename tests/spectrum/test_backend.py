@@ -9,7 +9,7 @@ from specdesc.errors import SpecdescError
 from specdesc.mesh.shapes import blob, icosphere
 from specdesc.operators import get_operator
 from specdesc.spectrum import backend
-from specdesc.spectrum.backend import SolveInfo, count_below, eigensolve
+from specdesc.spectrum.backend import SolveInfo, count_below, dense_wins, eigensolve
 
 
 def sphere_spectrum(n):
@@ -100,7 +100,7 @@ def test_dense_path_eigenpairs_are_b_orthonormal_for_diagonal_and_full_mass(mass
     assert np.abs(A @ v - (B @ v) * w).max() < 1e-9 * np.abs(A @ v).max()
 
 
-@pytest.mark.parametrize("factorization", ["supernodal", "superlu"])
+@pytest.mark.parametrize("factorization", ["cholespy", "superlu"])
 def test_factorizations_agree(factorization):
     A, B = get_operator("cotangent")(blob(4, seed=6))
     ref, _ = eigensolve(A, B, 20, factorization="superlu")
@@ -110,17 +110,20 @@ def test_factorizations_agree(factorization):
     np.testing.assert_allclose(w, ref, rtol=1e-10, atol=1e-12)
 
 
-def test_auto_factors_with_the_supernodal_cholmod():
+def test_auto_never_loads_the_supernodal_cholmod():
+    """sksparse_minimal breaks cholespy (and LaPy's CHOLMOD path) in a process: auto must not import it."""
+    import sys
+
     A, B = get_operator("graph")(blob(4, seed=6))
     info = SolveInfo()
     eigensolve(A, B, 20, info=info)
-    assert info.factorization == "supernodal"
+    assert info.factorization in ("cholmod", "cholespy")  # scikit-sparse's CHOLMOD where it is installed
+    assert "sksparse_minimal" not in sys.modules
 
 
-def test_a_matrix_the_supernodal_cholmod_refuses_goes_on_without_trying_cholespy(recwarn):
-    """An indefinite matrix: the supernodal CHOLMOD refuses it, and auto ends with SuperLU (or scikit-sparse);
-    cholespy, which cannot load next to sksparse_minimal, is skipped rather than imported (which would
-    fail with a RuntimeWarning)."""
+def test_an_indefinite_matrix_ends_with_superlu():
+    """The Cholesky factorizations refuse an indefinite matrix (or give an inaccurate factor, caught by the
+    residual check); auto goes on to SuperLU."""
     from specdesc.spectrum.backend import factorize
 
     A, B = get_operator("cotangent")(icosphere(3))
@@ -129,10 +132,9 @@ def test_a_matrix_the_supernodal_cholmod_refuses_goes_on_without_trying_cholespy
     assert used in ("cholmod", "superlu")  # scikit-sparse's LDL' where it is installed, else SuperLU
     b = np.random.default_rng(0).standard_normal(M.shape[0])
     np.testing.assert_allclose(M @ solve(b), b, atol=1e-8 * np.abs(b).max())
-    assert not [w for w in recwarn if "already registered" in str(w.message)]
 
 
-_CHOLESPY_RUN = """
+_FRESH = """
 import json, sys
 import numpy as np
 from specdesc.mesh.shapes import blob
@@ -140,33 +142,78 @@ from specdesc.operators import get_operator
 from specdesc.spectrum.backend import SolveInfo, eigensolve
 A, B = get_operator("cotangent")(blob(4, seed=6))
 info = SolveInfo()
-w, v = eigensolve(A, B, 20, vectors=True, factorization="cholespy", info=info)
+w, v = eigensolve(A, B, 20, vectors=True, factorization=sys.argv[1], info=info)
 res = float(np.abs(A @ v - (B @ v) * w).max() / np.abs(A @ v).max())
 ref, _ = eigensolve(A, B, 20, factorization="superlu")
-print(json.dumps({"used": info.factorization, "w": w.tolist(), "ref": ref.tolist(), "res": res,
-                  "supernodal_loaded": "sksparse_minimal" in sys.modules}))
+print(json.dumps({"used": info.factorization, "w": w.tolist(), "ref": ref.tolist(), "res": res}))
 try:
-    eigensolve(A, B, 20, factorization="supernodal")
+    eigensolve(A, B, 20, factorization=sys.argv[2])
+    print(json.dumps({"error": None}))
 except Exception as exc:
     print(json.dumps({"error": str(exc)}))
 """
 
 
-def test_cholespy_agrees_and_refuses_to_share_a_process_with_the_supernodal_cholmod():
-    """cholespy, the fallback, in a fresh interpreter (the two CHOLMOD wheels exclude each other in one
-    process): the same eigenpairs as SuperLU, and asking for the other one then is a clear error."""
+def _fresh(first: str, then: str) -> tuple[dict, dict]:
     import json
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-c", _CHOLESPY_RUN], capture_output=True, text=True, timeout=300)
+    out = subprocess.run([sys.executable, "-c", _FRESH, first, then], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
-    first, second = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
-    assert first["used"] == "cholespy" and not first["supernodal_loaded"]
+    a, b = (json.loads(line) for line in out.stdout.strip().splitlines()[-2:])
+    return a, b
+
+
+def test_the_supernodal_cholmod_on_request_agrees_and_then_refuses_cholespy():
+    """In a fresh interpreter (loading it breaks cholespy for the rest of the process): the same eigenpairs
+    as SuperLU, and asking for cholespy then is a clear error, not a broken module."""
+    import importlib.util
+
+    if importlib.util.find_spec("sksparse_minimal") is None:  # not imported here: it would break cholespy
+        pytest.skip("sksparse_minimal is not installed (pip install 'specdesc[supernodal]')")
+    first, second = _fresh("supernodal", "cholespy")
+    assert first["used"] == "supernodal" and first["res"] < 1e-6
     np.testing.assert_allclose(first["w"], first["ref"], rtol=1e-10, atol=1e-12)
-    assert first["res"] < 1e-6
     assert "cannot both be loaded in one process" in second["error"]
-    assert "factorization='cholespy'" in second["error"]
+    first, second = _fresh("cholespy", "supernodal")
+    assert first["used"] == "cholespy" and "factorization='cholespy'" in second["error"]
+
+
+_LAPY = """
+import json, sys
+import numpy as np
+import specdesc
+from specdesc.mesh.shapes import icosphere
+from lapy import Solver, TriaMesh
+m = icosphere(3)
+v, f = np.asarray(m.verts), np.asarray(m.triangles)
+out = {}
+for step in sys.argv[1].split(","):
+    if step == "specdesc":
+        out["specdesc"] = specdesc.compute_spectrum(m, "cotangent", k=5, cache=False, mass="barycentric").evals.tolist()
+    else:
+        out["lapy"] = np.sort(Solver(TriaMesh(v, f), lump=True, use_cholmod=True).eigs(k=5)[0]).tolist()
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("order", ["specdesc,lapy", "lapy,specdesc"])
+def test_lapy_cholmod_solves_beside_specdesc_in_one_process(order):
+    """Issue 22: after one specdesc spectrum, LaPy 1.7's CHOLMOD solve failed ('module cholespy has no
+    attribute CholeskySolverD'); specdesc must never break another library in the process. Both orders,
+    a 642-vertex sphere (the sparse path) with LaPy's own lumped mass, the same eigenvalues."""
+    import json
+    import subprocess
+    import sys
+
+    pytest.importorskip("lapy")
+    m = icosphere(3)
+    assert not dense_wins(m.n_verts, 5)  # the factorization runs
+    out = subprocess.run([sys.executable, "-c", _LAPY, order], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and "already registered" not in out.stderr, out.stderr[-2000:]
+    got = json.loads(out.stdout.strip().splitlines()[-1])
+    np.testing.assert_allclose(got["specdesc"][1:], got["lapy"][1:], rtol=1e-9)
 
 
 def test_repeatable():
