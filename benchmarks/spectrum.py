@@ -9,10 +9,13 @@ For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA m
 ``--vectors``, eigenpairs) of the same generalized problem:
 
 * ``specdesc``: ``specdesc.compute_spectrum(mesh, op, k=k, cache=False)`` (operator assembly + solve; the
-  block Lanczos, which is the default for lumped mass);
+  block Lanczos, which is the default for lumped mass; its default factorization);
+* ``specdesc+supernodal``, ``specdesc+cholespy``, ``specdesc+cholmod``: the same with that factorization
+  (``--runs`` picks them; ``cholmod`` needs scikit-sparse, ``supernodal`` sksparse_minimal);
 * ``specdesc-arpack``: the same with ``method="arpack"``, the solver specdesc used before;
 * ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``
-  (assembly + solve; cotangent only; the CHOLMOD row needs scikit-sparse);
+  (assembly + solve; cotangent only). LaPy 1.7, what ``pip install lapy`` gives, runs its CHOLMOD
+  path through cholespy (scikit-sparse where installed); the row says which one it used;
 * ``eigsh(sigma=-0.01)``: the graph problem solved the way LaPy solves its own (scipy's eigsh,
   SuperLU, LaPy's fixed shift), since LaPy has no graph Laplacian;
 * ``floor``: one Cholesky factorization of ``A - sigma B`` plus the triangular solves specdesc's
@@ -67,18 +70,24 @@ def child(spec: dict) -> dict:
     rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     info = None
     t = time.perf_counter()
+    used = None
     if run.startswith("specdesc"):
         from specdesc.spectrum import compute_spectrum
         from specdesc.spectrum.backend import SolveInfo
 
         info = SolveInfo()
         solver = {"info": info, "method": "arpack" if run == "specdesc-arpack" else "auto"}
+        if "+" in run:
+            solver["factorization"] = run.split("+", 1)[1]
         evals = compute_spectrum(mesh, op, k=k, vectors=vec, cache=False, solver=solver, **params).evals
+        used = info.factorization
     elif run.startswith("lapy"):
         import lapy
 
         solver = lapy.Solver(lapy.TriaMesh(v, f), lump=True, use_cholmod=run == "lapy+cholmod")
         evals, _ = solver.eigs(k=k)
+        used = ("scikit-sparse" if "sksparse.cholmod" in sys.modules else "cholespy" if "cholespy" in sys.modules
+                else "superlu") + f" (lapy {lapy.__version__})"
     elif run == "eigsh(sigma=-0.01)":
         from scipy.sparse.linalg import eigsh
 
@@ -108,7 +117,7 @@ def child(spec: dict) -> dict:
     return {"time_s": dt, "peak_rss_mb": rss1 / 1024, "rss_growth_mb": (rss1 - rss0) / 1024,
             "evals": None if evals is None else [float(e) for e in evals],
             "n_solves": None if info is None else info.n_solves, "block": None if info is None else info.block,
-            "method": None if info is None else info.method, "n_verts": mesh.n_verts}
+            "method": None if info is None else info.method, "n_verts": mesh.n_verts, "cholmod": used}
 
 
 def measure(spec: dict) -> dict:
@@ -135,23 +144,24 @@ def main(argv=None) -> int:
     if args.child:
         print(json.dumps(child(json.loads(args.child))))
         return 0
-    try:
-        import sksparse.cholmod  # noqa: F401
+    import importlib.util
 
-        have_cholmod = True
-    except ImportError:
-        have_cholmod = False
+    # LaPy's use_cholmod=True: cholespy (LaPy 1.7) or scikit-sparse; not imported here (a child does it)
+    have_cholmod = any(importlib.util.find_spec(m) is not None for m in ("cholespy", "sksparse"))
     meshes = [f"sphere{int(s)}" for s in args.sizes.split(",") if s]
     if os.environ.get("SPECDESC_DATA") and args.tosca:
         meshes += args.tosca.split(",")
     rows = []
     print(f"k={args.k} {'eigenpairs' if args.vectors else 'eigenvalues'}, {args.reps} repetitions, medians; "
-          f"LaPy+CHOLMOD {'included' if have_cholmod else 'not available (scikit-sparse not installed)'}\n")
-    header = f"{'mesh':12s} {'n':>7s} {'op':9s} {'run':18s} {'time s':>8s} {'x specdesc':>10s} {'peak MB':>8s} {'max rel diff':>12s}"
+          f"LaPy+CHOLMOD {'included' if have_cholmod else 'not available (neither cholespy nor scikit-sparse)'}\n")
+    header = (f"{'mesh':12s} {'n':>7s} {'op':9s} {'run':20s} {'time s':>8s} {'x specdesc':>10s} {'peak MB':>8s} "
+              f"{'max rel diff':>12s}  factorization")
     print(header)
     for mesh in meshes:
         for op in args.ops.split(","):
-            runs = ["specdesc", "specdesc-arpack"]
+            runs = ["specdesc", "specdesc+supernodal", "specdesc+cholespy", "specdesc+cholmod", "specdesc-arpack"]
+            if not args.runs:  # the factorization rows on request only
+                runs = [r for r in runs if "+" not in r]
             if op == "cotangent":
                 runs += (["lapy+cholmod"] if have_cholmod else []) + ["lapy"]
             else:
@@ -179,7 +189,7 @@ def main(argv=None) -> int:
                 ok = [o for o in res[r] if "time_s" in o]
                 if not ok:
                     err = res[r][0]["error"] if res[r] else "not run"
-                    print(f"{mesh:12s} {'':>7s} {op:9s} {r:18s} failed: {err}")
+                    print(f"{mesh:12s} {'':>7s} {op:9s} {r:20s} failed: {err}")
                     rows.append({"mesh": mesh, "op": op, "run": r, "error": err})
                     continue
                 med = statistics.median(o["time_s"] for o in ok)
@@ -192,13 +202,14 @@ def main(argv=None) -> int:
                     a, b = np.asarray(ev[1:]), np.asarray(ref[1:])
                     diff = float(np.max(np.abs(a - b) / np.abs(b)))
                 n = ok[0]["n_verts"]
-                print(f"{mesh:12s} {n:7d} {op:9s} {r:18s} {med:8.3f} {med / base:9.2f}x {mem:8.0f} {diff:12.1e}")
+                print(f"{mesh:12s} {n:7d} {op:9s} {r:20s} {med:8.3f} {med / base:9.2f}x {mem:8.0f} {diff:12.1e}  "
+                      f"{ok[0].get('cholmod') or ''}")
                 rows.append({"mesh": mesh, "n_verts": n, "op": op, "run": r, "median_s": med,
                              "times_s": [o["time_s"] for o in ok], "ratio_to_specdesc": med / base,
                              "peak_rss_mb": mem, "max_rel_diff_vs_ref": diff, "reference": ref_run,
                              "n_solves": ok[0].get("n_solves") or (n_solves if r == "floor" else None),
                              "block": ok[0].get("block") or (block if r == "floor" else None),
-                             "method": ok[0].get("method")})
+                             "method": ok[0].get("method"), "factorization": ok[0].get("cholmod")})
     if args.json:
         Path(args.json).write_text(json.dumps({"k": args.k, "vectors": args.vectors, "reps": args.reps,
                                                "rows": rows}, indent=2))

@@ -69,7 +69,7 @@ def test_classification_end_to_end_with_ttest(tmp_path):
                            "task.compare_to=lesi"])
     m = run(cfg, tmp_path)
     assert len(m["fold_accuracies"]) == 6 and 0 <= m["accuracy_mean"] <= 1
-    assert m["ttest"]["against"] == "lesi" and len(m["ttest"]["accuracies_a"]) == 3
+    assert m["ttest"]["against"] == "lesi" and len(m["ttest"]["accuracies_a"]) == 6  # 2 repeats x 3 folds
     assert (tmp_path / "confusion.png").exists() and (tmp_path / "features_lesi.npz").exists()
 
 

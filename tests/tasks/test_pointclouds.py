@@ -62,8 +62,9 @@ def test_distances_are_checked_before_any_work(tmp_path):
     with pytest.raises(SpecdescError, match="unknown distance 'wsed'.*Did you mean 'wesd'"):
         run(cfg_with(over + ["task.distance=wsed"]), tmp_path)
     assert not list((tmp_path / "c").rglob("*.npz"))
-    with pytest.raises(SpecdescError, match="first value is 0: use their normalize=false"):
+    with pytest.raises(SpecdescError, match="lesi's values are not eigenvalues .*normalize=false"):
         run(cfg_with(over + ["task.distance=wesd"]), tmp_path)  # LESI's log-normalized values start at 0
+    assert not list((tmp_path / "c").rglob("*.npz"))  # refused before any spectrum was computed
     m = run(cfg_with(over + ["task.distance=wesd", "descriptor.params.normalize=false"]), tmp_path / "raw")
     assert m["distance"] == "wesd" and 0 <= m["mAP"] <= 1
 
