@@ -10,8 +10,8 @@ from ..mesh.pointcloud import PointCloud
 from ..store import NpzStore, cache_root, store_key
 from . import PERTURBATIONS, perturb, shape_seed
 
-#: bump when a perturbation's meaning changes
-MESH_CACHE_VERSION = 1
+#: bump when a perturbation's meaning changes (2: remesh by quadric collapse, no longer isotropic remeshing)
+MESH_CACHE_VERSION = 2
 
 
 def default_mesh_cache_dir() -> Path:

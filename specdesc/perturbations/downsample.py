@@ -52,15 +52,19 @@ def downsample(mesh: Mesh, *, fraction: float = 0.2, tolerance: float = 0.05, se
     return out
 
 
-def _collapse(mesh: Mesh, n_faces: int) -> Mesh:
+def _collapse(mesh: Mesh, n_faces: int, *, quality: float = 0.3, keep_normals: bool = False) -> Mesh:
+    """Garland and Heckbert's quadric edge collapse (pymeshlab) to ``n_faces`` faces, topology kept;
+    ``quality`` penalizes thin triangles (pymeshlab's ``qualitythr``), ``keep_normals`` refuses a
+    collapse that flips a face."""
     import pymeshlab
 
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=np.asarray(mesh.verts, dtype=np.float64),
                                face_matrix=np.asarray(mesh.triangles, dtype=np.int32)))
     # every parameter explicit: pymeshlab remembers a filter's last values within a process
-    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), targetperc=0.0, qualitythr=0.3,
-                                                preserveboundary=True, boundaryweight=1.0, preservenormal=False,
+    ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(n_faces), targetperc=0.0, qualitythr=float(quality),
+                                                preserveboundary=True, boundaryweight=1.0,
+                                                preservenormal=bool(keep_normals),
                                                 preservetopology=True, optimalplacement=True, planarquadric=False,
                                                 planarweight=0.001, qualityweight=False, autoclean=True,
                                                 selected=False)

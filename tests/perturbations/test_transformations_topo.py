@@ -94,20 +94,47 @@ def test_override_parameters_are_validated(func, param, bad):
 @pytest.mark.parametrize("mesh, strength", [(icosphere(4), 4), (blob(4, seed=3), 5), (torus(48, 24), 5),
                                             (torus(40, 20, quads=True), 4)])
 def test_remesh_count_near_prediction_and_surface_close(mesh, strength):
-    """Measured (8 iterations, creases at 90 degrees): vertex count / (2 A / (sqrt(3) L^2)) 0.89..1.07 on
-    icosphere(4), blob(4), tori at every strength, 0.95..1.08 on TOSCA's david0; the Hausdorff distance of
-    the result's surface to the input's <= 0.10 L on these shapes (0.79 L on david0). Asserted here: the
-    count within [0.8, 1.25] of the prediction (tighter than the promise [0.5, 2]), Hausdorff < 0.25 L."""
+    """Measured (quadric collapse): vertex count / (2 A / (sqrt(3) L^2)) 1.000..1.002 on these shapes (1.00..1.08
+    on every TOSCA shape at every strength), the two-sided Hausdorff distance <= 0.06 L here (<= 0.92 L on
+    TOSCA), the area within 0.08% here. Asserted: the count within [0.95, 1.1], Hausdorff < 0.25 L both ways,
+    the area within 1%."""
     out = remesh(mesh, strength=strength)
     c = (0.010, 0.014, 0.020, 0.028, 0.040)[strength - 1]
     L = c * np.sqrt(mesh.area)
     predicted = 2 * mesh.area / (np.sqrt(3) * L**2)
-    assert 0.8 <= out.n_verts / predicted <= 1.25
+    assert 0.95 <= out.n_verts / predicted <= 1.1
     assert hausdorff_to(out, mesh) < 0.25 * L
-    assert hausdorff_to(mesh, out) < 0.25 * L  # nothing lost on smooth shapes either
+    assert hausdorff_to(mesh, out) < 0.25 * L  # nothing lost
     assert out.is_closed() and out.components()[0] == 1 and out.name == mesh.name
-    assert not np.array_equal(out.verts[: min(50, out.n_verts)], mesh.verts[: min(50, out.n_verts)])
-    np.testing.assert_allclose(out.area, mesh.area, rtol=0.03)
+    assert out.n_verts != mesh.n_verts  # a triangulation at the strength's resolution, not the input's
+    np.testing.assert_allclose(out.area, mesh.area, rtol=0.01)
+
+
+@pytest.mark.data
+def test_remesh_keeps_the_surface_where_isotropic_remeshing_lost_it(tosca_dir):
+    """Issue 22: the isotropic remeshing lost thin parts: horse0 at strength 2 lost 5.5% of its area and
+    moved its first 33 nonzero cotangent eigenvalues by a median 11.1% (5.0% area-normalized), where an
+    independent remeshing to 5,000 vertices moved them 0.7%. Measured now: -0.0% and 0.3%."""
+    import specdesc
+
+    m = specdesc.read_mesh(tosca_dir / "horse0.off")
+    out = remesh(m, strength=2)
+    a = specdesc.compute_spectrum(m, "cotangent", n_nonzero=33, cache=False)
+    b = specdesc.compute_spectrum(out, "cotangent", n_nonzero=33, cache=False)
+    assert abs(b.area / a.area - 1) < 0.005
+    assert np.median(np.abs(b.nonzero(33) / a.nonzero(33) - 1)) < 0.01
+    L = 0.014 * np.sqrt(m.area)
+    assert max(hausdorff_to(out, m), hausdorff_to(m, out)) < 0.6 * L
+
+
+def test_midpoint_subdivision_keeps_the_surface():
+    from specdesc.perturbations.remesh import midpoint_subdivide
+
+    m = blob(2, seed=1)
+    s = midpoint_subdivide(m)
+    assert s.n_faces == 4 * m.n_faces and s.n_verts == m.n_verts + len(m.edges)
+    assert s.is_closed() and s.area == pytest.approx(m.area, rel=1e-12) and s.volume() == pytest.approx(m.volume())
+    assert hausdorff_to(s, m) < 1e-12 * m.bbox_diagonal and np.array_equal(s.verts[: m.n_verts], m.verts)
 
 
 def test_remesh_ignores_the_input_resolution_and_is_deterministic():
