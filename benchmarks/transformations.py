@@ -4,7 +4,8 @@
         [--transformations remesh,flips,sampling,microholes] [--strengths 1,2,3,4,5]
         [--shapes cat0,cat1,...] [--jobs 2] [--json OUT]
 
-For every shape (default: two per TOSCA class, the first two of each) and every transformation and
+For every shape (default: two per TOSCA class, the first two of each in the dataset's order) and every
+transformation and
 strength, the transformed mesh against the clean one:
 
 * ``hausdorff``: the two-sided Hausdorff distance of the surfaces (vertices, edges and faces sampled,
@@ -31,10 +32,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
-DEFAULT_SHAPES = ("cat0,cat1,centaur0,centaur1,david0,david1,dog0,dog1,horse0,horse1,michael0,michael1,"
-                  "victoria0,victoria1,wolf0,wolf1")
-
 
 def measure(name: str, path: str, transformations: list[str], strengths: list[int]) -> list[dict]:
     import specdesc
@@ -70,7 +67,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--transformations", default="remesh,flips,sampling,microholes")
     ap.add_argument("--strengths", default="1,2,3,4,5")
-    ap.add_argument("--shapes", default=DEFAULT_SHAPES, help="TOSCA shapes (file stems)")
+    ap.add_argument("--shapes", help="TOSCA shapes (file stems); default the first two of each class")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--json", help="write every measurement here")
     args = ap.parse_args(argv)
@@ -81,13 +78,18 @@ def main(argv=None) -> int:
 
     from specdesc.datasets import benchmark_dir
 
+    from specdesc.datasets import build_dataset
+
     root = benchmark_dir("tosca_hires")
-    names = args.shapes.split(",")
+    if args.shapes:
+        names = args.shapes.split(",")
+    else:
+        names = [r.name.removesuffix(".off") for r in build_dataset("tosca").subset(n_per_class=2)]
     ts, ss = args.transformations.split(","), [int(s) for s in args.strengths.split(",")]
     rows = [r for part in Parallel(n_jobs=args.jobs)(delayed(measure)(n, str(root / f"{n}.off"), ts, ss)
                                                        for n in names) for r in part]
     clean = {r["shape"]: r for r in rows if r["transformation"] == "clean"}
-    label = {n: n.rstrip("0123456789") for n in names}
+    label = {n: n.rstrip("0123456789") for n in names}  # TOSCA's files are <class><number>.off
     scale = {}
     for d in ("shapedna", "heat_trace"):
         X = {n: np.asarray(clean[n][d]) for n in names}
