@@ -73,7 +73,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args(argv)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    from specdesc.compute import compute_features, describe_shape
+    from specdesc.pipeline import compute_features, describe_shape
     from specdesc.datasets import build_dataset
     from specdesc.descriptors import descriptor_labels
     from specdesc.spectrum import SpectrumCache

@@ -10,7 +10,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from specdesc import SpecdescError, plotting
-from specdesc.compute import FeatureSet, align
+from specdesc.features import FeatureSet, align
 from specdesc.evaluation import cross_validate, paired_ttest
 
 from .common import (

@@ -3,7 +3,6 @@ compute, write outputs."""
 
 from __future__ import annotations
 
-import csv
 import json
 import logging
 from pathlib import Path
@@ -13,7 +12,8 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from specdesc import Descriptor, SpecdescError, build_descriptor
-from specdesc.compute import FeatureSet, compute_features
+from specdesc.features import FeatureSet
+from specdesc.pipeline import compute_features
 from specdesc.datasets import build_dataset
 from specdesc.operators import get_operator
 from specdesc.perturbations import PerturbedDataset
@@ -160,13 +160,7 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow
 
 def write_features(fs: FeatureSet, outdir: Path, stem: str = "features") -> None:
     fs.save(outdir / f"{stem}.npz")
-    if fs.failures:
-        path = outdir / ("failures.csv" if stem == "features" else f"failures_{stem}.csv")
-        with open(path, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=["name", "descriptor", "stage", "error"])
-            w.writeheader()
-            for f in fs.failures:
-                w.writerow(f.as_row())
+    fs.write_failures(outdir / ("failures.csv" if stem == "features" else f"failures_{stem}.csv"))
 
 
 def write_json(obj: dict, path: Path) -> None:

@@ -22,7 +22,8 @@ import numpy as np
 from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
-from specdesc.compute import align, compute_features
+from specdesc.features import align
+from specdesc.pipeline import compute_features
 from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, holm
 
 from .classification import check_folds, classify, compare

@@ -27,7 +27,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from specdesc import SpecdescError, build_descriptor, describe, plotting
-from specdesc.compute import align
+from specdesc.features import align
 from specdesc.evaluation import METRIC_NAMES, holm
 
 from .classification import classify, compare

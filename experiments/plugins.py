@@ -83,7 +83,7 @@ def dataset_node(name: str) -> dict:
 def perturbation_node(name: str) -> dict:
     """A transformation's node: its five strengths when it takes ``strength``, else its defaults."""
     from specdesc.perturbations import PERTURBATIONS
-    from specdesc.perturbations.strength import STRENGTHS
+    from specdesc.perturbations import STRENGTHS
 
     has_strength = "strength" in PERTURBATIONS.parameters(name)
     return {"name": name, "settings": [{"strength": s} for s in STRENGTHS] if has_strength else [{}], "seed": 0}

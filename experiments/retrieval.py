@@ -10,7 +10,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from specdesc import plotting
-from specdesc.compute import FeatureSet
+from specdesc.features import FeatureSet
 from specdesc.evaluation import METRIC_NAMES, check_distance, evaluate_cross_retrieval, evaluate_retrieval
 
 from .common import (

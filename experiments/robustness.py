@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig
 
-from specdesc.compute import FeatureSet
+from specdesc.features import FeatureSet
 from specdesc.evaluation import check_distance, pairwise_distances
 from specdesc.perturbations import PerturbedDataset
 

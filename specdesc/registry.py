@@ -54,29 +54,53 @@ class Registry:
         self.entry_point_group = entry_point_group
         self.inputs = tuple(inputs)
         self._items: dict[str, Any] = {}
+        self._meta: dict[str, dict[str, Any]] = {}
         self._plugins_loaded = entry_point_group is None
 
-    def register(self, name: str) -> Callable[[Any], Any]:
+    def register(self, name: str, **meta: Any) -> Callable[[Any], Any]:
         """Decorator registering ``obj`` under ``name``; a duplicate name is an error.
 
-        A registered class gets its registry key as the class attribute ``name``.
+        A registered class gets its registry key as the class attribute ``name``. ``meta`` is what the
+        plugin says of itself for reports and listings (``label``, ``reference``, a transformation's
+        ``strengths`` and ``describe``): see :meth:`meta`.
         """
 
         def deco(obj: Any) -> Any:
-            self.add(name, obj)
+            self.add(name, obj, **meta)
             if isinstance(obj, type):
                 obj.name = name
             return obj
 
         return deco
 
-    def add(self, name: str, obj: Any) -> None:
+    def add(self, name: str, obj: Any, **meta: Any) -> None:
         """Register ``obj`` under ``name`` (lowercase); raises on a duplicate."""
         if not isinstance(name, str) or not name or name != name.lower():
             raise SpecdescError(f"{self.kind} names must be non-empty lowercase strings, got {name!r}")
         if name in self._items and self._items[name] is not obj:
             raise SpecdescError(f"a {self.kind} named {name!r} is already registered ({self._items[name]!r})")
         self._items[name] = obj
+        if meta:
+            self._meta.setdefault(name, {}).update(meta)
+
+    def meta(self, name: str) -> dict[str, Any]:
+        """What ``name`` says of itself: ``label`` (for tables; default the name), ``reference``,
+        ``summary`` (its docstring's first paragraph on one line), and whatever it registered with
+        (a class's ``label`` and ``reference`` attributes count too)."""
+        obj = self.get(name)
+        doc = " ".join((inspect.getdoc(obj) or "").split("\n\n")[0].split())
+        out = {"label": name, "reference": "", "summary": doc}
+        for key in ("label", "reference"):
+            v = getattr(obj, key, None) if isinstance(obj, type) else None
+            if isinstance(v, str) and v:
+                out[key] = v
+        out.update(self._meta.get(name, {}))
+        return out
+
+    def label(self, name: str) -> str:
+        """The name a report prints for ``name`` (its ``label``; the name itself when it has none);
+        a name that is not registered is its own label."""
+        return self.meta(name)["label"] if name in self else str(name)
 
     def _load_plugins(self) -> None:
         if self._plugins_loaded:

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin
 
-from .compute import compute_features
+from .pipeline import compute_features
 from .datasets.base import Dataset, ShapeRecord
 from .descriptors.base import Descriptor, build_descriptor
 from .errors import SpecdescError

@@ -131,7 +131,7 @@ def test_the_corpus_is_what_make_corpus_writes(tmp_path):
 def test_dataset_folders(case):
     """Two files of one stem are two shapes, each with its own descriptor; a file listed twice is
     refused naming both lines; a BOM before the header is read; hidden folders are not classes."""
-    from specdesc.compute import compute_features
+    from specdesc.pipeline import compute_features
     from specdesc.datasets import FolderDataset
 
     outcome, expect = FOLDERS[case]

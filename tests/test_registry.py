@@ -189,7 +189,7 @@ def test_every_boolean_and_choice_parameter_of_every_plugin_refuses_other_values
 
 def test_numeric_ranges_are_refused_before_any_work():
     """Issue 22, finding 15: t=-1 failed shape by shape with 'all edges of zero length?'."""
-    from specdesc.compute import compute_features
+    from specdesc.pipeline import compute_features
     from specdesc.datasets import Synthetic
 
     d = specdesc.build_descriptor("lesi", operator_params={"t": -1})

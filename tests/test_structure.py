@@ -31,8 +31,8 @@ def test_spectrum_subpackage_imports_in_every_form():
 
 
 def test_batch_engine_and_api_both_call_spectrum_not_each_other():
-    assert not any("api" in m for m in imports_of(PKG / "compute.py"))
-    assert ".spectrum.request" in imports_of(PKG / "compute.py") and ".spectrum.request" in imports_of(PKG / "api.py")
+    assert not any("api" in m for m in imports_of(PKG / "pipeline.py"))
+    assert ".spectrum.request" in imports_of(PKG / "pipeline.py") and ".spectrum.request" in imports_of(PKG / "api.py")
     assert not any("descriptor" in m for m in imports_of(PKG / "spectrum" / "request.py"))
 
 

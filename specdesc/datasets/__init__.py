@@ -1,8 +1,11 @@
-"""Datasets: a registry of loaders yielding (name, label, path) records, meshes loaded on demand."""
+"""Datasets: a registry of loaders yielding (name, label, path) records, meshes loaded on demand
+(every module of this package is imported; each registers its datasets with :func:`register_dataset`)."""
 
+from .._plugins import import_submodules
 from .archive import benchmark_dir, data_root
 from .base import DATASETS, Dataset, ShapeRecord, build_dataset, register_dataset
-from . import benchmarks, folder, synthetic  # noqa: F401  (registration)
+
+import_submodules(__name__, __path__)
 from .benchmarks import MCGILL_CLASSES, SHREC07, TOSCA, McGill, SHREC07McGill
 from .folder import FolderDataset
 from .synthetic import Synthetic

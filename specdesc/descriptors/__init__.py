@@ -1,7 +1,10 @@
-"""Descriptors: the registry and the built-ins, one file each."""
+"""Descriptors: the registry and the built-ins, one file each (every module of this package is
+imported; each registers itself with :func:`register_descriptor`, as a plugin of another package does)."""
 
+from .._plugins import import_submodules
 from .base import DESCRIPTORS, Descriptor, build_descriptor, descriptor_labels, register_descriptor
-from . import cshapedna, diffusion_map, gps, heat_trace, hks, isomap, lesi, lle, shapedna, shapedna_normalized, sihks, wks  # noqa: F401
+
+import_submodules(__name__, __path__)
 from .cshapedna import CShapeDNA
 from .diffusion_map import DiffusionMap
 from .gps import GPS

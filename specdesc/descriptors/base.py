@@ -63,6 +63,8 @@ class Descriptor:
     ----------
     name : str
         Registry key (set by :func:`register_descriptor`).
+    label, reference : str
+        How reports name it, and its source in short (``DESCRIPTORS.meta(name)``).
     default_operator : str
         The operator a subclass reads by default: ``"cotangent"`` or ``"graph"``.
     needs_vectors : bool
@@ -80,6 +82,8 @@ class Descriptor:
     """
 
     name: ClassVar[str] = ""
+    label: ClassVar[str] = ""  # how reports name it (default: the registry name)
+    reference: ClassVar[str] = ""  # where it comes from, short (the docstring's References say it whole)
     default_operator: ClassVar[str] = "cotangent"
     needs_vectors: ClassVar[bool] = False
     needs_area_mass: ClassVar[bool] = False

@@ -42,6 +42,9 @@ class CShapeDNA(Descriptor):
     Computer-Aided Design 53, 62-69 (2014).
     """
 
+    label = "cShape-DNA"
+    reference = "Bashiri et al. (after Reuter et al. 2006)"
+
     needs_area_mass = True
     n_eigs: int = 66
     n_coeffs: int = 33

@@ -50,6 +50,9 @@ class DiffusionMap(Descriptor):
     5-30 (2006).
     """
 
+    label = "diffusion map"
+    reference = "Coifman, Lafon 2006"
+
     default_operator = "graph"
     n_eigs: int = 33
     alpha: float = 1.0

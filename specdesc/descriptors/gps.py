@@ -69,6 +69,9 @@ class GPS(Descriptor):
     representation." Proc. Eurographics Symposium on Geometry Processing, 225-233 (2007).
     """
 
+    label = "GPS"
+    reference = "Rustamov 2007"
+
     needs_vectors = True
     rtol = 1e-4
     n_eigs: int = 15

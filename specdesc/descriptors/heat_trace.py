@@ -45,6 +45,9 @@ class HeatTrace(Descriptor):
     a graph." KDD (2018).
     """
 
+    label = "heat trace"
+    reference = "Gebal, Baerentzen, Aanaes, Larsen 2009"
+
     n_eigs: int = 100
     n_times: int = 16
     t_min: float = 0.01

@@ -43,6 +43,9 @@ class HKS(Descriptor):
     based on heat diffusion." Computer Graphics Forum 28(5), 1383-1392 (SGP 2009).
     """
 
+    label = "HKS"
+    reference = "Sun, Ovsjanikov, Guibas 2009"
+
     needs_vectors = True
     n_eigs: int = 100
     n_times: int = 8

@@ -80,6 +80,9 @@ class Isomap(Descriptor):
     geometric framework for nonlinear dimensionality reduction." Science 290, 2319-2323 (2000).
     """
 
+    label = "Isomap"
+    reference = "Tenenbaum, de Silva, Langford 2000"
+
     default_operator = "graph"
     needs_shape = True
     n_eigs: int = 33

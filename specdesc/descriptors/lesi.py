@@ -45,6 +45,9 @@ class LESI(Descriptor):
     Learning in Global Shape Descriptors." (Method, Sections 3.1-3.3; Algorithm 1.)
     """
 
+    label = "LESI"
+    reference = "Bashiri et al."
+
     default_operator = "graph"
     n_eigs: int = 33
     normalize: bool = True

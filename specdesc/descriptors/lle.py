@@ -30,6 +30,9 @@ class LLE(Descriptor):
     Science 290(5500), 2323-2326 (2000).
     """
 
+    label = "LLE"
+    reference = "Roweis, Saul 2000"
+
     default_operator = "lle"
     n_eigs: int = 33
     normalize: bool = True

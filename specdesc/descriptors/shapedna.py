@@ -63,6 +63,9 @@ class ShapeDNA(Descriptor):
     and solids." Computer-Aided Design 38(4), 342-366 (2006).
     """
 
+    label = "Shape-DNA"
+    reference = "Reuter, Wolter, Peinecke 2006"
+
     n_eigs: int = 33
     normalize: Literal[NORMALIZATIONS] = "none"
 

@@ -28,6 +28,9 @@ class ShapeDNANormalized(Descriptor):
     Section 4.3 (multi-class classification); Reuter et al. (2006).
     """
 
+    label = "Shape-DNA (normalized)"
+    reference = "Reuter, Wolter, Peinecke 2006; Bashiri et al."
+
     n_eigs: int = 33
 
     def values_are_eigenvalues(self) -> bool:

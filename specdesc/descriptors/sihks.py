@@ -52,6 +52,9 @@ class SIHKS(Descriptor):
     recognition." CVPR, 1704-1711 (2010).
     """
 
+    label = "SI-HKS"
+    reference = "Bronstein, Kokkinos 2010"
+
     needs_vectors = True
     n_eigs: int = 100
     alpha: float = 2.0

@@ -53,6 +53,9 @@ class WKS(Descriptor):
     approach to shape analysis." ICCV Workshops, 1626-1633 (2011).
     """
 
+    label = "WKS"
+    reference = "Aubry, Schlickewei, Cremers 2011"
+
     needs_vectors = True
     n_eigs: int = 100
     n_energies: int = 8

@@ -139,3 +139,31 @@ def _check(X, y, n_splits):
         raise SpecdescError("classification needs at least two classes")
     if counts.max() < n_splits:
         raise SpecdescError(f"{n_splits}-fold cross-validation needs a class with at least {n_splits} shapes")
+
+
+def classify(fs, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
+    """:func:`cross_validate` of a :class:`~specdesc.features.FeatureSet` (its rows and labels)."""
+    return cross_validate(fs.X, fs.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
+
+
+def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
+    """:func:`paired_ttest` of FeatureSet ``a`` against ``b`` on the shapes both hold, in one order
+    (``against``: ``b``'s descriptor; ``n_shapes``: how many)."""
+    from ..features import align
+
+    a, b = align(a, b)
+    tt = paired_ttest(a.X, b.X, a.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
+    return {"against": b.descriptor, "n_shapes": a.n_shapes, **tt}
+
+
+def check_folds(labels, n_splits: int, what: str = "the dataset") -> None:
+    """Refuse, before anything is computed, a fold count the classes of ``labels`` cannot fill."""
+    from collections import Counter
+
+    sizes = Counter(labels)
+    if len(sizes) < 2 or max(sizes.values()) < n_splits:
+        biggest = max(sizes.values()) if sizes else 0
+        raise SpecdescError(
+            f"{n_splits}-fold cross-validation needs two classes and one with at least {n_splits} shapes; the largest "
+            f"class of {what} has {biggest} ({len(sizes)} classes): set task.n_splits={max(2, biggest)} or use "
+            f"more shapes per class")

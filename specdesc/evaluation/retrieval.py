@@ -196,3 +196,34 @@ def evaluate_cross_retrieval(Xq: np.ndarray, query_labels, Xdb: np.ndarray, db_l
     """Distances from the rows of ``Xq`` to those of ``Xdb``, then :func:`cross_retrieval_metrics`."""
     D = pairwise_distances(Xq, distance, Y=Xdb)
     return cross_retrieval_metrics(D, query_labels, db_labels, own=own), D
+
+
+#: what :func:`retrieve` and :func:`retrieve_across` keep of the metrics
+KEPT = (*METRIC_NAMES, "mAP", "pr", "per_class", "ci", "n_classes", "warnings", "self_match")
+
+
+def retrieve(fs, distance: str = "euclidean") -> tuple[dict, np.ndarray | None]:
+    """The PSB metrics of a :class:`~specdesc.features.FeatureSet` (each shape a query against the
+    others) and its distance matrix; with fewer than two shapes described, only the counts and None.
+
+    Returns ``({"n_shapes", "n_failed", NN, FT, ST, E, DCG, mAP, pr, per_class, ci, n_classes[, warnings]}, D)``.
+    """
+    entry = {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
+    if fs.n_shapes < 2:
+        return entry, None
+    m, D = evaluate_retrieval(fs.X, fs.labels, distance)
+    entry.update({k: m[k] for k in KEPT if k in m})
+    return entry, D
+
+
+def retrieve_across(queries, database, distance: str = "euclidean") -> tuple[dict, np.ndarray]:
+    """PSB metrics of the shapes of ``queries`` ranked against those of ``database`` (two FeatureSets:
+    point clouds against meshes, transformed shapes against clean ones): class-level relevance, every
+    database shape ranked, the query's own among them, and ``self_match``, how often the nearest
+    database shape is the query's own (matched by name)."""
+    row = {n: j for j, n in enumerate(database.names)}
+    own = np.array([row.get(n, -1) for n in queries.names], dtype=np.int64)
+    m, D = evaluate_cross_retrieval(queries.X, queries.labels, database.X, database.labels, distance, own=own)
+    entry = {"n_queries": queries.n_shapes, "n_database": database.n_shapes,
+             "n_failed": queries.n_failed + database.n_failed, **{k: m[k] for k in KEPT if k in m}}
+    return entry, D

@@ -10,7 +10,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import SpecdescError
-from . import register_operator
+from .base import register_operator
 
 log = logging.getLogger(__name__)
 

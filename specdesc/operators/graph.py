@@ -10,7 +10,7 @@ import scipy.sparse as sp
 
 from ..errors import SpecdescError
 from ..registry import AT_LEAST_ONE, POSITIVE, Range
-from . import register_operator
+from .base import register_operator
 
 #: how ``t`` follows from the edge lengths when it is not given
 T_RULES = ("dmax", "median")

@@ -9,7 +9,7 @@ import scipy.sparse as sp
 
 from ..errors import SpecdescError
 from ..registry import AT_LEAST_ONE, POSITIVE
-from . import register_operator
+from .base import register_operator
 
 #: sklearn's default regularization of the local Gram matrices
 LLE_REG = 1e-3

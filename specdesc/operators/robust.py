@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..registry import AT_LEAST_ONE, NON_NEGATIVE
-from . import register_operator
+from .base import register_operator
 
 
 @register_operator("robust")

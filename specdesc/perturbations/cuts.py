@@ -9,8 +9,8 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, edge_use
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
-from . import register_perturbation
-from .strength import Strength, at_strength, drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
+from .base import Strength, at_strength, register_perturbation
+from .edit import drop_unreferenced, largest_piece, triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the number of holes
 HOLE_COUNTS = (1, 2, 4, 6, 8)
@@ -28,7 +28,7 @@ def _euler(tris: np.ndarray) -> int:
     return len(np.unique(tris)) - n_e + len(tris)
 
 
-@register_perturbation("holes")
+@register_perturbation("holes", label="holes", strengths="1, 2, 4, 6, 8 holes of 1% of the area each")
 def holes(mesh: Mesh, *, strength: Strength = 3, n_holes: int | None = None, hole_area: float = 0.01,
           seed: int = 0) -> Mesh:
     """Cut ``n_holes`` geodesic disks out of the surface, each of ``hole_area`` of the total area.
@@ -115,7 +115,7 @@ def _connected(tris: np.ndarray) -> bool:
     return connected_components(A, directed=False)[0] == 1
 
 
-@register_perturbation("microholes")
+@register_perturbation("microholes", label="micro-holes", strengths="0.5%, 1%, 2%, 4%, 6% of the triangles removed")
 def microholes(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """Remove a random ``fraction`` of the triangles one by one, each a hole of its own: no two
     removed triangles share a vertex, none touches a boundary, so every removal opens one
@@ -169,7 +169,7 @@ def microholes(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = N
     return out
 
 
-@register_perturbation("partial")
+@register_perturbation("partial", label="partial", strengths="5%, 10%, 20%, 30%, 40% of the area cut away")
 def partial(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, tolerance: float = 0.05,
             seed: int = 0) -> Mesh:
     """Cut away ``fraction`` of the surface area with a plane of random direction and keep the

@@ -8,7 +8,7 @@ from ..datasets.base import Dataset, ShapeRecord
 from ..mesh.core import Mesh
 from ..mesh.pointcloud import PointCloud
 from ..store import NpzStore, cache_root, store_key
-from . import PERTURBATIONS, perturb, shape_seed
+from .base import PERTURBATIONS, perturb, shape_seed
 
 #: bump when a perturbation's meaning changes (2: remesh by quadric collapse, no longer isotropic remeshing)
 MESH_CACHE_VERSION = 2

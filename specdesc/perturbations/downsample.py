@@ -6,11 +6,15 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
-from . import register_perturbation
-from .strength import Strength, at_strength
+from .base import Strength, at_strength, register_perturbation
 
 
-@register_perturbation("downsample")
+def describe_downsample(settings: list[dict]) -> str:
+    """The paper's downsampling in words (a report caption)."""
+    return f"downsampling to {100 * settings[0]['fraction']:g}% of the vertices"
+
+
+@register_perturbation("downsample", label="downsampling", describe=describe_downsample)
 def downsample(mesh: Mesh, *, fraction: float = 0.2, tolerance: float = 0.05, seed: int = 0) -> Mesh:
     """Quadric edge collapse to ``fraction`` of the vertices (Bronstein et al. 2011: 20%).
 
@@ -76,7 +80,7 @@ def _collapse(mesh: Mesh, n_faces: int, *, quality: float = 0.3, keep_normals: b
 SAMPLING_FRACTIONS = (0.5, 0.2, 0.1, 0.05, 0.025)
 
 
-@register_perturbation("sampling")
+@register_perturbation("sampling", label="sampling", strengths="50%, 20%, 10%, 5%, 2.5% of the vertices kept")
 def sampling(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """:func:`downsample` at five strengths: quadric edge collapse to 50%, 20%, 10%, 5%, 2.5% of the
     vertices (topology kept; the vertex count within 5% of the target, checked).

@@ -6,14 +6,14 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, edge_use
-from . import register_perturbation
-from .strength import Strength, at_strength, triangle_mesh
+from .base import Strength, at_strength, register_perturbation
+from .edit import triangle_mesh
 
 #: fraction of the edges flipped per strength
 TABLE = (0.025, 0.05, 0.10, 0.15, 0.20)
 
 
-@register_perturbation("flips")
+@register_perturbation("flips", label="flips", strengths="2.5%, 5%, 10%, 15%, 20% of the edges flipped")
 def flips(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """Flip ``round(fraction * n_edges)`` random interior edges, each independently of the others.
 

@@ -7,14 +7,14 @@ import numpy as np
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
-from . import register_perturbation
-from .strength import Strength, at_strength, triangle_mesh, vertex_areas
+from .base import Strength, at_strength, register_perturbation
+from .edit import triangle_mesh, vertex_areas
 
 #: strength 1..5 -> the scale factor at the centre of the neighbourhood
 LOCAL_FACTORS = (1.2, 1.4, 1.6, 1.8, 2.0)
 
 
-@register_perturbation("local_scale")
+@register_perturbation("local_scale", label="local scale", strengths="factor 1.2, 1.4, 1.6, 1.8, 2.0 at the core of one geodesic neighbourhood")
 def local_scale(mesh: Mesh, *, strength: Strength = 3, factor: float | None = None, radius: float = 0.2,
                 seed: int = 0) -> Mesh:
     """Grow the geodesic neighbourhood of a random vertex by up to ``factor``, with a smooth falloff:

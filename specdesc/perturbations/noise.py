@@ -7,8 +7,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, vertex_normals
-from . import register_perturbation
-from .strength import Strength, at_strength
+from .base import Strength, at_strength, register_perturbation
 
 #: strength 1..5 -> ``level`` (fraction of the bounding-box diagonal); the paper's 0.005, 0.01, 0.02 among them
 NOISE_LEVELS = (0.001, 0.0025, 0.005, 0.01, 0.02)
@@ -16,7 +15,12 @@ NOISE_LEVELS = (0.001, 0.0025, 0.005, 0.01, 0.02)
 SHOT_FRACTIONS = (0.002, 0.005, 0.01, 0.02, 0.05)
 
 
-@register_perturbation("noise")
+def describe_noise(settings: list[dict]) -> str:
+    """The paper's noise levels in words (a report caption)."""
+    return "noise along normals (rows: levels " + ", ".join(f"{100 * s['level']:g}%" for s in settings) + ")"
+
+
+@register_perturbation("noise", label="noise", strengths="L = 0.1%, 0.25%, 0.5%, 1%, 2% of the bounding-box diagonal, along the normals", describe=describe_noise)
 def noise(mesh: Mesh, *, level: float | None = None, strength: Strength = 4, seed: int = 0) -> Mesh:
     """Move every vertex along its area-weighted normal by ``U(-L, L) * diag``.
 
@@ -41,7 +45,7 @@ def noise(mesh: Mesh, *, level: float | None = None, strength: Strength = 4, see
     return out.renamed(mesh.name)
 
 
-@register_perturbation("shotnoise")
+@register_perturbation("shotnoise", label="shot noise", strengths="0.2%, 0.5%, 1%, 2%, 5% of the vertices moved 5% of the diagonal")
 def shotnoise(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, distance: float = 0.05,
               seed: int = 0) -> Mesh:
     """Move a random ``fraction`` of the vertices along their normals by ``+-distance * diag``

@@ -9,10 +9,10 @@ from ..mesh.core import Mesh
 from ..mesh.pointcloud import PointCloud
 from ..mesh.sampling import METHODS, sample_points
 from ..registry import AT_LEAST_ONE
-from . import register_perturbation
+from .base import register_perturbation
 
 
-@register_perturbation("sample_points")
+@register_perturbation("sample_points", label="point sampling")
 def to_points(mesh: Mesh | PointCloud, *, n_points: Annotated[int, AT_LEAST_ONE] | None = 5000, method: Literal[METHODS] = "uniform",
               seed: int = 0) -> PointCloud:
     """``n_points`` points on the surface of ``mesh`` (see :func:`specdesc.sample_points`).

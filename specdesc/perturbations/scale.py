@@ -6,15 +6,19 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
-from . import register_perturbation
-from .strength import Strength, at_strength
+from .base import Strength, at_strength, register_perturbation
 
 PAPER_FACTORS = (0.5, 0.875, 1.25, 1.625, 2.0)
 #: strength 1..5 -> the factor ``f``: the shape is multiplied by ``f`` or by ``1 / f`` (a coin per shape)
 STRENGTH_FACTORS = (1.25, 1.5, 2.0, 3.0, 4.0)
 
 
-@register_perturbation("scale")
+def describe_scale(settings: list[dict]) -> str:
+    """The paper's random scaling in words (a report caption)."""
+    return "a random scale factor per shape from {" + ", ".join(f"{f:g}" for f in settings[0]["factors"]) + "}"
+
+
+@register_perturbation("scale", label="scale", strengths="f = 1.25, 1.5, 2, 3, 4, or 1/f", describe=describe_scale)
 def scale(mesh: Mesh, *, factors=PAPER_FACTORS, strength: Strength | None = None, seed: int = 0) -> Mesh:
     """Multiply the shape (about its centroid) by a factor drawn uniformly from ``factors``.
 

@@ -11,8 +11,8 @@ from scipy.spatial import cKDTree
 from ..errors import SpecdescError
 from ..mesh.core import Mesh, vertex_normals
 from ..mesh.geodesic import edge_length_graph, geodesic_distances
-from . import register_perturbation
-from .strength import Strength, at_strength, triangle_mesh
+from .base import Strength, at_strength, register_perturbation
+from .edit import triangle_mesh
 
 #: number of welds per strength
 TABLE = (1, 2, 3, 4, 5)
@@ -25,7 +25,7 @@ N_SAMPLES = 4000
 MIN_FACING = 0.5
 
 
-@register_perturbation("topology")
+@register_perturbation("topology", label="topology", strengths="1, 2, 3, 4, 5 welds of parts close in space")
 def topology(mesh: Mesh, *, strength: Strength = 3, n_welds: int | None = None, max_gap: float = 0.05,
              min_ratio: float = 4.0, seed: int = 0) -> Mesh:
     """Weld ``n_welds`` pairs of vertices that are close in space but far along the surface.

@@ -41,17 +41,17 @@ from __future__ import annotations
 
 import logging
 import os
-import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
-from scipy.sparse.linalg import LinearOperator, eigsh, splu
+from scipy.sparse.linalg import LinearOperator, eigsh
 
-from .._optional import available
 from ..errors import SpecdescError
+from .factorize import FACTORIZATIONS, factorize
+from .inertia import count_below, inertia_consistent  # noqa: F401  (count_below: part of the backend's API)
 from .lanczos import LanczosInfo, block_lanczos
 
 log = logging.getLogger(__name__)
@@ -69,7 +69,6 @@ DENSE_MAX = 1200
 DENSE_PER_EIGENVALUE = 12
 #: relative shift below zero, times mean(diag A / diag B)
 SIGMA_REL = 1e-8
-FACTORIZATIONS = ("auto", "cholmod", "cholespy", "supernodal", "superlu")
 #: what ``factorization="auto"`` means unless this environment variable names another
 FACTORIZATION_ENV = "SPECDESC_FACTORIZATION"
 METHODS = ("auto", "block", "arpack")
@@ -120,23 +119,59 @@ def default_margin(k: int, method: str = "arpack") -> int:
     return max(5, k // 6)
 
 
-def eigensolve(
-    A,
-    B,
-    k: int,
-    *,
-    vectors: bool | int = False,
-    n_zero: int | None = None,
-    sigma: float | None = None,
-    margin: int | None = None,
-    check: bool = False,
-    factorization: str = "auto",
-    method: str = "auto",
-    tol: float = 0.0,
-    threads: int | None = 1,
-    max_retries: int = 3,
-    info: SolveInfo | None = None,
-):
+@dataclass(frozen=True)
+class SolverOptions:
+    """How :func:`eigensolve` solves: one value, made once and passed on.
+
+    Attributes
+    ----------
+    sigma : float, optional
+        Shift (negative). Default :func:`default_sigma`, ``-SIGMA_REL * mean(diag A / diag B)``.
+    margin : int, optional
+        Extra eigenpairs computed and discarded; default :func:`default_margin`.
+    check : bool, default False
+        Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
+        missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
+    factorization : {"auto", "cholmod", "cholespy", "supernodal", "superlu"}
+        ``auto``: ``$SPECDESC_FACTORIZATION`` when set, else scikit-sparse's CHOLMOD, cholespy,
+        SuperLU, the first that works (see :func:`~specdesc.spectrum.factorize.factorize`).
+    method : {"auto", "block", "arpack"}
+        Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
+    tol : float, default 0
+        Relative tolerance. ARPACK: 0 is machine precision. Block Lanczos: the residual bound,
+        0 meaning ``BLOCK_TOL`` (``BLOCK_TOL_VECTORS`` with ``vectors=True``).
+    threads : int or None, default 1
+        BLAS/OpenMP threads during the solve (None leaves them as they are).
+    max_retries : int, default 3
+    """
+
+    sigma: float | None = None
+    margin: int | None = None
+    check: bool = False
+    factorization: str = "auto"
+    method: str = "auto"
+    tol: float = 0.0
+    threads: int | None = 1
+    max_retries: int = 3
+
+    @classmethod
+    def of(cls, options: "SolverOptions | dict | None" = None, **overrides) -> "SolverOptions":
+        """Options from a SolverOptions, a dict of its fields or None, with ``overrides``; an unknown
+        name is an error listing the fields."""
+        base = options if isinstance(options, SolverOptions) else cls(**_checked(dict(options or {})))
+        return replace(base, **_checked(overrides)) if overrides else base
+
+
+def _checked(kw: dict) -> dict:
+    known = [f.name for f in fields(SolverOptions)]
+    bad = sorted(set(kw) - set(known))
+    if bad:
+        raise SpecdescError(f"unknown solver option {', '.join(bad)}; the options: {', '.join(known)}")
+    return kw
+
+
+def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None = None,
+               options: SolverOptions | dict | None = None, info: SolveInfo | None = None, **overrides):
     """The ``k`` smallest eigenpairs of ``A x = lambda B x``.
 
     Parameters
@@ -151,31 +186,21 @@ def eigensolve(
     n_zero : int, optional
         Number of exact zero eigenvalues (connected components). Default: the connected
         components of A's sparsity graph.
-    sigma : float, optional
-        Shift (negative). Default :func:`default_sigma`, ``-SIGMA_REL * mean(diag A / diag B)``.
-    margin : int, optional
-        Extra eigenpairs computed and discarded; default :func:`default_margin`.
-    check : bool, default False
-        Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
-        missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
-    factorization : {"auto", "cholmod", "cholespy", "supernodal", "superlu"}
-        ``auto``: ``$SPECDESC_FACTORIZATION`` when set, else scikit-sparse's CHOLMOD, cholespy,
-        SuperLU, the first that works (see :func:`factorize`).
-    method : {"auto", "block", "arpack"}
-        Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
-    tol : float, default 0
-        Relative tolerance. ARPACK: 0 is machine precision. Block Lanczos: the residual bound,
-        0 meaning ``BLOCK_TOL`` (``BLOCK_TOL_VECTORS`` with ``vectors=True``).
-    threads : int or None, default 1
-        BLAS/OpenMP threads during the solve (None leaves them as they are).
+    options : SolverOptions or dict, optional
+        How to solve (shift, margin, inertia check, factorization, method, tolerance, threads).
     info : SolveInfo, optional
         Filled in with what the solve did.
+    **overrides
+        Fields of :class:`SolverOptions` (``factorization="superlu"``, ``check=True``) over ``options``.
 
     Returns
     -------
     evals : (k,) float64, ascending, the first ``n_zero`` exactly 0
     evecs : (n, k) float64 or None
     """
+    opts = SolverOptions.of(options, **overrides)
+    sigma, margin, check, factorization = opts.sigma, opts.margin, opts.check, opts.factorization
+    method, tol, threads, max_retries = opts.method, opts.tol, opts.threads, opts.max_retries
     info = info if info is not None else SolveInfo()
     # True/False: all or none; an int: that many leading eigenvectors
     n_vec = (k if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), k))
@@ -215,7 +240,7 @@ def eigensolve(
                 evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol, info)
                 if not check or m == k:
                     break
-                ok = _inertia_consistent(A, B, evals, k, info)
+                ok = inertia_consistent(A, B, evals, k, info)
                 if ok:
                     break
                 log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d%s",
@@ -410,177 +435,6 @@ def _arpack(A, B, m, vectors, sigma, solve, tol, info):
         order = np.argsort(w)
         return w[order], v[:, order]
     return np.sort(res), None
-
-
-# --- factorizations --------------------------------------------------------------------------------
-def factorize(M: sp.csc_matrix, method: str = "auto"):
-    """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
-
-    ``auto`` tries scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built
-    against the system's SuiteSparse; supernodal on the system's BLAS), then cholespy, then SuperLU.
-    A Cholesky factor is accepted only when a test solve has a small residual. Returns
-    ``(solve, name)``.
-
-    ``supernodal`` (sksparse_minimal's CHOLMOD, ``pip install specdesc[supernodal]``) only when asked
-    for: sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
-    second fails, and specdesc must not break cholespy for another library in the same process
-    (LaPy's ``use_cholmod=True``). Measured (benchmarks/README.md): the default cholespy costs
-    1.18x the supernodal solve time end to end at 41k and 164k vertices.
-    """
-    order = {"auto": ["cholmod", "cholespy", "superlu"]}.get(method, [method])
-    errors = []
-    for name in order:
-        if name == "cholmod" and not available("sksparse.cholmod"):
-            if method == "cholmod":
-                raise SpecdescError("factorization 'cholmod' needs scikit-sparse (built against SuiteSparse: "
-                                    "apt-get install libsuitesparse-dev; pip install 'scikit-sparse<0.5')")
-            continue
-        if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
-            continue  # the supernodal CHOLMOD was asked for earlier: cholespy can no longer load here
-        try:
-            solve = _FACTORIZERS[name](M)
-        except SpecdescError:
-            raise
-        except Exception as exc:
-            errors.append(f"{name}: {type(exc).__name__}: {exc}")
-            continue
-        if name != "superlu" and not _residual_ok(M, solve):
-            errors.append(f"{name}: inaccurate factor (matrix not positive definite?)")
-            continue
-        return solve, name
-    raise SpecdescError("could not factorize the shifted operator: " + "; ".join(errors))
-
-
-#: why cholespy and sksparse_minimal exclude each other (see :func:`factorize`)
-_CONFLICT = ("cholespy and sksparse_minimal cannot both be loaded in one process (both register a compiled type "
-             "named CholeskySolver); {other} is loaded already: use factorization='{used}', or a fresh process")
-
-
-def _cholespy(M):
-    """cholespy's CHOLMOD (simplicial), given the matrix as CSR arrays of its own (as LaPy does: cholespy
-    copies CSR input, while it may reallocate CSC input it was handed)."""
-    try:
-        from cholespy import CholeskySolverD, MatrixType
-    except ImportError as exc:
-        if "sksparse_minimal" in sys.modules:
-            raise SpecdescError(_CONFLICT.format(other="sksparse_minimal", used="supernodal")) from exc
-        raise
-
-    n = M.shape[0]
-    M = sp.csr_matrix(M)
-    M.sort_indices()
-    fac = CholeskySolverD(n, M.indptr.astype(np.int32), M.indices.astype(np.int32),
-                          np.array(M.data, dtype=np.float64), MatrixType.CSR)
-
-    def solve(b):
-        b = np.ascontiguousarray(b, dtype=np.float64)
-        x = np.empty_like(b)
-        fac.solve(b, x)
-        return x
-
-    return solve
-
-
-_WARNED_SUPERNODAL = []
-
-
-def _supernodal(M):
-    """CHOLMOD's supernodal factorization (sksparse_minimal's bundled CHOLMOD with its default
-    orderings, AMD or METIS), turned into a simplicial LL' factor for the solves. Only on request:
-    loading it breaks cholespy in this process (see :func:`factorize`).
-
-    Against cholespy's simplicial factorization (nested dissection), on the shifted cotangent problem of
-    the 41k / 164k spheres: factor 0.32 / 2.2 s against 0.69 / 5.4 s; a block of 8 solved in 25 / 76-89 ms
-    against 13 / 65 ms, 56 / 190 ms with the supernodal factor itself. Whole solves (the same columns):
-    0.70-0.90 of cholespy's time on TOSCA meshes and spheres (michael0's graph problem 0.80, its cotangent
-    one 0.90; the 164k sphere 0.70).
-    """
-    if "cholespy" in sys.modules:
-        raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy"))
-    try:
-        from sksparse_minimal._cholespy_core import CholeskySolver
-    except ImportError:
-        raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install 'specdesc[supernodal]' "
-                            "(it cannot share a process with cholespy, which LaPy uses)") from None
-    if not _WARNED_SUPERNODAL:
-        _WARNED_SUPERNODAL.append(True)
-        log.warning("factorization 'supernodal' loaded sksparse_minimal: cholespy, and LaPy's use_cholmod=True, "
-                    "cannot be imported in this process any more")
-
-    M = M.tocsc()
-    M.sort_indices()
-    fac = CholeskySolver(M.shape[0], M.indptr.astype(np.int32), M.indices.astype(np.int32),
-                         np.ascontiguousarray(M.data, dtype=np.float64))
-    fac.change_factor(1, 0)
-
-    def solve(b):
-        b = np.ascontiguousarray(b, dtype=np.float64)
-        x = np.empty_like(b)
-        fac.solve(b, x, 0)
-        return x
-
-    return solve
-
-
-def _cholmod(M):
-    from sksparse.cholmod import cholesky
-
-    fac = cholesky(M.tocsc())
-    return lambda b: fac(np.asarray(b, dtype=np.float64))
-
-
-def _superlu(M):
-    lu = splu(M.tocsc())
-    return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
-
-
-_FACTORIZERS = {"cholespy": _cholespy, "supernodal": _supernodal, "cholmod": _cholmod, "superlu": _superlu}
-
-
-def _residual_ok(M, solve) -> bool:
-    b = _start_vector(M.shape[0])
-    x = solve(b)
-    if not np.isfinite(x).all():
-        return False
-    r = np.linalg.norm(M @ x - b) / np.linalg.norm(b)
-    return bool(r < 1e-6)
-
-
-# --- Sylvester inertia ---------------------------------------------------------------------------
-def count_below(A, B, tau: float) -> int:
-    """Number of eigenvalues of ``A x = lambda B x`` below ``tau`` (Sylvester's law of inertia).
-
-    Counts the negative pivots of an ``LDL^T`` factorization of ``A - tau B``: SuperLU with a
-    symmetric fill-reducing permutation and diagonal pivots only (so ``U = D L^T``), or LAPACK's
-    Bunch-Kaufman ``ldl`` for small matrices. ``tau`` should lie in a spectral gap.
-    """
-    M = (sp.csc_matrix(A) - tau * sp.csc_matrix(B)).tocsc()
-    n = M.shape[0]
-    if n <= DENSE_MAX:
-        _, d, _ = sla.ldl(M.toarray())
-        return int(np.sum(np.linalg.eigvalsh(d) < 0))  # d is block diagonal (1x1 and 2x2)
-    lu = splu(M, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    if not np.array_equal(lu.perm_r, lu.perm_c):
-        raise SpecdescError("inertia count failed: SuperLU pivoted off the diagonal")
-    return int(np.sum(lu.U.diagonal() < 0))
-
-
-def _inertia_consistent(A, B, evals, k, info) -> bool:
-    """Check that exactly ``j`` eigenvalues lie below a gap at index ``j >= k`` of ``evals``."""
-    ev = np.asarray(evals)
-    m = len(ev)
-    if m <= k:
-        return True
-    lo = ev[k - 1 : m - 1]
-    hi = ev[k:m]
-    rel = (hi - lo) / np.maximum(np.abs(hi), 1e-300)
-    j = k + int(np.argmax(rel))  # cut at the widest relative gap after the k-th value
-    tau = 0.5 * (ev[j - 1] + ev[j])
-    below = count_below(A, B, tau)
-    info.inertia_checked = True
-    if below != j:
-        log.info("inertia: %d eigenvalues below %.6g, solver found %d", below, tau, j)
-    return below == j
 
 
 class _thread_limit:

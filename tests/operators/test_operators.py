@@ -87,7 +87,7 @@ def test_optional_dependency_message_names_the_package(monkeypatch):
     the pip command; robust-laplacian is a regular dependency now, not optional."""
     import sys
 
-    from specdesc.compute import compute_features
+    from specdesc.pipeline import compute_features
     from specdesc.datasets import Synthetic
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # makes `import distributed` fail

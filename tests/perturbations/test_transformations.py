@@ -9,7 +9,7 @@ from specdesc import SpecdescError
 from specdesc.mesh.core import vertex_normals
 from specdesc.mesh.shapes import blob, disjoint_union, icosphere
 from specdesc.perturbations import PERTURBATIONS, PerturbedDataset, perturb
-from specdesc.perturbations.strength import at_strength
+from specdesc.perturbations import at_strength
 
 STRENGTHED = ["sampling", "noise", "shotnoise", "holes", "microholes", "local_scale", "partial"]
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from specdesc import SpecdescError, SpectrumRequest, describe
-from specdesc.compute import compute_features
+from specdesc.pipeline import compute_features
 from specdesc.datasets import Synthetic
 from specdesc.datasets.synthetic import tube_mesh
 from specdesc.mesh.shapes import blob

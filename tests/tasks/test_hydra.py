@@ -244,9 +244,9 @@ def test_a_plugin_module_is_selectable_without_a_yaml(tmp_path):
 def test_late_checks_fail_before_any_work(tmp_path, monkeypatch):
     """Issue 22, finding 15: representation.n_points=0 failed once per shape, wesd on LESI after every
     descriptor was computed."""
-    import specdesc.compute
+    import specdesc.pipeline
 
-    monkeypatch.setattr(specdesc.compute, "describe_shape", lambda *a, **k: pytest.fail("work was done"))
+    monkeypatch.setattr(specdesc.pipeline, "describe_shape", lambda *a, **k: pytest.fail("work was done"))
     with pytest.raises(SpecdescError, match="n_points must be an integer >= 1 or null, got 0"):
         run(cfg_with([*TINY, "representation=pointcloud", "representation.n_points=0"]), tmp_path)
     with pytest.raises(SpecdescError, match="wesd is a distance between spectra .*lesi's values are not eigenvalues"):

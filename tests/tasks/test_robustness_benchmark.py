@@ -10,7 +10,7 @@ from hydra import compose, initialize_config_dir
 from experiments.robustness import against_clean, displacement, within_class_scale
 from experiments.runner import run
 from specdesc import SpecdescError
-from specdesc.compute import FeatureSet
+from specdesc.features import FeatureSet
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 

@@ -1,28 +1,11 @@
-"""What the SHREC'10 transformations share: five strengths, and the clean-up after cutting a mesh."""
+"""Mesh edits the transformations share: triangulating, and the clean-up after cutting a mesh."""
 
 from __future__ import annotations
 
-from typing import Literal
-
 import numpy as np
 
-from ..errors import SpecdescError
 from ..mesh.clean import largest_component as largest_piece  # noqa: F401  (the transformations' name)
 from ..mesh.core import Mesh
-
-#: the SHREC'10 robustness benchmark's strengths (Bronstein et al. 2010)
-STRENGTHS = (1, 2, 3, 4, 5)
-#: the declared type of a transformation's ``strength`` (checked by the registry before any work)
-Strength = Literal[1, 2, 3, 4, 5]
-
-
-def at_strength(name: str, table, strength) -> float:
-    """``table[strength - 1]``: the value a transformation's ``strength`` (1..5) stands for."""
-    if isinstance(strength, bool) or not isinstance(strength, (int, np.integer)) or int(strength) not in STRENGTHS:
-        raise SpecdescError(f"{name} strength must be one of 1, 2, 3, 4, 5, got {strength!r}")
-    return table[int(strength) - 1]
-
-
 def drop_unreferenced(mesh: Mesh) -> Mesh:
     """``mesh`` without the vertices no face uses (after faces were removed)."""
     used = mesh.referenced()

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import specdesc
-from specdesc.compute import FeatureSet, compute_features
+from specdesc.features import FeatureSet
+from specdesc.pipeline import compute_features
 from specdesc.datasets import FolderDataset, Synthetic
 from specdesc.mesh.shapes import blob, icosphere
 

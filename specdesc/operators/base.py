@@ -1,0 +1,177 @@
+"""The operator registry and the Operator type: what every operator plugin registers into.
+
+``A`` is symmetric positive semidefinite (stiffness), ``B`` symmetric positive definite (mass).
+Registered operators: ``cotangent`` (libigl cotmatrix + mass; meshes only), ``robust`` (Sharp and
+Crane's intrinsic-Delaunay Laplacian on meshes, their tufted point-cloud Laplacian on point clouds)
+``graph`` (LESI's heat-kernel graph Laplacian, ``B = D``, on the mesh's edges or a point
+cloud's k-nearest-neighbour graph) and ``lle`` (locally linear embedding's ``(I - W)^T (I - W)``). One name, one function per kind of shape it accepts: the kind
+of the shape picks the function. An operator's parameters and their defaults live in its
+functions' signatures and nowhere else; a parameter two kinds share has one default.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import SpecdescError
+from ..registry import Registry
+
+#: name -> :class:`Operator`; the shape is the input, the rest of the signature are parameters
+OPERATORS = Registry("operator", inputs=("mesh",))
+
+#: the kinds of shape (``Mesh.kind``, ``PointCloud.kind``)
+KINDS = ("mesh", "pointcloud")
+
+
+@dataclass(frozen=True)
+class Operator:
+    """A registered operator: one assembling function per kind of shape, plus what it needs and gives.
+
+    Attributes
+    ----------
+    name : str
+    funcs : dict kind -> callable ``(shape, *, **params) -> (A, B)``
+        ``"mesh"`` and/or ``"pointcloud"``.
+    instead : dict kind -> str
+        For a kind the operator refuses, the operator to use instead (named in the refusal).
+    drop_zero_area : bool
+        Whether zero-area faces must be removed first (cotangent weights are infinite on them).
+    area_mass : bool
+        Whether ``B`` measures surface area (its entries sum to the area; eigenvalues scale as
+        1/length^2 and follow Weyl's law ``lambda_i ~ 4 pi i / area``), as a Laplace-Beltrami
+        discretization's does. The graph Laplacian's ``B`` is the degree matrix: its eigenvalues
+        are dimensionless, in [0, 2].
+    length_params : dict name -> int
+        Parameters given in units of a power of length (the graph's absolute ``t``: 2), so that a
+        shape solved at another scale (see :mod:`specdesc.spectrum.compute`) gets them rescaled.
+    """
+
+    name: str
+    funcs: dict[str, Callable[..., tuple[sp.spmatrix, sp.spmatrix]]]
+    drop_zero_area: bool = False
+    area_mass: bool = True
+    instead: dict[str, str] = field(default_factory=dict)
+    length_params: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def func(self) -> Callable:
+        """The function of the first kind registered (the mesh's for the built-ins)."""
+        return next(iter(self.funcs.values()))
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        """The kinds of shape the operator accepts."""
+        return tuple(k for k in KINDS if k in self.funcs)
+
+    @property
+    def __signature__(self) -> inspect.Signature:
+        """Every kind's parameters in one signature (the registry reads the parameters off it)."""
+        params: dict[str, inspect.Parameter] = {}
+        for f in self.funcs.values():
+            for p in _keywords(f):
+                params.setdefault(p.name, p.replace(kind=inspect.Parameter.KEYWORD_ONLY))
+        shape = inspect.Parameter("mesh", inspect.Parameter.POSITIONAL_ONLY)
+        return inspect.Signature([shape, *params.values()])
+
+    def parameters(self, kind: str | None = None) -> dict[str, Any]:
+        """``{parameter: default}``, of one kind of shape or (None) of all."""
+        if kind is None:
+            return OPERATORS.parameters(self.name)
+        return {p.name: p.default for p in _keywords(self.funcs[kind])}
+
+    defaults = parameters
+
+    def resolve(self, params: dict[str, Any] | None, kind: str | None = None) -> dict[str, Any]:
+        """``params`` checked and completed with the defaults (of ``kind``'s function, or of all).
+
+        A parameter given as None takes the operator's default (and is ignored by an operator
+        that does not have it), so that one configuration can switch operators. A parameter of
+        another kind of shape (``n_neighbors``, the kNN graph's, for a mesh) is checked but not passed: the
+        same settings serve meshes and point clouds alike.
+        """
+        given = {k: v for k, v in (params or {}).items() if v is not None}
+        full = OPERATORS.resolve(self.name, given)
+        if kind is None:
+            return full
+        self.check_kind(kind)
+        own = self.parameters(kind)
+        return {k: full[k] for k in own}
+
+    def accepts(self, shape) -> bool:
+        return getattr(shape, "kind", "mesh") in self.funcs
+
+    def check_kind(self, kind: str, source: str | None = None) -> None:
+        """Refuse a kind of shape the operator has no function for, naming what to use instead."""
+        if kind in self.funcs:
+            return
+        alt = self.instead.get(kind)
+        takers = [n for n in OPERATORS.names() if kind in get_operator(n).funcs]
+        hint = f"use operator {alt!r}" if alt else f"operators that accept one: {', '.join(takers) or 'none'}"
+        raise SpecdescError(f"the {self.name} operator needs {' or '.join(map(_a, self.kinds)) or 'nothing'}, "
+                            f"not {_a(kind)}: {hint}", source)
+
+    def __call__(self, shape, **params) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        kind = getattr(shape, "kind", "mesh")
+        self.check_kind(kind, getattr(shape, "name", None))
+        A, B = self.funcs[kind](shape, **self.resolve(params, kind))
+        A, B = sp.csc_matrix(A, dtype=np.float64), sp.csc_matrix(B, dtype=np.float64)
+        for nm, M in (("stiffness", A), ("mass", B)):
+            if not np.isfinite(M.data).all():
+                raise SpecdescError(
+                    f"the {self.name} operator's {nm} matrix has non-finite entries "
+                    f"(degenerate faces or coincident vertices)",
+                    shape.name,
+                )
+        return A, B
+
+
+def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = False, area_mass: bool = True,
+                      instead: dict[str, str] | None = None, length_params: dict[str, int] | None = None):
+    """Decorator registering ``func(shape, *, **params) -> (A, B)`` as operator ``name`` for ``kind``.
+
+    Registering a second kind under a registered name adds its function to that operator; the two
+    must agree on ``area_mass``, and a parameter both have must have one default.
+    """
+    if kind not in KINDS:
+        raise SpecdescError(f"unknown kind of shape {kind!r}; kinds: {', '.join(KINDS)}")
+
+    def deco(func):
+        if name not in OPERATORS:
+            OPERATORS.add(name, Operator(name, {kind: func}, drop_zero_area, area_mass, dict(instead or {}),
+                                         dict(length_params or {})))
+            return func
+        op = get_operator(name)
+        if kind in op.funcs:
+            raise SpecdescError(f"operator {name!r} already has a function for {kind}")
+        if op.area_mass != area_mass:
+            raise SpecdescError(f"operator {name!r}: area_mass={area_mass} for {kind}, {op.area_mass} before")
+        shared = OPERATORS.parameters(name)
+        for p in _keywords(func):
+            if p.name in shared and shared[p.name] != p.default:
+                raise SpecdescError(f"operator {name!r}: parameter {p.name} defaults to {p.default!r} for {kind}, "
+                                    f"{shared[p.name]!r} for the other kind")
+        op.funcs[kind] = func
+        op.instead.update(instead or {})
+        op.length_params.update(length_params or {})
+        return func
+
+    return deco
+
+
+def _a(kind: str) -> str:
+    return {"mesh": "a mesh", "pointcloud": "a point cloud"}.get(kind, repr(kind))
+
+
+def _keywords(func) -> list[inspect.Parameter]:
+    """The parameters of an operator function: every keyword parameter after the shape."""
+    ps = list(inspect.signature(func).parameters.values())[1:]
+    return [p for p in ps if p.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)]
+
+
+def get_operator(name: str) -> Operator:
+    return OPERATORS.get(name)

@@ -1,0 +1,74 @@
+"""The perturbation registry, what a transformation's strengths are, and how one is applied.
+
+Perturbations are pure functions ``Mesh -> Mesh`` (or ``-> PointCloud``) with an explicit seed (the
+paper's robustness tests, and the change of representation).
+
+``noise`` moves vertices along their normals, ``scale`` multiplies a shape by a factor drawn from a
+set, ``downsample`` collapses edges to a fraction of the vertices (pymeshlab), ``sample_points``
+turns a mesh into a point cloud. Each is registered by
+name; :func:`perturb` applies one by name; :func:`shape_seed` derives a per-shape seed from a run
+seed and the shape's name, so that every shape of a dataset gets its own, repeatable draw.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from typing import Any, Literal
+
+import numpy as np
+
+from ..errors import SpecdescError
+from ..mesh.core import Mesh
+from ..registry import Registry
+
+#: the SHREC'10 robustness benchmark's strengths (Bronstein et al. 2010)
+STRENGTHS = (1, 2, 3, 4, 5)
+#: the declared type of a transformation's ``strength`` (checked by the registry before any work)
+Strength = Literal[1, 2, 3, 4, 5]
+
+#: ``func(mesh, *, seed, **params) -> Mesh | PointCloud``; the mesh and the seed are inputs, not parameters
+PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"))
+
+
+def register_perturbation(name: str, *, label: str | None = None, strengths: str | None = None, describe=None):
+    """Decorator: register ``func(mesh, *, seed, **params) -> Mesh`` under ``name``.
+
+    ``label`` is how reports name it; ``strengths`` says what strengths 1..5 mean (for a SHREC'10
+    transformation, which takes ``strength``); ``describe(settings) -> str`` says in words what a
+    list of settings (parameter dicts) does, for a report's caption. All three are optional.
+    """
+    meta = {k: v for k, v in (("label", label), ("strengths", strengths), ("describe", describe)) if v is not None}
+    return PERTURBATIONS.register(name, **meta)
+
+
+def describe_settings(name: str, settings: list[dict]) -> str:
+    """A report's words for ``settings`` of transformation ``name``: its own ``describe``, else its
+    label and what its strengths mean."""
+    meta = PERTURBATIONS.meta(name)
+    if "describe" in meta:
+        return meta["describe"](settings)
+    return meta["label"] + (f" (strengths: {meta['strengths']})" if meta.get("strengths") else "")
+
+
+def perturbation_defaults(name: str) -> dict[str, Any]:
+    """The parameters of perturbation ``name`` with their defaults."""
+    return PERTURBATIONS.parameters(name)
+
+
+def perturb(mesh: Mesh, name: str, *, seed: int = 0, **params) -> Mesh:
+    """Apply the perturbation ``name`` to ``mesh`` with ``seed`` and parameters."""
+    PERTURBATIONS.resolve(name, params)
+    return PERTURBATIONS.get(name)(mesh, seed=seed, **params)
+
+
+def shape_seed(seed: int, name: str) -> int:
+    """A 32-bit seed from a run seed and a shape name (stable across processes and platforms)."""
+    h = hashlib.sha256(f"{int(seed)}:{name}".encode()).digest()
+    return int.from_bytes(h[:4], "little")
+
+
+def at_strength(name: str, table, strength) -> float:
+    """``table[strength - 1]``: the value a transformation's ``strength`` (1..5) stands for."""
+    if isinstance(strength, bool) or not isinstance(strength, (int, np.integer)) or int(strength) not in STRENGTHS:
+        raise SpecdescError(f"{name} strength must be one of 1, 2, 3, 4, 5, got {strength!r}")
+    return table[int(strength) - 1]

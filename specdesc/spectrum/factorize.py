@@ -1,0 +1,156 @@
+"""Sparse Cholesky factorizations of the shifted operator ``A - sigma B``, behind one function.
+
+:func:`factorize` returns a solver ``x = M^{-1} b`` and the name of the factorization that made it:
+scikit-sparse's CHOLMOD where it is installed, else cholespy's (the wheel LaPy uses), else SuperLU;
+sksparse_minimal's supernodal CHOLMOD only when asked for, since it and cholespy cannot share a process.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from .._optional import available
+from ..errors import SpecdescError
+
+log = logging.getLogger(__name__)
+
+#: the factorizations :func:`factorize` knows; ``auto`` picks the first of cholmod, cholespy, superlu that works
+FACTORIZATIONS = ("auto", "cholmod", "cholespy", "supernodal", "superlu")
+
+
+def factorize(M: sp.csc_matrix, method: str = "auto"):
+    """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
+
+    ``auto`` tries scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built
+    against the system's SuiteSparse; supernodal on the system's BLAS), then cholespy, then SuperLU.
+    A Cholesky factor is accepted only when a test solve has a small residual. Returns
+    ``(solve, name)``.
+
+    ``supernodal`` (sksparse_minimal's CHOLMOD, ``pip install specdesc[supernodal]``) only when asked
+    for: sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
+    second fails, and specdesc must not break cholespy for another library in the same process
+    (LaPy's ``use_cholmod=True``). Measured (benchmarks/README.md): the default cholespy costs
+    1.18x the supernodal solve time end to end at 41k and 164k vertices.
+    """
+    order = {"auto": ["cholmod", "cholespy", "superlu"]}.get(method, [method])
+    errors = []
+    for name in order:
+        if name == "cholmod" and not available("sksparse.cholmod"):
+            if method == "cholmod":
+                raise SpecdescError("factorization 'cholmod' needs scikit-sparse (built against SuiteSparse: "
+                                    "apt-get install libsuitesparse-dev; pip install 'scikit-sparse<0.5')")
+            continue
+        if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
+            continue  # the supernodal CHOLMOD was asked for earlier: cholespy can no longer load here
+        try:
+            solve = _FACTORIZERS[name](M)
+        except SpecdescError:
+            raise
+        except Exception as exc:
+            errors.append(f"{name}: {type(exc).__name__}: {exc}")
+            continue
+        if name != "superlu" and not _residual_ok(M, solve):
+            errors.append(f"{name}: inaccurate factor (matrix not positive definite?)")
+            continue
+        return solve, name
+    raise SpecdescError("could not factorize the shifted operator: " + "; ".join(errors))
+
+
+#: why cholespy and sksparse_minimal exclude each other (see :func:`factorize`)
+_CONFLICT = ("cholespy and sksparse_minimal cannot both be loaded in one process (both register a compiled type "
+             "named CholeskySolver); {other} is loaded already: use factorization='{used}', or a fresh process")
+
+
+def _cholespy(M):
+    """cholespy's CHOLMOD (simplicial), given the matrix as CSR arrays of its own (as LaPy does: cholespy
+    copies CSR input, while it may reallocate CSC input it was handed)."""
+    try:
+        from cholespy import CholeskySolverD, MatrixType
+    except ImportError as exc:
+        if "sksparse_minimal" in sys.modules:
+            raise SpecdescError(_CONFLICT.format(other="sksparse_minimal", used="supernodal")) from exc
+        raise
+
+    n = M.shape[0]
+    M = sp.csr_matrix(M)
+    M.sort_indices()
+    fac = CholeskySolverD(n, M.indptr.astype(np.int32), M.indices.astype(np.int32),
+                          np.array(M.data, dtype=np.float64), MatrixType.CSR)
+
+    def solve(b):
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        fac.solve(b, x)
+        return x
+
+    return solve
+
+
+_WARNED_SUPERNODAL = []
+
+
+def _supernodal(M):
+    """CHOLMOD's supernodal factorization (sksparse_minimal's bundled CHOLMOD with its default
+    orderings, AMD or METIS), turned into a simplicial LL' factor for the solves. Only on request:
+    loading it breaks cholespy in this process (see :func:`factorize`).
+
+    Against cholespy's simplicial factorization (nested dissection), on the shifted cotangent problem of
+    the 41k / 164k spheres: factor 0.32 / 2.2 s against 0.69 / 5.4 s; a block of 8 solved in 25 / 76-89 ms
+    against 13 / 65 ms, 56 / 190 ms with the supernodal factor itself. Whole solves (the same columns):
+    0.70-0.90 of cholespy's time on TOSCA meshes and spheres (michael0's graph problem 0.80, its cotangent
+    one 0.90; the 164k sphere 0.70).
+    """
+    if "cholespy" in sys.modules:
+        raise SpecdescError(_CONFLICT.format(other="cholespy", used="cholespy"))
+    try:
+        from sksparse_minimal._cholespy_core import CholeskySolver
+    except ImportError:
+        raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install 'specdesc[supernodal]' "
+                            "(it cannot share a process with cholespy, which LaPy uses)") from None
+    if not _WARNED_SUPERNODAL:
+        _WARNED_SUPERNODAL.append(True)
+        log.warning("factorization 'supernodal' loaded sksparse_minimal: cholespy, and LaPy's use_cholmod=True, "
+                    "cannot be imported in this process any more")
+
+    M = M.tocsc()
+    M.sort_indices()
+    fac = CholeskySolver(M.shape[0], M.indptr.astype(np.int32), M.indices.astype(np.int32),
+                         np.ascontiguousarray(M.data, dtype=np.float64))
+    fac.change_factor(1, 0)
+
+    def solve(b):
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        fac.solve(b, x, 0)
+        return x
+
+    return solve
+
+
+def _cholmod(M):
+    from sksparse.cholmod import cholesky
+
+    fac = cholesky(M.tocsc())
+    return lambda b: fac(np.asarray(b, dtype=np.float64))
+
+
+def _superlu(M):
+    lu = splu(M.tocsc())
+    return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
+
+
+_FACTORIZERS = {"cholespy": _cholespy, "supernodal": _supernodal, "cholmod": _cholmod, "superlu": _superlu}
+
+
+def _residual_ok(M, solve) -> bool:
+    b = np.random.default_rng(0).standard_normal(M.shape[0])
+    x = solve(b)
+    if not np.isfinite(x).all():
+        return False
+    r = np.linalg.norm(M @ x - b) / np.linalg.norm(b)
+    return bool(r < 1e-6)
