@@ -34,7 +34,7 @@ def evaluate(fs: FeatureSet, distance: str = "euclidean") -> tuple[dict, np.ndar
     if fs.n_shapes < 2:
         return entry, None
     m, D = evaluate_retrieval(fs.X, fs.labels, distance)
-    entry.update({k: m[k] for k in (*METRIC_NAMES, "mAP", "pr", "per_class")})
+    entry.update({k: m[k] for k in (*METRIC_NAMES, "mAP", "pr", "per_class", "ci", "n_classes", "warnings") if k in m})
     return entry, D
 
 
@@ -47,7 +47,7 @@ def evaluate_cross(queries: FeatureSet, database: FeatureSet, distance: str = "e
     m, D = evaluate_cross_retrieval(queries.X, queries.labels, database.X, database.labels, distance, own=own)
     entry = {"n_queries": queries.n_shapes, "n_database": database.n_shapes,
              "n_failed": queries.n_failed + database.n_failed,
-             **{k: m[k] for k in (*METRIC_NAMES, "mAP", "self_match", "pr", "per_class")}}
+             **{k: m[k] for k in (*METRIC_NAMES, "mAP", "self_match", "pr", "per_class", "ci") if k in m}}
     return entry, D
 
 

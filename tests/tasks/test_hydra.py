@@ -60,6 +60,7 @@ def test_retrieval_end_to_end(tmp_path):
     assert m["n_shapes"] == 12 and m["n_failed"] == 0
     saved = json.loads((tmp_path / "metrics.json").read_text())
     assert saved["NN"] == m["NN"] and saved["descriptor"] == "lesi" and saved["dataset"] == "synthetic"
+    assert saved["ci"]["NN"][0] <= saved["NN"] <= saved["ci"]["NN"][1]  # bootstrap 95% interval over the queries
     for f in ("features.npz", "pca.png", "distances.png", "config.yaml"):
         assert (tmp_path / f).stat().st_size > 0
 
