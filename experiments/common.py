@@ -16,7 +16,7 @@ from specdesc.features import FeatureSet
 from specdesc.pipeline import compute_features
 from specdesc.datasets import build_dataset
 from specdesc.operators import get_operator
-from specdesc.perturbations import PerturbedDataset
+from specdesc.datasets import PerturbedDataset
 from specdesc.spectrum import SpectrumCache
 
 log = logging.getLogger(__name__)

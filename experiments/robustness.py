@@ -22,7 +22,7 @@ from omegaconf import DictConfig
 
 from specdesc.features import FeatureSet
 from specdesc.evaluation import check_distance, pairwise_distances
-from specdesc.perturbations import PerturbedDataset
+from specdesc.datasets import PerturbedDataset
 
 from .common import (
     compute,

@@ -32,7 +32,8 @@ from omegaconf import DictConfig, OmegaConf
 from specdesc import SpecdescError, build_descriptor, plotting
 from specdesc.descriptors import DESCRIPTORS
 from specdesc.evaluation import check_distance
-from specdesc.perturbations import PERTURBATIONS, PerturbedDataset
+from specdesc.datasets import PerturbedDataset
+from specdesc.perturbations import PERTURBATIONS
 
 from .common import CONF_DIR, compute, dataset_from_cfg, mesh_cache_from_cfg, plain
 from .paper import NAMES

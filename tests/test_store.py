@@ -5,7 +5,7 @@ import logging
 import numpy as np
 
 from specdesc.datasets import Synthetic
-from specdesc.perturbations import PerturbedDataset
+from specdesc.datasets import PerturbedDataset
 from specdesc.spectrum import SpectrumCache, compute_spectrum
 from specdesc.mesh.shapes import blob
 from specdesc.store import NpzStore, store_key

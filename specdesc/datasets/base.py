@@ -40,6 +40,11 @@ class Dataset:
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
+    label: ClassVar[str] = ""  # how reports name it (default: the registry name)
+    reference: ClassVar[str] = ""
+    #: what its shapes are ("mesh" or "pointcloud"), when every one is the same; None: not known before
+    #: they are read (a folder may hold either)
+    kind: str | None = None
 
     def __init__(self):
         self._records: list[ShapeRecord] = []

@@ -37,6 +37,9 @@ class TOSCA(FolderDataset):
     """
 
     description = "TOSCA high-resolution, 76 meshes in 8 classes (gorillas excluded as in the paper)"
+    label = "TOSCA"
+    reference = "Bronstein, Bronstein, Kimmel 2008"
+    kind = "mesh"
     archive = "tosca_hires"
 
     def __init__(self, root: str | os.PathLike | None = None, include_gorilla: bool = False,
@@ -62,6 +65,9 @@ class SHREC07(FolderDataset):
 
     description = ("SHREC'07 watertight, 400 meshes in 20 classes (half of them rigid objects: cups, chairs, "
                    "tables, ...)")
+    label = "SHREC'07"
+    reference = "Giorgi, Biasotti, Paraboschi 2007"
+    kind = "mesh"
     archive = "shrec07_watertight"
 
     def __init__(self, root: str | os.PathLike | None = None, classes: str | list[str] | None = None):
@@ -128,6 +134,9 @@ class McGill(FolderDataset):
     """
 
     description = "McGill articulated shapes, 255 meshes in 10 classes (needs dataset.params.root)"
+    label = "McGill"
+    reference = "Siddiqi, Zhang, Macrini, Shokoufandeh, Bouix, Dickinson 2008"
+    kind = "mesh"
 
     def __init__(self, root: str | os.PathLike | None = None, classes: str | list[str] | None = None):
         if root is None:

@@ -110,6 +110,7 @@ class Synthetic(Dataset):
     """
 
     description = "generated tubes: 6 classes x 10 near-isometric variants with random scale and resolution"
+    kind = "mesh"
 
     def __init__(self, n_classes: int = 6, per_class: int = 10, seed: int = 0, scale_range=(0.6, 1.7),
                  classes: str | list[str] | None = None):

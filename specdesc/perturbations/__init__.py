@@ -13,7 +13,6 @@ from .base import (PERTURBATIONS, STRENGTHS, Strength, at_strength, describe_set
                    perturbation_defaults, register_perturbation, shape_seed)
 
 import_submodules(__name__, __path__)
-from .dataset import PerturbedDataset  # noqa: E402
 
-__all__ = ["PERTURBATIONS", "PerturbedDataset", "STRENGTHS", "Strength", "at_strength", "describe_settings", "perturb",
+__all__ = ["PERTURBATIONS", "STRENGTHS", "Strength", "at_strength", "describe_settings", "perturb",
            "perturbation_defaults", "register_perturbation", "shape_seed"]

@@ -5,7 +5,8 @@ import specdesc
 from specdesc import SpecdescError
 from specdesc.datasets import Synthetic
 from specdesc.mesh.shapes import blob, icosphere
-from specdesc.perturbations import PERTURBATIONS, PerturbedDataset, perturb, shape_seed
+from specdesc.datasets import PerturbedDataset
+from specdesc.perturbations import PERTURBATIONS, perturb, shape_seed
 from specdesc.perturbations.noise import vertex_normals
 
 
@@ -75,7 +76,7 @@ def test_perturbed_dataset_seeds_per_shape_and_caches(tmp_path, monkeypatch):
     expected = [float(np.random.default_rng(shape_seed(7, r.name)).choice([0.5, 0.875, 1.25, 1.625, 2.0])) for r in recs]
     np.testing.assert_allclose(ratios, expected, rtol=1e-12)
     assert len(list(tmp_path.rglob("*.npz"))) == 3
-    import specdesc.perturbations.dataset as dmod
+    import specdesc.datasets.transformed as dmod
 
     monkeypatch.setattr(dmod, "perturb", lambda *a, **k: (_ for _ in ()).throw(AssertionError("recomputed")))
     again = [pds.load(r) for r in recs]  # from the cache

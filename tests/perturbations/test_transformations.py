@@ -8,7 +8,8 @@ from scipy.sparse.csgraph import connected_components
 from specdesc import SpecdescError
 from specdesc.mesh.core import vertex_normals
 from specdesc.mesh.shapes import blob, disjoint_union, icosphere
-from specdesc.perturbations import PERTURBATIONS, PerturbedDataset, perturb
+from specdesc.datasets import PerturbedDataset
+from specdesc.perturbations import PERTURBATIONS, perturb
 from specdesc.perturbations import at_strength
 
 STRENGTHED = ["sampling", "noise", "shotnoise", "holes", "microholes", "local_scale", "partial"]

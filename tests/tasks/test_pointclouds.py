@@ -14,7 +14,7 @@ from experiments.runner import run
 from specdesc import PointCloud, SpecdescError, sample_points
 from specdesc.datasets import build_dataset
 from specdesc.mesh.shapes import blob
-from specdesc.perturbations import PerturbedDataset
+from specdesc.datasets import PerturbedDataset
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 TINY = ["dataset.params.n_classes=3", "dataset.params.per_class=4", "compute.n_jobs=1", "compute.prefetch=[]"]

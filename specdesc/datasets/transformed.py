@@ -1,14 +1,15 @@
-"""A dataset seen through a perturbation, with perturbed shapes (meshes or point clouds) cached on disk."""
+"""A dataset seen through a perturbation (a transformation, or sampling into point clouds), its
+perturbed shapes cached on disk."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..datasets.base import Dataset, ShapeRecord
 from ..mesh.core import Mesh
 from ..mesh.pointcloud import PointCloud
 from ..store import NpzStore, cache_root, store_key
-from .base import PERTURBATIONS, perturb, shape_seed
+from ..perturbations.base import PERTURBATIONS, perturb, shape_seed
+from .base import Dataset, ShapeRecord
 
 #: bump when a perturbation's meaning changes (2: remesh by quadric collapse, no longer isotropic remeshing)
 MESH_CACHE_VERSION = 2
@@ -33,6 +34,8 @@ class PerturbedDataset(Dataset):
         self.params = PERTURBATIONS.resolve(perturbation, params or {})
         self.seed = int(seed)
         self.name = f"{base.name}+{perturbation}"
+        #: what its shapes are: point clouds when the perturbation samples them, else the base's kind
+        self.kind = "pointcloud" if perturbation == "sample_points" else getattr(base, "kind", None)
         root = None if cache is False or cache is None else (default_mesh_cache_dir() if cache is True else Path(cache))
         self.store = None if root is None else NpzStore(root, "perturbed-mesh")
         self._records = base.records()
