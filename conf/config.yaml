@@ -17,10 +17,10 @@ plugins: []                  # modules imported first (plugins=[my_descriptors])
 
 hydra:
   run:
-    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
+    dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${task.name}_${oc.select:descriptor.name,all}_${specdesc.operator:${oc.select:descriptor.name,''},${oc.select:descriptor.operator,''},${oc.select:representation.name,mesh}}_${oc.select:dataset.name,all}
   sweep:
     dir: ${paths.output}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
-    subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${oc.select:descriptor.operator,''}_${oc.select:dataset.name,all}
+    subdir: ${hydra.job.num}_${task.name}_${oc.select:descriptor.name,all}_${specdesc.operator:${oc.select:descriptor.name,''},${oc.select:descriptor.operator,''},${oc.select:representation.name,mesh}}_${oc.select:dataset.name,all}
   job:
     chdir: false
   callbacks:

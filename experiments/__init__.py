@@ -1,7 +1,14 @@
-"""Experiments driven by Hydra configs (``conf/``): one module per task.
+"""The application: Hydra configs (``conf/``) read, the library called, reports written.
 
-``python run.py`` composes a config and calls :func:`experiments.runner.run`; each task module
-(`retrieval`, `classification`) takes the composed config and an output directory, computes
-features through the library, and writes ``metrics.json``, ``features.npz``, ``failures.csv`` and
-figures there.
+``python run.py`` (or ``specdesc run``) composes a config and calls :func:`experiments.runner.run`:
+``tasks/`` are single runs (one descriptor on one dataset: ``metrics.json``, ``features.npz``,
+``failures.csv``, figures), ``reports/`` compose several (``report.md``, ``results.json``).
+:mod:`experiments.config` reads a config into the library's values, :mod:`experiments.report`
+writes. Importing the package stores every registered plugin's config node (a descriptor, dataset
+or transformation needs no yaml) and the resolvers the configs use.
 """
+
+from .plugins import register_nodes, register_resolvers
+
+register_resolvers()
+register_nodes()

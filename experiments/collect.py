@@ -7,7 +7,9 @@ Reads every ``metrics.json`` (and ``error.json`` of failed jobs) below the folde
 Every key a sweep overrode with more than one value (``descriptor.params.n_eigs=10,33``,
 ``task.distance=euclidean,wesd``) gets a column, read from each job's ``.hydra/overrides.yaml``,
 so that no two rows look alike; keys overridden with one value for every run are listed above the
-table; the last column is each run's directory.
+table; the last column is each run's directory. Where the runs recorded their provenance, a column
+gives the specdesc version and commit of each, and ``--provenance`` adds every package version and how
+the solves went, one line per run (a change of dependency is then visible between two rows).
 """
 
 from __future__ import annotations
@@ -87,27 +89,44 @@ def table(rows: list[dict]) -> tuple[list[str], list[list[str]]]:
     cols += (RETRIEVAL if has_r else []) + (CLASSIFICATION if has_c else [])
     if any("ttest" in r for r in rows):
         cols += ["t-test vs", "p"]
-    cols += ["n_shapes", "n_failed", "wall_time_s", "error", "run_dir"]
+    cols += ["n_shapes", "n_failed", "wall_time_s", "error"]
+    if any(r.get("provenance") for r in rows):
+        cols.append("specdesc")
+    cols.append("run_dir")
     body = []
     order = ("task", "dataset", "descriptor", "operator")
     for r in sorted(rows, key=lambda r: tuple(str(r.get(k) or "") for k in order)):
         tt = r.get("ttest") or {}
-        vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", ""),
+        vals = {**r, "t-test vs": tt.get("against", ""), "p": tt.get("p", ""), "specdesc": _specdesc(r),
                 **{k: r.get("_overrides", {}).get(k, "") for k in over}}
         body.append([_fmt(vals.get(c, ""), c) for c in cols])
     return cols, body
 
 
 def markdown(cols, body) -> str:
-    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
-    lines += ["| " + " | ".join(row) + " |" for row in body]
-    return "\n".join(lines) + "\n"
+    from .report import markdown_table
+
+    return markdown_table(cols, body)
+
+
+def _specdesc(r: dict) -> str:
+    p = (r.get("provenance") or {}).get("specdesc") or {}
+    commit = p.get("commit") or ""
+    return f"{p.get('version', '')} {commit[:10]}{'+dirty' if commit.endswith('+dirty') else ''}".strip()
+
+
+def provenance_lines(rows: list[dict]) -> str:
+    """One line per run: its directory, specdesc's version and commit, the packages, the solves, the BLAS."""
+    from .provenance import footer
+
+    return "\n".join(f"- `{r['run_dir']}`: {footer(r['provenance'])}" for r in rows if r.get("provenance")) + "\n"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("root", help="a multirun folder (or any folder holding run folders)")
     ap.add_argument("--out", help="where to write results.md and results.csv (default: root)")
+    ap.add_argument("--provenance", action="store_true", help="also list each run's package versions and solves")
     args = ap.parse_args(argv)
     root = Path(args.root)
     rows = gather(root)
@@ -119,6 +138,8 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     _, fixed = swept(rows)
     md = markdown(cols, body)
+    if args.provenance:
+        md += "\nProvenance:\n\n" + provenance_lines(rows)
     if fixed:
         md = "Every run: " + ", ".join(f"`{k}={v}`" for k, v in fixed.items()) + "\n\n" + md
     (out / "results.md").write_text(md)

@@ -1,20 +1,34 @@
-"""A Markdown report assembled section by section, its figures saved beside it (the paper and
-point-cloud reports)."""
+"""Writing results: the Markdown report every report assembles, the table formatter it shares with
+``collect``, the results files, and the figures of one retrieval run."""
 
 from __future__ import annotations
 
+import json
+import time
 from pathlib import Path
 
 import numpy as np
 
-from specdesc import plotting
+from specdesc import SpecdescError, plotting
+from specdesc.evaluation import METRIC_NAMES
+
+#: the file every report writes its numbers to (single tasks write ``metrics.json``)
+RESULTS = "results.json"
+
+
+def markdown_table(cols: list[str], rows: list[list[str]]) -> str:
+    """A Markdown table: the header, the rule, one line per row (the one formatter of every report
+    and of ``experiments.collect``)."""
+    s = "| " + " | ".join(cols) + " |\n|" + "|".join("---" for _ in cols) + "|\n"
+    return s + "".join("| " + " | ".join(r) + " |\n" for r in rows)
 
 
 class Report:
-    """A Markdown report assembled section by section, figures saved beside it."""
+    """A Markdown report assembled section by section, figures saved beside it; :meth:`finish` writes
+    ``report.md`` and ``results.json`` with the provenance of the numbers."""
 
     def __init__(self, outdir: Path):
-        self.outdir = outdir
+        self.outdir = Path(outdir)
         self.parts: list[str] = []
 
     def h(self, text: str, level: int = 2):
@@ -24,9 +38,7 @@ class Report:
         self.parts.append(text.strip() + "\n")
 
     def table(self, cols: list[str], rows: list[list[str]]):
-        s = "| " + " | ".join(cols) + " |\n|" + "|".join("---" for _ in cols) + "|\n"
-        s += "".join("| " + " | ".join(r) + " |\n" for r in rows)
-        self.parts.append(s)
+        self.parts.append(markdown_table(cols, rows))
 
     def figure(self, fig, name: str, caption: str):
         plotting.save(fig, self.outdir / "figures" / name)
@@ -38,18 +50,19 @@ class Report:
         return path
 
     def finish(self, results: dict, what: str, t0: float) -> dict:
-        """Close the report: its notes, the time it took, ``report.md`` and ``results.json``."""
-        import time
-
-        from .common import write_json
+        """Close the report: its notes, the time it took, where its numbers came from (the footer and
+        ``results["provenance"]``), ``report.md`` and ``results.json``."""
+        from .provenance import footer, provenance
 
         if results.get("notes"):
             self.h("Notes")
             self.p("\n".join(f"- {n}" for n in results["notes"]))
         results["wall_time_s"] = round(time.perf_counter() - t0, 1)
+        results["provenance"] = provenance()
         self.p(f"Report made in {results['wall_time_s']:.0f} s.")
+        self.p(footer(results["provenance"]))
         path = self.write()
-        write_json(results, self.outdir / "results.json")
+        write_json(results, self.outdir / RESULTS)
         print(f"{what} ({results['wall_time_s']:.0f} s) -> {path}")
         return results
 
@@ -62,12 +75,51 @@ def diff(a, b, nd=4):
     return "" if a is None or b is None else f"{a - b:+.{nd}f}"
 
 
+def scores(entry: dict) -> str:
+    """One line of a run's scores: ``NN 0.9 FT 0.8 ...``."""
+    return " ".join(f"{k} {entry[k]:.4f}" for k in (*METRIC_NAMES, "mAP", "self_match") if k in entry)
+
+
+def title(descriptor: str, dataset: str, extra: str = "") -> str:
+    return f"{descriptor} on {dataset}" + (f" ({extra})" if extra else "")
+
+
+def slug(tag: str) -> str:
+    """A file-name part for a setting's tag (``noise level=0.01`` -> ``noise_level0.01``)."""
+    return tag.replace(" ", "_").replace("=", "").replace("%", "pct")
+
+
+def draw_retrieval(fs, D: np.ndarray, classes, name: str, outdir: Path, suffix: str = "") -> None:
+    """The 2-D PCA scatter and the class-ordered distance matrix of one feature set."""
+    plotting.save(plotting.pca_scatter(fs.X, fs.labels, title=f"2-D PCA: {name}", classes=classes),
+                  outdir / f"pca{suffix}.png")
+    plotting.save(plotting.distance_matrix(D, fs.labels, title=f"Distances: {name}", classes=classes),
+                  outdir / f"distances{suffix}.png")
+
+
+def write_json(obj: dict, path: Path) -> None:
+    path.write_text(json.dumps(obj, indent=2, default=_json_default) + "\n")
+
+
+def _json_default(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    return repr(x)
+
+
+def write_features(fs, outdir: Path, stem: str = "features") -> None:
+    """A feature set's matrix (``<stem>.npz``) and its failures (``failures.csv``, or
+    ``failures_<stem>.csv``), when any."""
+    fs.save(outdir / f"{stem}.npz")
+    fs.write_failures(outdir / ("failures.csv" if stem == "features" else f"failures_{stem}.csv"))
+
+
 def refuse_single_groups(cfg, report: str, representation: str) -> None:
     """A report that runs several descriptors and datasets refuses the single ``descriptor``,
     ``dataset`` and ``perturbation`` groups (they would be silently ignored) and a representation
     other than ``mesh`` (``representation`` says why), before any work."""
-    from specdesc import SpecdescError
-
     given = [g for g in ("descriptor", "dataset", "perturbation") if cfg.get(g) is not None]
     if given:
         raise SpecdescError(f"the {report} runs several descriptors and datasets; it does not use the "
@@ -79,9 +131,7 @@ def refuse_single_groups(cfg, report: str, representation: str) -> None:
 
 def report_datasets(cfg, results: dict, report: str) -> dict:
     """The report's datasets (``task.datasets``); one that cannot be loaded is noted in ``results``."""
-    from specdesc import SpecdescError
-
-    from .common import load_task_datasets
+    from .config import load_task_datasets
 
     datasets = load_task_datasets(cfg, results["notes"])
     if not datasets:

@@ -13,9 +13,10 @@ from omegaconf import DictConfig, OmegaConf
 
 from specdesc import SpecdescError
 
-from . import classification, descriptors, paper, pointclouds, retrieval, robustness, robustness_benchmark
-from .common import write_json
 from .plugins import load_plugins
+from .report import write_json
+from .reports import descriptors, paper, pointclouds, robustness_benchmark
+from .tasks import classification, retrieval, robustness
 
 log = logging.getLogger(__name__)
 

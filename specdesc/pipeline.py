@@ -22,7 +22,9 @@ import numpy as np
 from ._optional import require
 from .descriptors.base import Descriptor, descriptor_labels
 from .errors import SpecdescError
+from .operators import get_operator
 from .features import Failure, FeatureSet, align  # noqa: F401  (re-exported: the pipeline's results)
+from .spectrum.compute import add_solve_counts, solve_counts
 from .spectrum.request import SpectrumRequest, solve_requests
 
 log = logging.getLogger(__name__)
@@ -68,19 +70,23 @@ class _Recorder(logging.Handler):
 
 def _describe_in_worker(dataset, record, items, **kw) -> tuple[str, dict[str, Any], list]:
     """:func:`describe_shape` in a worker process, returning what specdesc logged there (INFO and
-    above: cleaning reports, solver fallbacks, failures) so that the parent's log holds it."""
+    above: cleaning reports, solver fallbacks, failures) so that the parent's log holds it, and how
+    its solves went (:func:`~specdesc.spectrum.compute.solve_counts`), for the parent's counts."""
     logger = logging.getLogger("specdesc")
     rec, level, propagate = _Recorder(), logger.level, logger.propagate
     logger.addHandler(rec)
     logger.setLevel(logging.INFO)
     logger.propagate = False  # the worker has no log of its own to write to
+    before = solve_counts()
     try:
         name, out = describe_shape(dataset, record, items, **kw)
     finally:
         logger.removeHandler(rec)
         logger.setLevel(level)
         logger.propagate = propagate
-    return name, out, rec.records
+    after = solve_counts()
+    delta = {k: v - before.get(k, 0) for k, v in after.items() if v != before.get(k, 0)}
+    return name, out, rec.records, delta
 
 
 @contextlib.contextmanager
@@ -164,8 +170,14 @@ def compute_features(
     """
     items = descriptor_labels(descriptors)
     pre = [r for _, d in descriptor_labels(list(prefetch)) if (r := d.request()) is not None] if prefetch else None
-    for _, d in items:
+    kind = getattr(dataset, "kind", None)
+    for label, d in items:
         d.request()  # fail on bad parameters before any work
+        if kind is not None:  # and on an operator that refuses the dataset's kind of shape
+            try:
+                get_operator(d.operator).check_kind(kind)
+            except SpecdescError as exc:
+                raise SpecdescError(f"{label} on {dataset.name or 'the dataset'}: {exc.fault}") from None
     records = dataset.records()
     check_unique_names(dataset, records)
     if backend not in BACKENDS:
@@ -180,7 +192,7 @@ def compute_features(
     kw = {"cache": cache, "check": check, "prefetch": pre}
     with _logging_beside(bar):
         if backend == "serial" or n_jobs == 1 or len(records) <= 1:
-            done = (describe_shape(dataset, r, items, **kw) + ([],) for r in records)
+            done = (describe_shape(dataset, r, items, **kw) + ([], None) for r in records)
         elif backend == "dask":
             done = _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, **kw)
         else:
@@ -190,14 +202,26 @@ def compute_features(
                 par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
             with _sigint_ignored():  # workers spawned now inherit it, so none is interrupted while it starts
                 done = par(delayed(_describe_in_worker)(dataset, r, items, **kw) for r in records)
-        for name, out, logged in done:
+        for name, out, logged, counts in done:
             for logger, level, msg in logged:  # what the worker logged, into this process's log
                 logging.getLogger(logger).log(level, "%s", msg)
+            if counts:  # how the worker's solves went, into this process's counts
+                add_solve_counts(counts)
             results[name] = out
             bar.update(1)
     bar.close()
     log.info("described %d shapes in %.1f s", len(records), time.perf_counter() - t0)
     return {label: _collect(label, d, records, results) for label, d in items}
+
+
+def require_described(feats: dict[str, FeatureSet], dataset) -> None:
+    """Raise when a descriptor described none of the dataset's shapes (nothing to evaluate), naming
+    the first reasons; a dataset with no shape at all is not an error here."""
+    for label, fs in feats.items():
+        if len(dataset) and fs.n_shapes == 0:
+            reasons = "; ".join(sorted({f"{f.stage}: {f.error}" for f in fs.failures})[:3])
+            raise SpecdescError(f"every one of the {len(dataset)} shapes of {dataset.name or 'the dataset'} failed for "
+                                f"{label} (first reasons: {reasons})")
 
 
 def check_unique_names(dataset, records) -> None:

@@ -117,6 +117,8 @@ class Registry:
             except Exception as exc:  # a broken plugin must not break the built-ins
                 log.warning("could not load %s plugin %r (%s): %s", self.kind, ep.name, ep.value, exc)
                 continue
+            if ep.name in self._items:  # its module registered it when imported (a register_* decorator)
+                continue
             self.add(ep.name, obj)
             if isinstance(obj, type):
                 obj.name = ep.name

@@ -39,3 +39,134 @@ def test_batch_engine_and_api_both_call_spectrum_not_each_other():
 def test_library_is_free_of_hydra():
     for f in PKG.rglob("*.py"):
         assert not {m for m in imports_of(f) if m.split(".")[0] in ("hydra", "omegaconf")}, f
+
+
+# --- the import graph, the layers, and the thin experiments layer (issue 23) ---------------------------
+ROOT = PKG.parent
+#: specdesc's layers, low to high: a module imports only from its own layer or below
+LAYERS = [
+    {"errors", "_optional", "store", "registry", "_plugins"},
+    {"mesh"},
+    {"operators"},
+    {"spectrum"},
+    {"descriptors", "perturbations"},
+    {"datasets", "features", "evaluation"},
+    {"pipeline", "api", "testing", "sklearn", "plotting"},
+    {"__init__", "__main__"},
+]
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for pkg in ("specdesc", "experiments"):
+        for p in (ROOT / pkg).rglob("*.py"):
+            name = ".".join(p.relative_to(ROOT).with_suffix("").parts)
+            out[name.removesuffix(".__init__")] = p
+    return out
+
+
+def _edges(top_level_only: bool) -> dict[str, set[str]]:
+    """module -> the project modules it imports (relative imports resolved)."""
+    mods = _modules()
+    out = {m: set() for m in mods}
+    for m, p in mods.items():
+        tree = ast.parse(p.read_text())
+        here = m.split(".") if p.name == "__init__.py" else m.split(".")[:-1]
+        nodes = tree.body if top_level_only else list(ast.walk(tree))
+        for node in nodes:
+            if isinstance(node, ast.ImportFrom):
+                base = here[: len(here) - node.level + 1] if node.level else []
+                target = ".".join(base + ([node.module] if node.module else [])) if node.level else node.module
+                cands = [target] + [f"{target}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                cands = [a.name for a in node.names]
+            else:
+                continue
+            out[m] |= {c for c in cands if c in mods and c != m and not c.startswith(m + ".")}
+    return out
+
+
+def _cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    index, low, stack, on, found, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                found.append(sorted(comp))
+
+    for v in edges:
+        if v not in index:
+            visit(v)
+    return found
+
+
+def test_no_import_cycle_even_inside_packages_and_through_late_imports():
+    assert _cycles(_edges(top_level_only=False)) == []
+
+
+def test_no_module_imports_a_higher_layer():
+    layer = {name: i for i, names in enumerate(LAYERS) for name in names}
+    bad = []
+    for m, targets in _edges(top_level_only=False).items():
+        if not m.startswith("specdesc"):
+            continue
+        assert all(not t.startswith("experiments") for t in targets), f"{m} imports the application: {targets}"
+        own = layer[(m.split(".") + ["__init__"])[1]]
+        for t in targets:
+            other = layer[(t.split(".") + ["__init__"])[1]]
+            if other > own:
+                bad.append(f"{m} -> {t}")
+    assert not bad, bad
+
+
+def test_a_plugin_registers_through_its_family_base_not_the_package():
+    """The registries live in <family>/base.py; a plugin module never imports its package's __init__."""
+    for family in ("descriptors", "operators", "perturbations", "datasets"):
+        for p in (PKG / family).glob("*.py"):
+            if p.name == "__init__.py":
+                continue
+            for node in ast.walk(ast.parse(p.read_text())):
+                if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module is None:
+                    names = [a.name for a in node.names]
+                    assert all((PKG / family / f"{n}.py").exists() for n in names), f"{p}: from . import {names}"
+    for family in ("descriptors", "operators", "perturbations", "datasets"):
+        assert (PKG / family / "base.py").is_file()
+
+
+def test_the_experiments_layer_is_thin():
+    """No report imports another report or a task; no report or task names a descriptor or a
+    transformation in code (the config does); no library function takes a config object."""
+    from specdesc import DESCRIPTORS
+    from specdesc.perturbations import PERTURBATIONS
+
+    edges = _edges(top_level_only=False)
+    for m, targets in edges.items():
+        if m.startswith(("experiments.reports.", "experiments.tasks.")):
+            assert not {t for t in targets if t.startswith(("experiments.reports.", "experiments.tasks."))}, m
+    names = set(DESCRIPTORS.names()) | set(PERTURBATIONS.names())
+    for p in [*(ROOT / "experiments" / "reports").glob("*.py"), *(ROOT / "experiments" / "tasks").glob("*.py")]:
+        literals = {n.value for n in ast.walk(ast.parse(p.read_text())) if isinstance(n, ast.Constant)
+                    and isinstance(n.value, str)}
+        assert not literals & names, f"{p.name} names {sorted(literals & names)}"
+    for p in PKG.rglob("*.py"):
+        for node in ast.walk(ast.parse(p.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                args = [a.arg for a in node.args.args + node.args.kwonlyargs]
+                assert not {"cfg", "config", "dcfg", "pcfg"} & set(args), f"{p}:{node.name} takes a config"

@@ -1,8 +1,6 @@
 # One process, no parallelism (debugging, profiling).
+defaults:
+  - default
+  - _self_
 n_jobs: 1
 backend: serial
-cache: true
-check: false
-progress: null
-prefetch: [lesi, shapedna, shapedna_normalized, cshapedna, gps]
-address: null

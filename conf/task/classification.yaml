@@ -1,9 +1,7 @@
 # Linear SVM, stratified k-fold cross-validation repeated (the paper's Table 2).
+defaults:
+  - /svm@_here_: default   # n_splits, n_repeats, seed, scale, C
+  - _self_
 name: classification
-n_splits: 10
-n_repeats: 3
-seed: 0
-scale: true                # standardize features inside each fold
-C: 1.0
-compare_to: null           # a descriptor name: two-tailed paired t-test on one set of folds
+compare_to: null           # a descriptor name: corrected resampled t-test on the same folds
 figures: true              # confusion matrix

@@ -1,6 +1,7 @@
 # Every registered descriptor side by side (python run.py experiment=descriptors): retrieval with mAP,
 # the SVM with paired t-tests against the reference, precision-recall curves, time per shape.
 defaults:
+  - /svm@_here_: default                 # n_splits, n_repeats, seed, scale, C
   - /dataset@datasets.tosca: tosca
   - /dataset@datasets.shrec07: shrec07
   - override /descriptor@_global_.descriptor: null
@@ -11,10 +12,5 @@ command: python run.py experiment=descriptors   # how the report says it was mad
 descriptors: null               # null: every registered descriptor (python -m specdesc list)
 reference: lesi                 # the paired t-tests are against it
 distances: {shapedna: wesd, gps: chi2}   # a second retrieval row with the distance each reads best
-n_splits: 10
-n_repeats: 3
-seed: 0
-scale: true
-C: 1.0
 figures: true
 timing_shapes_per_class: 1      # each descriptor alone, cold, on the first shape of each class (0: off)

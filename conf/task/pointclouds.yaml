@@ -18,7 +18,10 @@ surface_operator: robust        # what the cotangent descriptors read on point c
 distance: euclidean
 cross: true                     # point-cloud queries against the mesh database
 figures: true
-knn_sweep:                      # LESI's kNN graph: neighbours x the rule for t, on one dataset's clouds
+claim:                          # the paper's claim: this descriptor "is not limited to triangulated mesh structures"
+  descriptor: lesi
+knn_sweep:                      # a kNN-graph descriptor: neighbours x the rule for t, on one dataset's clouds
+  descriptor: lesi
   dataset: tosca
   n_points: 5000
   n_neighbors: [6, 10, 20]

@@ -14,5 +14,16 @@ variants:          # more rows: label -> {name, params, only: [transformations] 
 transformations: [remesh, flips, sampling, noise5, shotnoise, holes, microholes, local_scale, partial, topology,
                   scale5]
 strengths: [1, 2, 3, 4, 5]
+claims:            # the paper's claims the report weighs, and who they are about
+  triangulation:   # the descriptor is robust to the triangulation, the others are not
+    descriptor: lesi
+    against: [shapedna, shapedna_normalized, cshapedna, gps]
+    transformations: [remesh, flips]   # they change the triangulation and leave the surface
+  output_size:     # "could also be improved by increasing the size of the output vector" (rows differing in n_eigs)
+    descriptor: lesi
+    transformation: sampling
+  measure:         # the area measure against vertex sampling (the variants of one descriptor)
+    descriptor: gps
+    transformation: noise
 distance: euclidean
 figures: true

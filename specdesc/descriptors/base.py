@@ -198,6 +198,24 @@ class Descriptor:
             raise SpecdescError(f"{self._label()}: {exc}") from None
         return None if self.needs_shape else req
 
+    def operator_for(self, kind: str, cloud_operator: str | None = None) -> str:
+        """The operator this descriptor reads on ``kind`` of shape ("mesh" or "pointcloud"): its
+        ``operator`` where that takes the kind, else the one the operator names for it (cotangent,
+        which needs faces, names ``robust``, whose point-cloud Laplacian gives the same kind of
+        spectrum), or ``cloud_operator`` when given. The one place that rule lives."""
+        op = get_operator(self.operator)
+        if kind in op.kinds:
+            return self.operator
+        alt = cloud_operator if kind == "pointcloud" and cloud_operator else op.instead.get(kind)
+        if alt is None:
+            op.check_kind(kind)  # refuses, naming the operators that take the kind
+        return alt
+
+    def for_kind(self, kind: str, cloud_operator: str | None = None) -> "Descriptor":
+        """This descriptor, or a copy reading :meth:`operator_for` ``kind`` (its other parameters kept)."""
+        op = self.operator_for(kind, cloud_operator)
+        return self if op == self.operator else type(self)(**{**self.get_params(), "operator": op})
+
     @classmethod
     def operators(cls) -> list[str]:
         """The registered operators that the descriptor, with its default parameters, can read."""

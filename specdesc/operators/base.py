@@ -22,7 +22,7 @@ from ..errors import SpecdescError
 from ..registry import Registry
 
 #: name -> :class:`Operator`; the shape is the input, the rest of the signature are parameters
-OPERATORS = Registry("operator", inputs=("mesh",))
+OPERATORS = Registry("operator", entry_point_group="specdesc.operators", inputs=("mesh",))
 
 #: the kinds of shape (``Mesh.kind``, ``PointCloud.kind``)
 KINDS = ("mesh", "pointcloud")

@@ -10,9 +10,9 @@ module of this package that registers itself with :func:`register_perturbation` 
 
 from .._plugins import import_submodules
 from .base import (PERTURBATIONS, STRENGTHS, Strength, at_strength, describe_settings, perturb,
-                   perturbation_defaults, register_perturbation, shape_seed)
+                   perturbation_defaults, register_perturbation, setting_tag, shape_seed)
 
 import_submodules(__name__, __path__)
 
 __all__ = ["PERTURBATIONS", "STRENGTHS", "Strength", "at_strength", "describe_settings", "perturb",
-           "perturbation_defaults", "register_perturbation", "shape_seed"]
+           "perturbation_defaults", "register_perturbation", "setting_tag", "shape_seed"]

@@ -30,14 +30,17 @@ Strength = Literal[1, 2, 3, 4, 5]
 PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"))
 
 
-def register_perturbation(name: str, *, label: str | None = None, strengths: str | None = None, describe=None):
+def register_perturbation(name: str, *, label: str | None = None, strengths: str | None = None, describe=None,
+                          tag=None):
     """Decorator: register ``func(mesh, *, seed, **params) -> Mesh`` under ``name``.
 
     ``label`` is how reports name it; ``strengths`` says what strengths 1..5 mean (for a SHREC'10
     transformation, which takes ``strength``); ``describe(settings) -> str`` says in words what a
-    list of settings (parameter dicts) does, for a report's caption. All three are optional.
+    list of settings (parameter dicts) does, for a report's caption; ``tag(params) -> str`` names one
+    setting in a table (default: ``"<name> <strength>"``, or the parameters). All are optional.
     """
-    meta = {k: v for k, v in (("label", label), ("strengths", strengths), ("describe", describe)) if v is not None}
+    meta = {k: v for k, v in (("label", label), ("strengths", strengths), ("describe", describe), ("tag", tag))
+            if v is not None}
     return PERTURBATIONS.register(name, **meta)
 
 
@@ -72,3 +75,14 @@ def at_strength(name: str, table, strength) -> float:
     if isinstance(strength, bool) or not isinstance(strength, (int, np.integer)) or int(strength) not in STRENGTHS:
         raise SpecdescError(f"{name} strength must be one of 1, 2, 3, 4, 5, got {strength!r}")
     return table[int(strength) - 1]
+
+
+def setting_tag(name: str, params: dict) -> str:
+    """A short label for one setting of transformation ``name``: its own ``tag``, else
+    ``"<name> <strength>"`` (``holes 3``), else its parameters (``noise level=0.01``)."""
+    meta = PERTURBATIONS.meta(name) if name in PERTURBATIONS else {}
+    if "tag" in meta:
+        return meta["tag"](params)
+    if set(params) == {"strength"}:
+        return f"{name} {params['strength']}"
+    return f"{name} " + " ".join(f"{k}={v}" for k, v in params.items())

@@ -14,7 +14,8 @@ def describe_downsample(settings: list[dict]) -> str:
     return f"downsampling to {100 * settings[0]['fraction']:g}% of the vertices"
 
 
-@register_perturbation("downsample", label="downsampling", describe=describe_downsample)
+@register_perturbation("downsample", label="downsampling", describe=describe_downsample,
+                       tag=lambda params: f"downsample {100 * params.get('fraction', 0.2):g}%")
 def downsample(mesh: Mesh, *, fraction: float = 0.2, tolerance: float = 0.05, seed: int = 0) -> Mesh:
     """Quadric edge collapse to ``fraction`` of the vertices (Bronstein et al. 2011: 20%).
 

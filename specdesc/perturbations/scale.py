@@ -18,7 +18,8 @@ def describe_scale(settings: list[dict]) -> str:
     return "a random scale factor per shape from {" + ", ".join(f"{f:g}" for f in settings[0]["factors"]) + "}"
 
 
-@register_perturbation("scale", label="scale", strengths="f = 1.25, 1.5, 2, 3, 4, or 1/f", describe=describe_scale)
+@register_perturbation("scale", label="scale", strengths="f = 1.25, 1.5, 2, 3, 4, or 1/f", describe=describe_scale,
+                       tag=lambda params: "random scale" if "strength" not in params else f"scale {params['strength']}")
 def scale(mesh: Mesh, *, factors=PAPER_FACTORS, strength: Strength | None = None, seed: int = 0) -> Mesh:
     """Multiply the shape (about its centroid) by a factor drawn uniformly from ``factors``.
 

@@ -38,6 +38,27 @@ log = logging.getLogger(__name__)
 
 CacheArg = bool | str | os.PathLike | SpectrumCache | None
 
+#: how the solves of this process went, by kind (see :func:`solve_counts`)
+_COUNTS: dict[str, int] = {}
+
+
+def solve_counts() -> dict[str, int]:
+    """How this process's spectra were made so far: ``cache`` (read from the cache), ``dense``,
+    ``block`` (block Lanczos), ``arpack``, ``fallback`` (block Lanczos gave up, ARPACK finished) and
+    ``factorization:<name>`` counts. The batch pipeline adds its workers' counts to its own process's."""
+    return dict(_COUNTS)
+
+
+def add_solve_counts(counts: dict[str, int]) -> None:
+    """Add ``counts`` (another process's :func:`solve_counts` delta) to this process's."""
+    for k, v in counts.items():
+        _COUNTS[k] = _COUNTS.get(k, 0) + int(v)
+
+
+def _count(key: str) -> None:
+    _COUNTS[key] = _COUNTS.get(key, 0) + 1
+
+
 #: shapes whose largest extent is outside [2^-SAFE_EXPONENT, 2^SAFE_EXPONENT] are solved rescaled
 SAFE_EXPONENT = 100
 #: at most this many connected components (zero modes) are solved for; more is refused up front
@@ -126,6 +147,7 @@ def compute_spectrum(
         key = spectrum_key(mesh.fingerprint(), op.name, params, {"drop_zero_area": op.drop_zero_area})
         hit = store.load(key, n_nonzero=n_nonzero, k=k, vectors=vectors)
         if hit is not None:
+            _count("cache")
             return replace(hit, source=mesh.name)
     try:
         e = scale_exponent(mesh)
@@ -245,7 +267,11 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
         raise SpecdescError(f"the eigensolver failed on the {op.name} operator ({type(exc).__name__}: {exc}) "
                             f"with {cleaned.n_verts} {'points' if cloud else 'vertices'} in {c} components",
                             mesh.name) from exc
+    _count(info.method or "unknown")
+    if info.factorization:
+        _count(f"factorization:{info.factorization}")
     if info.fallback:
+        _count("fallback")
         log.warning("%s: the block Lanczos did not converge on the %s operator (%d eigenvalues); ARPACK finished "
                     "the solve (%d solves in all)", mesh.name, op.name, total, info.n_solves)
     if evecs is not None and evecs.shape[1] > n_vec:

@@ -147,7 +147,7 @@ def test_classes_from_a_folder_and_from_hydra(tmp_path):
     from hydra import compose, initialize_config_dir
     from pathlib import Path
 
-    from experiments.common import dataset_from_cfg
+    from experiments.config import dataset_from_cfg
 
     conf = Path(__file__).resolve().parents[2] / "conf"
     with initialize_config_dir(config_dir=str(conf), version_base="1.3"):

@@ -2,6 +2,7 @@
 accepts, the check's own power to fail, and each descriptor's YAML."""
 
 import importlib
+import json
 import subprocess
 import re
 import sys
@@ -81,23 +82,26 @@ def test_unknown_parameter_rejected_with_the_known_ones(name, small_blob):
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_yaml_states_the_defaults(name):
+def test_the_config_node_is_the_signature(name):
+    """No yaml restates a descriptor's defaults: its node is made from its signature, typed, and a value of
+    the wrong type fails at composition."""
+    from hydra import compose, initialize_config_dir
+    from hydra.errors import ConfigCompositionException
+
+    import experiments  # noqa: F401  (stores the nodes)
+
     cls = DESCRIPTORS.get(name)
-    conf = yaml.safe_load((CONF / f"{name}.yaml").read_text())
-    # the cotangent descriptors' operator is the representation's (cotangent on meshes, robust on clouds)
-    op = "${representation.surface_operator}" if cls.default_operator == "cotangent" else cls.default_operator
-    assert conf["name"] == name and conf["operator"] == op
-    assert {"operator_params": "default"} in conf["defaults"]
-    shared = ("operator", "operator_params")
-    listed = {k: list(v) if isinstance(v, tuple) else v for k, v in cls.defaults().items() if k not in shared}
-    assert conf["params"] == listed
-
-
-def test_yaml_operator_params_list_every_operators_parameters():
-    """So that `descriptor.operator_params.NAME=...` works for any operator without `+`."""
-    listed = yaml.safe_load((CONF / "operator_params" / "default.yaml").read_text())
+    assert not (CONF / f"{name}.yaml").exists()
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"descriptor={name}"])
+        with pytest.raises(ConfigCompositionException):
+            compose(config_name="config", overrides=[f"descriptor={name}", "descriptor.params.n_eigs=2.5"])
+    node = cfg.descriptor
+    listed = {k: list(v) if isinstance(v, tuple) else v for k, v in cls.defaults().items()
+              if k not in ("operator", "operator_params")}
+    assert node.name == name and node.operator is None and dict(node.params) == listed
     every = {p for op in OPERATORS.names() for p in OPERATORS.get(op).defaults()}
-    assert set(listed) == every and all(v is None for v in listed.values())
+    assert set(node.operator_params) == every and all(v is None for v in node.operator_params.values())
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -214,16 +218,25 @@ def test_normalize_takes_a_boolean_only(name):
     assert r.returncode == 2 and "normalize must be true or false, got 'no'" in r.stderr
 
 
-def test_hydra_refuses_a_word_for_a_boolean(tmp_path):
+def test_hydra_holds_a_boolean_to_its_type(tmp_path):
+    """The descriptor's node is typed from its signature: a word that is not a boolean fails at composition,
+    and yes/no are YAML's booleans (``normalize=no`` is the raw spectrum, not a truthy string)."""
     from hydra import compose, initialize_config_dir
+    from hydra.errors import ConfigCompositionException
 
     from experiments.runner import run
 
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["descriptor.params.normalize=no"])
-    with pytest.raises(SpecdescError, match="normalize must be true or false, got 'no'"):
-        run(cfg, tmp_path)
-    assert not (tmp_path / "features.npz").exists()
+        with pytest.raises(ConfigCompositionException):
+            compose(config_name="config", overrides=["descriptor.params.normalize=maybe"])
+        cfg = compose(config_name="config", overrides=["descriptor.params.normalize=no", "dataset.params.n_classes=2",
+                                                       "dataset.params.per_class=3", "task.figures=false",
+                                                       "compute.n_jobs=1", "compute.prefetch=[]"])
+    assert cfg.descriptor.params.normalize is False
+    m = run(cfg, tmp_path)
+    assert json.loads((tmp_path / "metrics.json").read_text())["descriptor"] == "lesi" and m["n_shapes"] == 6
+    with np.load(tmp_path / "features.npz") as z:
+        assert json.loads(str(z["params"]))["normalize"] is False and (z["X"][:, 0] > 0).all()  # raw eigenvalues
 
 
 def test_every_choice_parameter_of_every_descriptor_is_declared_and_checked():

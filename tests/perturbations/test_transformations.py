@@ -161,7 +161,7 @@ def test_scale_strengths_scale_by_f_or_one_over_f():
 
 
 def test_every_shrec10_transformation_has_a_strength_yaml():
-    from experiments.robustness_benchmark import transformation_cfg
+    from experiments.config import transformation_cfg
 
     for name in ("remesh", "flips", "sampling", "noise5", "shotnoise", "holes", "microholes", "local_scale",
                  "partial", "topology", "scale5"):

@@ -9,14 +9,29 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from experiments.common import dataset_from_cfg, descriptor_from_cfg
+from experiments.config import dataset_from_cfg, descriptor_from_cfg
 from experiments.runner import run
 from specdesc import SpecdescError
 
 ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
-GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir())
-OPTIONS = [(g, p.stem) for g in GROUPS for p in sorted((CONF / g).glob("*.yaml"))]
+#: groups a run selects (svm is a block the classifying tasks take through their defaults lists)
+GROUPS = sorted({p.name for p in CONF.iterdir() if p.is_dir() and p.name != "svm"} | {"descriptor", "dataset"})
+
+
+def _options():
+    """Every option of every group: the yaml presets and the nodes made from the registries."""
+    import experiments  # noqa: F401  (stores the registries' nodes)
+    from specdesc import DESCRIPTORS
+    from specdesc.datasets import DATASETS
+    from specdesc.perturbations import PERTURBATIONS
+
+    made = {"descriptor": DESCRIPTORS.names(), "dataset": DATASETS.names(), "perturbation": PERTURBATIONS.names()}
+    return sorted({(g, p.stem) for g in GROUPS for p in (CONF / g).glob("*.yaml")}
+                  | {(g, n) for g, names in made.items() for n in names})
+
+
+OPTIONS = _options()
 GRAPH = {"t_rule": "dmax", "alpha": 0.0, "n_neighbors": 10}
 TINY = ["dataset.params.n_classes=3", "dataset.params.per_class=4", "compute.n_jobs=1", "compute.prefetch=[]"]
 
@@ -41,8 +56,9 @@ def test_every_option_composes(group, option, tmp_path):
     else:
         assert cfg[group] is not None
     if group == "descriptor":
-        d = descriptor_from_cfg(cfg.descriptor)
-        assert d.name == option and d.operator == cfg.descriptor.operator and d.operator_params is None
+        d = descriptor_from_cfg(cfg.descriptor, kind="mesh")
+        assert d.name == option and cfg.descriptor.operator is None and d.operator_params is None
+        assert d.operator == type(d).default_operator  # its own operator for meshes
     if group == "dataset":
         try:
             ds = dataset_from_cfg(cfg)

@@ -9,7 +9,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 import specdesc
-from experiments.common import descriptor_from_cfg
+from experiments.config import descriptor_from_cfg
 from experiments.runner import run
 from specdesc import PointCloud, SpecdescError, sample_points
 from specdesc.datasets import build_dataset
@@ -25,13 +25,19 @@ def cfg_with(overrides):
         return compose(config_name="config", overrides=overrides)
 
 
-def test_the_representation_picks_the_cotangent_descriptors_operator_unless_one_is_set():
-    assert descriptor_from_cfg(cfg_with(["descriptor=shapedna"]).descriptor).operator == "cotangent"
+def test_the_descriptor_picks_its_operator_for_the_kind_of_shape_unless_one_is_set():
+    """One rule, on the descriptor (Descriptor.for_kind): cotangent on meshes, robust on point clouds."""
+    assert descriptor_from_cfg(cfg_with(["descriptor=shapedna"]).descriptor, kind="mesh").operator == "cotangent"
     cloud = cfg_with(["descriptor=shapedna", "representation=pointcloud"])
-    assert descriptor_from_cfg(cloud.descriptor).operator == "robust"
-    assert descriptor_from_cfg(cfg_with(["descriptor=lesi", "representation=pointcloud"]).descriptor).operator == "graph"
+    assert descriptor_from_cfg(cloud.descriptor, kind="pointcloud").operator == "robust"
+    lesi = cfg_with(["descriptor=lesi", "representation=pointcloud"]).descriptor
+    assert descriptor_from_cfg(lesi, kind="pointcloud").operator == "graph"
     mine = cfg_with(["descriptor=gps", "representation=pointcloud", "descriptor.operator=graph"])
-    assert descriptor_from_cfg(mine.descriptor).operator == "graph"
+    assert descriptor_from_cfg(mine.descriptor, kind="pointcloud").operator == "graph"
+    from specdesc import build_descriptor
+
+    assert build_descriptor("hks").for_kind("pointcloud").operator == "robust"
+    assert build_descriptor("hks").for_kind("mesh") == build_descriptor("hks")
 
 
 def test_a_run_on_point_clouds_and_its_cache(tmp_path):
@@ -49,8 +55,8 @@ def test_an_explicit_cotangent_on_point_clouds_fails_saying_what_to_use(tmp_path
     """Before any shape is sampled or solved (the trial's finding: it failed shape by shape)."""
     over = TINY + ["representation=pointcloud", "representation.n_points=300", "descriptor=shapedna",
                    "descriptor.operator=cotangent", f"paths.cache={tmp_path / 'c'}", "task.figures=false"]
-    with pytest.raises(SpecdescError, match="needs a mesh, not a point cloud: use operator 'robust'.*"
-                                            "descriptor.operator=NAME"):
+    with pytest.raises(SpecdescError, match="shapedna on .*: the cotangent operator needs a mesh, not a point cloud: "
+                                            "use operator 'robust'"):
         run(cfg_with(over), tmp_path)
     assert not list((tmp_path / "c").rglob("*.npz"))
     with pytest.raises(SpecdescError, match="unknown representation.method 'poison'"):

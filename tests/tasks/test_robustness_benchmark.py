@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from experiments.robustness import against_clean, displacement, within_class_scale
+from specdesc.evaluation import against_clean, displacement, within_class_scale
 from experiments.runner import run
 from specdesc import SpecdescError
 from specdesc.features import FeatureSet
@@ -80,7 +80,7 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
     # itself could not make fails at load, for every descriptor)
     gps = res["cells"]["sampling"]["GPS"][5]["failures"]
     assert all(f["stage"] == "load" for f in gps), gps
-    assert res["summary"]["cShape-DNA"]["mean_state"] in ("partial", "failed")  # flagged, not averaged silently
+    assert res["summary"]["cShape-DNA"]["mean_state"] in ("with failures", "failed")  # flagged, not averaged silently
 
 
 def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
@@ -98,7 +98,7 @@ def _cell(mAP, n_queries=4, n_failed=0, displacement=0.5):
 
 
 def test_a_mean_over_a_failed_cell_is_not_a_mean():
-    from experiments.robustness_benchmark import FAILED, OK, PARTIAL, flagged, state, summary
+    from experiments.reports.robustness_benchmark import FAILED, OK, PARTIAL, flagged, state, summary
 
     ok, part, gone = _cell(0.8), _cell(0.6, n_queries=3, n_failed=1), _cell(float("nan"), n_queries=0, n_failed=4)
     assert [state(c) for c in (ok, part, gone, None)] == [OK, PARTIAL, FAILED, FAILED]
@@ -111,7 +111,7 @@ def test_a_mean_over_a_failed_cell_is_not_a_mean():
 
 def test_no_verdict_is_drawn_from_incomplete_cells(tmp_path):
     from experiments.report import Report
-    from experiments.robustness_benchmark import _lesi_sizes, _triangulation
+    from experiments.reports.robustness_benchmark import _output_size, _triangulation
 
     strengths = [1, 5]
     rows = {"LESI": {"name": "lesi", "params": {}}, "LESI d=66": {"name": "lesi", "params": {"n_eigs": 66}},
@@ -123,8 +123,9 @@ def test_no_verdict_is_drawn_from_incomplete_cells(tmp_path):
                         "Shape-DNA": {1: _cell(0.5, displacement=0.9), 5: _cell(0.4, displacement=0.9)}}}
     results = {"cells": cells, "clean": clean}
     rep = Report(tmp_path)
-    _lesi_sizes(results, rows, strengths, rep)
-    _triangulation(results, list(rows), strengths, rep)
+    _output_size(results, rows, strengths, rep, descriptor="lesi", transformation="sampling")
+    _triangulation(results, list(rows), strengths, rep, descriptor="lesi", against=["shapedna"],
+                   transformations=["remesh", "flips"])
     text = "\n".join(rep.parts)
     assert results["lesi_sizes"]["larger_d_better"] is None and "d = 33 at strength 5" in text
     assert results["triangulation_claim_holds"] is None

@@ -24,24 +24,19 @@ import time
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from specdesc import build_descriptor, plotting
-from specdesc.evaluation import METRIC_NAMES, check_distance
+from specdesc import DESCRIPTORS, build_descriptor, plotting
+from specdesc.evaluation import METRIC_NAMES, check_distance, retrieve, retrieve_across
 
-from .common import compute, descriptor_for, represent
-from .paper import NAMES
-from .report import Report, fmt, refuse_single_groups, report_datasets
-from .retrieval import evaluate, evaluate_cross
+from ..config import MESH, cloud_representation, compute, descriptor_for, represent
+from ..report import Report, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
 
-MESH = OmegaConf.create({"name": "mesh", "surface_operator": "cotangent"})
-
 
 def cloud_rep(task, n_points: int) -> DictConfig:
-    return OmegaConf.create({"name": "pointcloud", "n_points": int(n_points), "method": task.method,
-                             "seed": int(task.seed), "surface_operator": task.surface_operator})
+    return cloud_representation(n_points, task.method, int(task.seed), task.surface_operator)
 
 
 def _timed(cfg, descs, ds):
@@ -88,9 +83,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         for n in names:
             for key, fsets in feats.items():
                 fs = fsets[n]
-                entry, _ = evaluate(fs, task.distance)
+                entry, _ = retrieve(fs, task.distance)
                 res["retrieval"].setdefault(n, {})[key] = {**entry, "operator": descriptor_for(n, by_key[key]).operator}
-                rows.append([NAMES.get(n, n), key, res["retrieval"][n][key]["operator"],
+                rows.append([DESCRIPTORS.label(n), key, res["retrieval"][n][key]["operator"],
                              *[fmt(entry.get(k)) for k in METRIC_NAMES], f"{fs.n_shapes} ({fs.n_failed} failed)"])
         rep.h(f"{dname}: retrieval on meshes and on point clouds")
         rep.p(f"{base.description or dname}. Seconds per shape (all "
@@ -102,9 +97,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             for n in names:
                 for n_pts in sizes:
                     key = f"{n_pts} points"
-                    entry, _ = evaluate_cross(feats[key][n], feats["mesh"][n], task.distance)
+                    entry, _ = retrieve_across(feats[key][n], feats["mesh"][n], task.distance)
                     res["cross"].setdefault(n, {})[key] = entry
-                    crows.append([NAMES.get(n, n), key, *[fmt(entry[k]) for k in METRIC_NAMES],
+                    crows.append([DESCRIPTORS.label(n), key, *[fmt(entry[k]) for k in METRIC_NAMES],
                                   fmt(entry["self_match"]), f"{entry['n_queries']} / {entry['n_database']}"])
             labels = feats["mesh"][names[0]].labels
             chance = float(np.mean([np.mean(labels == c) for c in labels]))
@@ -117,16 +112,16 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                   f"{1 / len(labels):.3f}): a descriptor near that does not compare across representations.")
             rep.table(["descriptor", "queries", *METRIC_NAMES, "own first", "queries / database"], crows)
         if task.figures:
-            panels = {NAMES.get(n, n): (sizes, [res["retrieval"][n][f"{s} points"].get("FT") for s in sizes])
+            panels = {DESCRIPTORS.label(n): (sizes, [res["retrieval"][n][f"{s} points"].get("FT") for s in sizes])
                       for n in names}
-            refs = {dname: {NAMES.get(n, n): res["retrieval"][n]["mesh"].get("FT") for n in names}}
+            refs = {dname: {DESCRIPTORS.label(n): res["retrieval"][n]["mesh"].get("FT") for n in names}}
             rep.figure(plotting.curves({dname: panels}, xlabel="points per shape", ylabel="FT", logx=True,
                                        references=refs, title=f"First tier against the number of points: {dname}"),
                        f"ft_points_{dname}.png",
                        f"FT of each descriptor on {dname} point clouds against their size; dashed: the same "
                        f"descriptor on the meshes.")
             mid = f"{sizes[len(sizes) // 2]} points"
-            grid = {NAMES.get(n, n): (feats[mid][n].X, feats[mid][n].labels) for n in names
+            grid = {DESCRIPTORS.label(n): (feats[mid][n].X, feats[mid][n].labels) for n in names
                     if feats[mid][n].n_shapes >= 2}
             rep.figure(plotting.pca_grid(grid, title=f"2-D PCA on {dname}, {mid}", classes=base.classes),
                        f"pca_{dname}_{mid.replace(' ', '_')}.png",
@@ -151,23 +146,25 @@ def _knn_sweep(cfg, task, datasets, mesh_feats, rep: Report, results) -> None:
         return
     base = datasets[sw.dataset]
     rp = cloud_rep(task, int(sw.n_points))
-    descs = {f"n_neighbors={k}, t_rule={r}": build_descriptor("lesi", operator_params={"n_neighbors": int(k),
-                                                                                        "t_rule": r})
+    who = sw.descriptor
+    descs = {f"n_neighbors={k}, t_rule={r}": build_descriptor(who, operator_params={"n_neighbors": int(k),
+                                                                                     "t_rule": r})
              for k in sw.n_neighbors for r in sw.t_rules}
     feats = compute(cfg, descs, dataset=represent(cfg, base, rp))
-    ref = mesh_feats[sw.dataset].get("lesi")
+    ref = mesh_feats[sw.dataset].get(who)
     rows = []
     for label, fs in feats.items():
-        entry, _ = evaluate(fs, task.distance)
-        cross = evaluate_cross(fs, ref, task.distance)[0] if ref is not None else {}
+        entry, _ = retrieve(fs, task.distance)
+        cross = retrieve_across(fs, ref, task.distance)[0] if ref is not None else {}
         results["knn_sweep"][label] = {**entry, "cross": cross}
         rows.append([label, *[fmt(entry.get(k)) for k in METRIC_NAMES], fmt(cross.get("FT")),
                      fmt(cross.get("self_match")), f"{fs.n_shapes} ({fs.n_failed} failed)"])
-    rep.h(f"LESI's kNN graph on {sw.dataset}: neighbours and the rule for t")
-    rep.p(f"LESI on {sw.dataset}'s point clouds of {sw.n_points} points for each `n_neighbors` (k) and rule for "
+    label = DESCRIPTORS.label(who)
+    rep.h(f"{label}'s kNN graph on {sw.dataset}: neighbours and the rule for t")
+    rep.p(f"{label} on {sw.dataset}'s point clouds of {sw.n_points} points for each `n_neighbors` (k) and rule for "
           f"the heat-kernel width: `dmax` is the paper's t = 2 dmax^2 with dmax the longest kNN edge, `median` "
           f"takes t = 2 dmed^2 with the median kNN edge. *Cross FT* and *own first*: these clouds queried "
-          f"against LESI on the meshes (1-ring graph, the paper's rule).")
+          f"against {label} on the meshes (1-ring graph, the paper's rule).")
     rep.table(["graph", *METRIC_NAMES, "cross FT", "own first", "shapes"], rows)
     best = max(results["knn_sweep"], key=lambda k: results["knn_sweep"][k].get("FT") or -1)
     results["knn_sweep_best"] = best
@@ -175,41 +172,43 @@ def _knn_sweep(cfg, task, datasets, mesh_feats, rep: Report, results) -> None:
 
 
 def _verdict(task, names, sizes, rep: Report, results) -> None:
-    """The paper's claim, dataset by dataset, in numbers."""
-    if "lesi" not in names:
+    """The paper's claim (``task.claim.descriptor`` is not limited to meshes), dataset by dataset, in numbers."""
+    who = task.claim.descriptor
+    if who not in names:
         return
-    rep.h("The paper's claim: LESI is not limited to meshes")
+    label = DESCRIPTORS.label(who)
+    rep.h(f"The paper's claim: {label} is not limited to meshes")
     lines = []
     verdict = {}
     for dname, res in results["datasets"].items():
         r = res["retrieval"]
-        mesh_ft = r["lesi"]["mesh"].get("FT")
-        pc_ft = {s: r["lesi"][f"{s} points"].get("FT") for s in sizes}
-        others = {n: r[n] for n in names if n != "lesi"}
+        mesh_ft = r[who]["mesh"].get("FT")
+        pc_ft = {s: r[who][f"{s} points"].get("FT") for s in sizes}
+        others = {n: r[n] for n in names if n != who}
         best_other = {s: max(((n, o[f"{s} points"].get("FT") or 0.0) for n, o in others.items()),
                              key=lambda t: t[1], default=(None, None)) for s in sizes}
         keeps = all(v is not None and mesh_ft is not None and v >= mesh_ft - 0.05 for v in pc_ft.values())
         beats = all(pc_ft[s] is not None and best_other[s][1] is not None and pc_ft[s] >= best_other[s][1]
                     for s in sizes)
-        cross = res["cross"].get("lesi", {})
-        verdict[dname] = {"lesi_mesh_FT": mesh_ft, "lesi_cloud_FT": pc_ft, "keeps_mesh_FT_within_0.05": keeps,
+        cross = res["cross"].get(who, {})
+        verdict[dname] = {f"{who}_mesh_FT": mesh_ft, f"{who}_cloud_FT": pc_ft, "keeps_mesh_FT_within_0.05": keeps,
                           "best_other_cloud": {s: best_other[s] for s in sizes}, "beats_every_other_on_clouds": beats,
                           "cross_FT": {k: v.get("FT") for k, v in cross.items()},
                           "cross_own_first": {k: v.get("self_match") for k, v in cross.items()}}
         lines.append(
-            f"- **{dname}**: LESI's FT is {fmt(mesh_ft)} on the meshes and "
+            f"- **{dname}**: {label}'s FT is {fmt(mesh_ft)} on the meshes and "
             + ", ".join(f"{fmt(pc_ft[s])} at {s} points" for s in sizes)
             + f": it {'keeps' if keeps else 'does not keep'} its mesh performance (FT at most 0.05 below the mesh's at every size). "
             + "The best other descriptor on the same clouds: "
-            + ", ".join(f"{NAMES.get(best_other[s][0], best_other[s][0])} {fmt(best_other[s][1])} at {s}"
+            + ", ".join(f"{DESCRIPTORS.label(best_other[s][0])} {fmt(best_other[s][1])} at {s}"
                         for s in sizes)
-            + f"; LESI {'is' if beats else 'is not'} the best on point clouds at every size."
-            + (" Point-cloud LESI queried against mesh LESI: FT "
+            + f"; {label} {'is' if beats else 'is not'} the best on point clouds at every size."
+            + (f" Point-cloud {label} queried against mesh {label}: FT "
                + ", ".join(f"{fmt(v.get('FT'))} at {k}" for k, v in cross.items())
                + ", its own mesh first in " + ", ".join(f"{fmt(v.get('self_match'), 2)} at {k}"
                                                         for k, v in cross.items()) + "." if cross else ""))
     results["claim"] = verdict
     rep.p("\n".join(lines))
-    rep.p("LESI runs on point clouds with no mesh, as the paper says; but so do Shape-DNA and the other Laplace-"
-          "Beltrami descriptors once their operator is one made for point clouds, so the claim's advantage is "
-          "read from the numbers above, not from whether the descriptor runs.")
+    rep.p(f"{label} runs on point clouds with no mesh, as the paper says; but so do the Laplace-Beltrami "
+          "descriptors once their operator is one made for point clouds, so the claim's advantage is read from the "
+          "numbers above, not from whether the descriptor runs.")

@@ -22,15 +22,12 @@ import numpy as np
 from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
+from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, check_folds, classify, compare, holm, retrieve
 from specdesc.features import align
 from specdesc.pipeline import compute_features
-from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, holm
 
-from .classification import check_folds, classify, compare
-from .common import compute, descriptor_for, plain
-from .paper import NAMES
-from .report import Report, fmt, refuse_single_groups, report_datasets
-from .retrieval import evaluate
+from ..config import MESH, compute, descriptor_for, plain, svm_kwargs
+from ..report import Report, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
 
@@ -38,7 +35,7 @@ COLUMNS = (*METRIC_NAMES, "mAP")
 
 
 def _label(name: str) -> str:
-    return NAMES.get(name, name)
+    return DESCRIPTORS.label(name)
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
@@ -47,7 +44,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     task = cfg.task
     names = list(task.descriptors or DESCRIPTORS.names())
     ref = task.reference if task.reference in names else names[0]
-    descs = {n: descriptor_for(n) for n in names}
+    descs = {n: descriptor_for(n, MESH) for n in names}
     for d in descs.values():
         d.request()  # bad parameters fail before any work
     extra = {n: dist for n, dist in (plain(task.get("distances")) or {}).items() if n in names}
@@ -68,12 +65,12 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         res["wall_time_s"] = round(time.perf_counter() - t1, 1)
         rows, lines = [], {}
         for n in names:
-            entry, _ = evaluate(feats[n], "euclidean")
+            entry, _ = retrieve(feats[n], "euclidean")
             res["retrieval"][n] = {"euclidean": entry}
             rows.append([_label(n), "euclidean", *[fmt(entry.get(k)) for k in COLUMNS],
                          f"{feats[n].n_shapes} ({feats[n].n_failed} failed)"])
             if n in extra:
-                e2, _ = evaluate(feats[n], extra[n])
+                e2, _ = retrieve(feats[n], extra[n])
                 res["retrieval"][n][extra[n]] = e2
                 rows.append([_label(n), extra[n], *[fmt(e2.get(k)) for k in COLUMNS], ""])
             if "pr" in entry:
@@ -98,15 +95,15 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
 
 def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
     try:
-        check_folds(ds, task)
+        check_folds([r.label for r in ds], int(task.n_splits), ds.name or dname)
     except SpecdescError as exc:
         rep.p(f"No SVM table for {dname}: {exc}")
         return
     fsets = dict(zip(names, align(*(feats[n] for n in names))))  # the same shapes in every row
     rows, tests = [], {}
     for n in names:
-        cv = classify(fsets[n], task)
-        tt = compare(fsets[ref], fsets[n], task) if n != ref else None
+        cv = classify(fsets[n], **svm_kwargs(task))
+        tt = compare(fsets[ref], fsets[n], **svm_kwargs(task)) if n != ref else None
         if tt is not None:
             tests[n] = tt
         res["svm"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],

@@ -27,46 +27,26 @@ import time
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from specdesc import SpecdescError, build_descriptor, plotting
-from specdesc.descriptors import DESCRIPTORS
-from specdesc.evaluation import check_distance
+from specdesc import DESCRIPTORS, SpecdescError, build_descriptor, plotting
 from specdesc.datasets import PerturbedDataset
+from specdesc.evaluation import against_clean, check_distance, retrieve, within_class_scale
 from specdesc.perturbations import PERTURBATIONS
 
-from .common import CONF_DIR, compute, dataset_from_cfg, mesh_cache_from_cfg, plain
-from .paper import NAMES
-from .plugins import perturbation_node
-from .report import Report, fmt
-from .retrieval import evaluate
-from .robustness import against_clean, within_class_scale
+from ..config import compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
+from ..report import Report, fmt
 
 log = logging.getLogger(__name__)
 
-#: the Laplace-Beltrami (cotangent) descriptors the triangulation claim is against
-COTANGENT = ("shapedna", "shapedna_normalized", "cshapedna", "gps")
-#: the transformations that change the triangulation and leave the surface
-TRIANGULATION = ("remesh", "flips")
-#: the mean-mAP gain per step of d that counts as LESI's output size helping (below: noise of the protocol)
+#: the mean-mAP gain per step of d that counts as a larger output helping (below: noise of the protocol)
 SIZE_GAIN = 0.01
-
-
-def transformation_cfg(name: str) -> DictConfig:
-    """``conf/perturbation/<name>.yaml``: a transformation's name, its settings and seed."""
-    path = CONF_DIR / "perturbation" / f"{name}.yaml"
-    if not path.is_file():
-        if name in PERTURBATIONS and "strength" in PERTURBATIONS.parameters(name):  # a plugin: its own strengths
-            return OmegaConf.create(perturbation_node(name))
-        known = sorted(p.stem for p in (CONF_DIR / "perturbation").glob("*.yaml"))
-        raise SpecdescError(f"unknown transformation {name!r} in task.transformations; known: {', '.join(known)}")
-    return OmegaConf.load(path)
 
 
 def rows_of(task) -> dict[str, dict]:
     """label -> {"name", "params", "only"}: the task's descriptors (null: every registered one) and its variants."""
     names = list(task.descriptors) if task.get("descriptors") is not None else DESCRIPTORS.names()
-    rows = {NAMES.get(n, n): {"name": n, "params": {}, "only": None} for n in names}
+    rows = {DESCRIPTORS.label(n): {"name": n, "params": {}, "only": None} for n in names}
     for label, v in (plain(task.get("variants")) or {}).items():
         rows[label] = {"name": v["name"], "params": dict(v.get("params") or {}), "only": v.get("only")}
     return rows
@@ -86,7 +66,10 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     for label, d in descs.items():
         d.request()
         check_distance(task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
-    tcfgs = {name: transformation_cfg(name) for name in task.transformations}
+    try:
+        tcfgs = {name: transformation_cfg(name) for name in task.transformations}
+    except SpecdescError as exc:
+        raise SpecdescError(f"{exc.fault} (in task.transformations)") from None
     strengths = [int(s) for s in task.strengths]
     for name, tc in tcfgs.items():
         have = {int(s.get("strength", -1)) for s in plain(tc.settings)}
@@ -102,7 +85,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     results["seconds"]["clean"] = round(time.perf_counter() - tc0, 1)
     scales = {}
     for label, fs in clean.items():
-        entry, _ = evaluate(fs, task.distance)
+        entry, _ = retrieve(fs, task.distance)
         results["clean"][label] = {k: entry.get(k) for k in ("n_shapes", "n_failed", "NN", "FT", "mAP")}
         # strength 0 under the benchmark's protocol (the clean shapes as queries): where every curve starts
         results["clean"][label]["mAP_strength0"] = against_clean(fs, fs, task.distance).get("mAP")
@@ -121,7 +104,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             features[f"{pname} {s}"] = feats
             for label, fs in feats.items():
                 e = against_clean(clean[label], fs, task.distance, scales[label])
-                within, _ = evaluate(fs, task.distance)  # the paper's protocol: retrieval inside the transformed set
+                within, _ = retrieve(fs, task.distance)  # the paper's protocol: retrieval inside the transformed set
                 e["within_FT"], e["within_mAP"] = within.get("FT"), within.get("mAP")
                 e["failures"] = [f.as_row() for f in fs.failures]
                 col.setdefault(label, {})[s] = e
@@ -146,7 +129,7 @@ def _write_cells(results: dict, path: Path) -> None:
 
 
 #: how a cell of a table reads: every shape described, some failed (flagged), none described
-OK, PARTIAL, FAILED = "ok", "partial", "failed"
+OK, PARTIAL, FAILED = "complete", "with failures", "failed"
 #: the legend every table with flagged cells gets
 FLAG_NOTE = ("`*`: some shapes failed in this cell, or in a cell this mean is over (the value is over the shapes "
              "described; see Failures); *failed*: no shape was described; *incomplete*: a mean over cells one of "
@@ -245,10 +228,14 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
         secs = sum(results["seconds"].get(f"{t} {s}", 0) for s in strengths)
         rep.p(f"**{t}** ({secs:.0f} s for its {len(strengths)} strengths, transformations and spectra together)")
         rep.table(["descriptor", *[f"strength {s}" for s in strengths]], rrows)
+    claims = plain(task.get("claims")) or {}
     _failures(results, labels, tnames, strengths, rep)
-    _triangulation(results, labels, strengths, rep)
-    _lesi_sizes(results, rows, strengths, rep)
-    _gps(results, rows, strengths, rep)
+    if "triangulation" in claims:
+        _triangulation(results, labels, strengths, rep, **claims["triangulation"])
+    if "output_size" in claims:
+        _output_size(results, rows, strengths, rep, **claims["output_size"])
+    if "measure" in claims:
+        _measure(results, rows, strengths, rep, **claims["measure"])
 
 
 def _cell(e: dict | None) -> str:
@@ -292,19 +279,22 @@ def _failures(results, labels, tnames, strengths, rep: Report) -> None:
     rep.table(["cell", "shapes", "descriptors", "which", "reason (one of them)"], frows)
 
 
-def _triangulation(results, labels, strengths, rep: Report) -> None:
-    """The paper's claim: LESI is robust to the triangulation, the cotangent descriptors are not."""
+def _triangulation(results, labels, strengths, rep: Report, *, descriptor: str, against: list[str],
+                   transformations: list[str]) -> None:
+    """The paper's claim: ``descriptor`` (LESI) is robust to the triangulation, the ``against`` ones
+    (the cotangent descriptors) are not, under ``transformations`` (those that change the triangulation
+    and leave the surface)."""
     cells = results["cells"]
-    have = [t for t in TRIANGULATION if t in cells]
-    lesi = NAMES["lesi"]
-    cot = [NAMES[n] for n in COTANGENT if NAMES[n] in labels]
+    have = [t for t in transformations if t in cells]
+    lesi = DESCRIPTORS.label(descriptor)
+    cot = [DESCRIPTORS.label(n) for n in against if DESCRIPTORS.label(n) in labels]
     if not have or lesi not in labels or not cot:
         return
     rep.h("The triangulation claim")
     rep.p("The paper: cotangent descriptors \"do not perform well when dealing with degenerate and non-uniform "
           "sampled meshes\", while LESI \"relies on the adjacency of the nodes, disregarding the fine details of "
-          "the mesh structure\". `remesh` replaces the triangulation by a new one of the same surface, `flips` "
-          "changes the connectivity with the vertices fixed: a descriptor that disregards the triangulation moves "
+          "the mesh structure\". " + " ".join(f"`{t}`: {PERTURBATIONS.meta(t)['summary']}" for t in have)
+          + " A descriptor that disregards the triangulation moves "
           "little under both. Displacement (lower is more robust) and mAP against the clean shapes. Each "
           "descriptor's displacement is divided by its own median within-class distance, so one whose classes are "
           "tight (LESI on a dataset whose classes share a triangulation, as TOSCA's do) shows a larger displacement "
@@ -349,18 +339,20 @@ def _lt(a, b) -> bool:
     return a is not None and b is not None and np.isfinite(a) and np.isfinite(b) and a < b
 
 
-def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
+def _output_size(results, rows, strengths, rep: Report, *, descriptor: str, transformation: str) -> None:
     """The paper: LESI's loss under downsampling "could also be improved by increasing the size of the
-    output vector"."""
-    cells = results["cells"].get("sampling")
-    sized = {label: int(r["params"].get("n_eigs", 33)) for label, r in rows.items()
-             if r["name"] == "lesi" and set(r["params"]) <= {"n_eigs"}}
+    output vector": ``descriptor``'s rows that differ in ``n_eigs`` only, under ``transformation``."""
+    cells = results["cells"].get(transformation)
+    sized = {label: int(r["params"].get("n_eigs", DESCRIPTORS.get(descriptor)().n_eigs)) for label, r in rows.items()
+             if r["name"] == descriptor and set(r["params"]) <= {"n_eigs"}}
     if not cells or len(sized) < 2:
         return
-    rep.h("LESI's output size under sampling")
-    rep.p("The paper remarks that LESI's loss under downsampling \"could also be improved by increasing the size "
-          "of the output vector\". LESI with d eigenvalues, mAP (FT) against the clean shapes at each strength "
-          "(50%, 20%, 10%, 5%, 2.5% of the vertices kept):")
+    name = DESCRIPTORS.label(descriptor)
+    strength_words = PERTURBATIONS.meta(transformation).get("strengths")
+    rep.h(f"{name}'s output size under {transformation}")
+    rep.p(f"The paper remarks that {name}'s loss under downsampling \"could also be improved by increasing the size "
+          f"of the output vector\". {name} with d eigenvalues, mAP (FT) against the clean shapes at each strength"
+          + (f" ({strength_words})" if strength_words else "") + ":")
     trows, out, gaps = [], {}, []
     for label, d in sorted(sized.items(), key=lambda kv: kv[1]):
         by_s = cells.get(label, {})
@@ -371,7 +363,7 @@ def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
                         if state(by_s.get(s)) != FAILED else "failed" for s in strengths], flagged(mean, st, mean=True)])
         out[d] = {"clean_mAP": results["clean"][label].get("mAP"),
                   "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": mean, "mean_state": st}
-    rep.table(["LESI", "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
+    rep.table([name, "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
     if gaps:  # no verdict from incomplete data
         results["lesi_sizes"] = {"by_d": out, "larger_d_better": None, "incomplete": gaps}
         rep.p(f"{FLAG_NOTE} **No verdict**: the remark is judged on complete cells only, and {len(gaps)} have "
@@ -381,21 +373,22 @@ def _lesi_sizes(results, rows, strengths, rep: Report) -> None:
     steps = [(out[b]["mean_mAP"] or 0) - (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:])]
     better = all(x >= SIZE_GAIN for x in steps)
     results["lesi_sizes"] = {"by_d": out, "larger_d_better": better, "steps": steps}
-    rep.p(f"**The remark {'holds' if better else 'does not hold'} here**: the mean mAP under sampling "
+    rep.p(f"**The remark {'holds' if better else 'does not hold'} here**: the mean mAP under {transformation} "
           + " -> ".join(f"{fmt(out[d]['mean_mAP'])} (d = {d})" for d in ds)
           + (f" grows by at least {SIZE_GAIN} at every step." if better else
              f"; it holds when every step adds at least {SIZE_GAIN} (steps: "
              + ", ".join(f"{x:+.4f}" for x in steps) + ")."))
 
 
-def _gps(results, rows, strengths, rep: Report) -> None:
-    """GPS's area measure against vertex sampling, where it matters: noise."""
-    variants = [label for label, r in rows.items() if r["name"] == "gps"]
+def _measure(results, rows, strengths, rep: Report, *, descriptor: str, transformation: str) -> None:
+    """GPS's area measure against vertex sampling, where it matters: ``transformation`` (noise)."""
+    variants = [label for label, r in rows.items() if r["name"] == descriptor]
     if len(variants) < 2:
         return
-    rep.h("GPS: the area measure")
-    rep.p("GPS draws the points of its distance histograms in proportion to area (`sampling=area`, Rustamov's D2) "
-          "or one per vertex equally (`sampling=vertex`). Noise along normals crumples finely meshed parts and "
+    name = DESCRIPTORS.label(descriptor)
+    rep.h(f"{name}: the area measure")
+    rep.p(f"{name} draws the points of its distance histograms in proportion to area (`sampling=area`, Rustamov's "
+          f"D2) or one per vertex equally (`sampling=vertex`). Noise along normals crumples finely meshed parts and "
           "multiplies their area (0.5% of the diagonal doubles TOSCA's total area), so area sampling then looks "
           "at other parts of the shape: in the paper report GPS's FT rose from 0.80 clean to 0.92 under that "
           "noise. Clean leave-one-out mAP, and mAP against the clean shapes under each transformation (mean over "
@@ -406,13 +399,14 @@ def _gps(results, rows, strengths, rep: Report) -> None:
         trows.append([label, fmt(results["clean"][label].get("mAP")),
                       *[flagged(*summary([results["cells"][t][label].get(s) for s in strengths]), mean=True)
                         if label in results["cells"][t] else "" for t in tnames]])
-    rep.table(["GPS", "clean", *tnames], trows)
+    rep.table([name, "clean", *tnames], trows)
     rep.p(FLAG_NOTE)
-    if "noise" in results["cells"]:
+    if transformation in results["cells"]:
+        cells = results["cells"][transformation]
         nrows = [[label, fmt(results["clean"][label].get("FT")),
-                  *[flagged(results["cells"]["noise"][label][s].get("within_FT"),
-                            state(results["cells"]["noise"][label].get(s)))
-                    for s in strengths]] for label in variants]
-        rep.p("The paper's protocol under noise (retrieval within the noisy set, FT), where the rise showed:")
-        rep.table(["GPS", "clean FT", *[f"noise {s}" for s in strengths]], nrows)
-        results["gps_noise_within_FT"] = {r[0]: r[1:] for r in nrows}
+                  *[flagged(cells[label][s].get("within_FT"), state(cells[label].get(s))) for s in strengths]]
+                 for label in variants]
+        rep.p(f"The paper's protocol under {transformation} (retrieval within the transformed set, FT), where the rise "
+              f"showed:")
+        rep.table([name, "clean FT", *[f"{transformation} {s}" for s in strengths]], nrows)
+        results[f"{descriptor}_{transformation}_within_FT"] = {r[0]: r[1:] for r in nrows}
