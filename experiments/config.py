@@ -170,9 +170,8 @@ def descriptor_for(name: str, rep: DictConfig | None = None, **params) -> Descri
 
 def run_info(task: str, label: str, d: Descriptor, dataset: str, rep: DictConfig | None = None) -> dict:
     """The fields every task's ``metrics.json`` starts with (``experiments.collect`` tables them)."""
-    req = d.request()
     return {"task": task, "descriptor": label, "operator": d.operator,
-            "operator_params": req.operator_params if req is not None else d.operator_params, "dataset": dataset,
+            "operator_params": d.request().operator_params, "dataset": dataset,
             **representation_info(rep if rep is not None else OmegaConf.create({"name": "mesh"}))}
 
 

@@ -11,7 +11,7 @@ Quick start::
     specdesc.DESCRIPTORS.names()                                     # registered descriptors
 """
 
-from .api import describe, describe_many
+from .api import describe, describe_many, signature
 from .descriptors import DESCRIPTORS, Descriptor, build_descriptor, register_descriptor
 from .errors import SpecdescError
 from .mesh import Mesh, PointCloud, read_mesh, read_shape, sample_points, write_mesh, write_shape
@@ -25,5 +25,5 @@ __all__ = [
     "CleanReport", "DESCRIPTORS", "Descriptor", "Mesh", "OPERATORS", "PointCloud", "SpecdescError", "Spectrum",
     "SpectrumCache", "SpectrumRequest", "build_descriptor", "clean_mesh", "clean_points", "compute_spectrum",
     "describe", "describe_many", "eigensolve", "largest_component", "read_mesh", "read_shape", "register_descriptor",
-    "register_operator", "sample_points", "write_mesh", "write_shape",
+    "register_operator", "sample_points", "signature", "write_mesh", "write_shape",
 ]

@@ -13,7 +13,7 @@ import numpy as np
 from .descriptors.base import Descriptor, build_descriptor, descriptor_labels
 from .errors import SpecdescError
 from .spectrum.compute import CacheArg, as_shape
-from .spectrum.request import solve_requests
+from .spectrum.request import serve
 
 
 def describe(mesh_or_path, descriptor: str | Descriptor = "lesi", *, cache: CacheArg = True,
@@ -67,14 +67,56 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
     mesh = as_shape(mesh_or_path)
-    spectra = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check,
-                                  errors="return"))
     out: OrderedDict[str, np.ndarray] = OrderedDict()
-    for (label, d), r in zip(items, requests):
-        spec = next(spectra) if r is not None else mesh  # a descriptor without a request reads the shape (Isomap)
+    for (label, d), spec in zip(items, serve(mesh, requests, cache=cache, check=check, errors="return")):
         if isinstance(spec, SpecdescError):  # among several, the descriptor that could not be served, by name
             raise (SpecdescError(f"{label}: {spec.fault}", spec.source) if len(items) > 1 else spec) from spec
         if isinstance(spec, BaseException):
             raise spec
         out[label] = d(spec)
+    return out
+
+
+def signature(mesh_or_path, descriptor: str | Descriptor = "hks", *, cache: CacheArg = True, check: bool = False,
+              **params: Any) -> np.ndarray:
+    """A pointwise signature (HKS, WKS, SI-HKS or any :class:`~specdesc.descriptors.signatures.PointSignature`)
+    at every vertex of a mesh (every point of a cloud), for plotting on the surface or pointwise use.
+
+    Parameters
+    ----------
+    mesh_or_path : Mesh, PointCloud or path
+    descriptor : str or Descriptor, default "hks"
+    cache, check, **params
+        As for :func:`describe`: ``n_eigs=15, t_min=0.003``, ``operator="robust"``.
+
+    Returns
+    -------
+    (n_verts, n_values) float64
+        One row per vertex (point) of the shape as given, in its order; a vertex that cleaning removed
+        (unreferenced, welded onto another, a duplicate point) gets the row of the vertex it became, or
+        NaN where it was dropped.
+
+    Examples
+    --------
+    >>> h = specdesc.signature("cat0.off", "hks", n_times=3)       # doctest: +SKIP
+    >>> h.shape                                                      # doctest: +SKIP
+    (27894, 3)
+    """
+    from .descriptors.signatures import PointSignature
+    from .mesh.clean import clean_shape
+    from .operators import get_operator
+
+    d = build_descriptor(descriptor, **params)
+    if not isinstance(d, PointSignature):
+        raise SpecdescError(f"{d.name or type(d).__name__} is a global descriptor, not a pointwise signature "
+                            f"(those are: hks, wks, sihks, or a PointSignature of your own)")
+    req = d.request()
+    shape = as_shape(mesh_or_path)
+    spec = serve(shape, [req], cache=cache, check=check)[0]
+    values = np.asarray(d.pointwise(spec), dtype=np.float64)
+    _, report = clean_shape(shape, drop_zero_area=get_operator(req.operator).drop_zero_area)
+    vmap = report.vertex_map
+    out = np.full((len(vmap), values.shape[1]), np.nan)
+    kept = vmap >= 0
+    out[kept] = values[vmap[kept]]
     return out

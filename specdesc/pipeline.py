@@ -25,7 +25,7 @@ from .errors import SpecdescError
 from .operators import get_operator
 from .features import Failure, FeatureSet, align  # noqa: F401  (re-exported: the pipeline's results)
 from .spectrum.compute import add_solve_counts, solve_counts
-from .spectrum.request import SpectrumRequest, solve_requests
+from .spectrum.request import SpectrumRequest, serve
 
 log = logging.getLogger(__name__)
 
@@ -41,10 +41,8 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
     except Exception as exc:
         f = _failure(record.name, "*", "load", exc)
         return record.name, {label: f for label, _ in items}
-    requests = [d.request() for _, d in items]
-    solved = iter(solve_requests(mesh, [r for r in requests if r is not None], cache=cache, check=check,
-                                 prefetch=prefetch, errors="return"))
-    spectra = [next(solved) if r is not None else mesh for r in requests]  # no request: reads the shape
+    spectra = serve(mesh, [d.request() for _, d in items], cache=cache, check=check, prefetch=prefetch,
+                    errors="return")
     for (label, d), spec in zip(items, spectra):
         if isinstance(spec, BaseException):
             out[label] = _failure(record.name, label, "spectrum", spec)
@@ -169,7 +167,8 @@ def compute_features(
     dict label -> FeatureSet, in the order given.
     """
     items = descriptor_labels(descriptors)
-    pre = [r for _, d in descriptor_labels(list(prefetch)) if (r := d.request()) is not None] if prefetch else None
+    pre = [r for _, d in descriptor_labels(list(prefetch)) if isinstance(r := d.request(), SpectrumRequest)] \
+        if prefetch else None
     kind = getattr(dataset, "kind", None)
     for label, d in items:
         d.request()  # fail on bad parameters before any work

@@ -33,7 +33,7 @@ from .mesh.sampling import sample_points
 from .mesh.shapes import blob
 from .operators import get_operator
 from .registry import parameter_types
-from .spectrum.compute import compute_spectrum
+from .spectrum.request import serve
 
 
 def random_rotation(seed: int) -> np.ndarray:
@@ -67,11 +67,8 @@ def renumbered(mesh: Mesh | PointCloud, seed: int = 2) -> Mesh | PointCloud:
 
 
 def _spectrum(mesh: Mesh | PointCloud, d: Descriptor):
-    req = d.request()
-    if req is None:  # the descriptor reads the shape itself
-        return mesh
-    return compute_spectrum(mesh, req.operator, n_nonzero=req.n_nonzero, vectors=req.n_vectors, cache=False,
-                            **req.operator_params)
+    """What ``d`` reads of ``mesh``, through the one dispatch the pipeline and the notebook API use."""
+    return serve(mesh, [d.request()], cache=False)[0]
 
 
 def _difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -140,7 +137,15 @@ def _check_parameters(cls, params) -> None:
     for shared in ("n_eigs", "operator", "operator_params"):
         if shared not in defaults:
             raise AssertionError(f"{name}: the constructor must take {shared!r} (the base class's parameters)")
-    d = cls()
+    types_ = parameter_types(cls)
+    for k, default in defaults.items():
+        if isinstance(default, bool) and types_.get(k) is not bool:
+            raise AssertionError(f"{name}: parameter {k} defaults to {default!r} but is not declared bool "
+                                 f"(annotate it '{k}: bool = {default!r}')")
+    try:
+        d = cls()
+    except SpecdescError as exc:
+        raise AssertionError(f"{name} cannot be built with its own defaults: {exc}") from None
     if d.get_params() != defaults:
         raise AssertionError(f"{name}() stores {d.get_params()}, its signature says {defaults}: parameters "
                              f"must be stored verbatim (scikit-learn convention)")

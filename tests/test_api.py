@@ -78,3 +78,26 @@ def test_the_operator_axis_reads_the_named_laplacian():
     np.testing.assert_allclose(describe(m, "lesi", operator="cotangent", cache=False),
                                np.log(lam) - np.log(lam[0]), atol=1e-8)
     assert not np.allclose(describe(m, "lesi", cache=False), np.log(lam) - np.log(lam[0]), atol=1e-3)
+
+
+def test_pointwise_signatures_are_public_and_made_global_by_one_step():
+    """specdesc.signature gives the (n_verts, n_values) matrix; the descriptor is its mass-weighted summary."""
+    import numpy as np
+
+    import specdesc
+    from specdesc.descriptors.kernels import surface_summary
+    from specdesc.mesh.shapes import blob
+
+    m = blob(3, seed=1)
+    for name, n_values, mean in (("hks", 8, False), ("wks", 8, False), ("sihks", 6, True)):
+        h = specdesc.signature(m, name, cache=False)
+        assert h.shape == (m.n_verts, n_values) and np.isfinite(h).all()
+        spec = specdesc.compute_spectrum(m, "cotangent", n_nonzero=100, vectors=100, cache=False)
+        d = specdesc.build_descriptor(name)
+        np.testing.assert_allclose(surface_summary(h, spec.mass, d.quantiles, mean=mean),
+                                   specdesc.describe(m, name, cache=False), rtol=1e-12)
+    loose = specdesc.Mesh(np.vstack([m.verts, [[5.0, 5.0, 5.0]]]), m.faces)  # an isolated vertex, cleaned away
+    h = specdesc.signature(loose, "hks", n_times=3, cache=False)
+    assert h.shape == (m.n_verts + 1, 3) and np.isnan(h[-1]).all() and np.isfinite(h[:-1]).all()
+    with pytest.raises(specdesc.SpecdescError, match="lesi is a global descriptor, not a pointwise signature"):
+        specdesc.signature(m, "lesi")

@@ -5,7 +5,6 @@ semidefinite operators and finite descriptors."""
 from pathlib import Path
 
 import numpy as np
-import pytest
 import scipy.linalg as sla
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st

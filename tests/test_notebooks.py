@@ -1,6 +1,5 @@
 """The notebooks run on a saved run of the synthetic dataset, without solving any eigenproblem."""
 
-import os
 from pathlib import Path
 
 import pytest

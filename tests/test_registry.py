@@ -189,13 +189,11 @@ def test_every_boolean_and_choice_parameter_of_every_plugin_refuses_other_values
 
 def test_numeric_ranges_are_refused_before_any_work():
     """Issue 22, finding 15: t=-1 failed shape by shape with 'all edges of zero length?'."""
-    from specdesc.pipeline import compute_features
-    from specdesc.datasets import Synthetic
-
-    d = specdesc.build_descriptor("lesi", operator_params={"t": -1})
-    with pytest.raises(SpecdescError, match="t must be a number > 0 or null, got -1"):
-        compute_features(Synthetic(n_classes=1, per_class=2), [d], cache=False)
+    with pytest.raises(SpecdescError, match="t must be a number > 0 or null, got -1"):  # when it is built
+        specdesc.build_descriptor("lesi", operator_params={"t": -1})
+    with pytest.raises(SpecdescError, match="t must be a number > 0 or null, got -1"):  # before the file is read
+        specdesc.describe("there-is-no-such-file.off", "lesi", operator_params={"t": -1}, cache=False)
     for params, msg in (({"alpha": 1.5}, r"alpha must be a number in \[0, 1\]"),
                         ({"n_neighbors": 0}, "n_neighbors must be an integer >= 1")):
         with pytest.raises(SpecdescError, match=msg):
-            specdesc.build_descriptor("lesi", operator_params=params).request()
+            specdesc.build_descriptor("lesi", operator_params=params)

@@ -41,9 +41,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         fq = compute(cfg, {label: dq}, dataset=qds)[label]
         write_features(fq, outdir, stem="features_query")
         entry, _ = retrieve_across(fq, fs, cfg.task.distance)
-        rq = dq.request()
         metrics["query"] = {**representation_info(qrep), "operator": dq.operator,
-                            "operator_params": rq.operator_params if rq is not None else dq.operator_params}
+                            "operator_params": dq.request().operator_params}
         what = (f"cross retrieval {label}: {qrep.name} queries ({dq.operator}) against the {rep.name} database "
                 f"({d.operator}) of {cfg.dataset.name}")
         count = f"{fq.n_shapes} queries, {fs.n_shapes} in the database, {entry['n_failed']} failed"

@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import SpecdescError
 from ..operators import OPERATORS, Operator, get_operator
 from ..registry import Registry, check_types, parameter_types
-from ..spectrum.request import SpectrumRequest
+from ..spectrum.request import ShapeRequest, SpectrumRequest
 
 DESCRIPTORS = Registry("descriptor", entry_point_group="specdesc.descriptors")
 
@@ -78,7 +78,7 @@ class Descriptor:
     needs_shape : bool
         The descriptor reads the shape itself (:meth:`compute_shape`), not a spectrum of an
         operator: Isomap, whose eigenproblem is a dense MDS of geodesic distances. Its
-        :meth:`request` checks the parameters and returns None; the pipeline hands it the shape.
+        :meth:`request` is a ``ShapeRequest`` (its operator spec: the neighbourhood it uses); the pipeline hands it the shape.
     """
 
     name: ClassVar[str] = ""
@@ -108,6 +108,8 @@ class Descriptor:
         A subclass that writes ``__init__`` itself (or inherits one written so) keeps it.
         """
         super().__init_subclass__(**kwargs)
+        if cls.__dict__.get("abstract", False):
+            return  # a base for descriptors (PointSignature): its subclasses make their own constructor
         maker = next(k for k in cls.__mro__ if "__init__" in k.__dict__)
         if maker is not Descriptor and "__dataclass_fields__" not in maker.__dict__:
             return  # this class or an ancestor wrote its constructor: it stays
@@ -137,11 +139,13 @@ class Descriptor:
         return {p: getattr(self, p) for p in self.param_names()}
 
     def set_params(self, **params) -> "Descriptor":
+        """Set parameters (scikit-learn convention), checked at once."""
         bad = set(params) - set(self.param_names())
         if bad:
             raise SpecdescError(f"{type(self).__name__} has no parameter {', '.join(sorted(bad))}")
         for k, v in params.items():
             setattr(self, k, v)
+        self.request()
         return self
 
     # --- what to compute -------------------------------------------------------------------------
@@ -176,9 +180,23 @@ class Descriptor:
                 f"{', '.join(takers)}"
             )
 
-    def request(self) -> SpectrumRequest | None:
-        """The spectrum this descriptor reads, every parameter checked first (None for a descriptor
-        that reads the shape itself, :attr:`needs_shape`)."""
+    def __post_init__(self) -> None:
+        """A descriptor's parameters are checked when it is built (the request is made then, once)."""
+        self.request()
+
+    def request(self) -> "SpectrumRequest | ShapeRequest":
+        """What this descriptor reads, made (every parameter checked) once per set of parameters: the
+        :class:`~specdesc.spectrum.SpectrumRequest` of its operator spec and eigenpairs, or for a
+        descriptor that reads the shape itself (:attr:`needs_shape`) a
+        :class:`~specdesc.spectrum.request.ShapeRequest`."""
+        key = repr(self.get_params())
+        memo = self.__dict__.get("_request")
+        if memo is None or memo[0] != key:
+            memo = (key, self._make_request())
+            self.__dict__["_request"] = memo
+        return memo[1]
+
+    def _make_request(self):
         check_types(type(self).__name__, parameter_types(type(self)), self.get_params())
         check_positive_int(self, "n_eigs")
         if not isinstance(self.operator_params, (Mapping, type(None))):
@@ -196,7 +214,7 @@ class Descriptor:
                                        n_vectors=int(n) if self.needs_vectors else 0)
         except SpecdescError as exc:
             raise SpecdescError(f"{self._label()}: {exc}") from None
-        return None if self.needs_shape else req
+        return ShapeRequest(req.spec) if self.needs_shape else req
 
     def operator_for(self, kind: str, cloud_operator: str | None = None) -> str:
         """The operator this descriptor reads on ``kind`` of shape ("mesh" or "pointcloud"): its
@@ -239,7 +257,6 @@ class Descriptor:
     def __call__(self, spectrum) -> np.ndarray:
         """The descriptor of a spectrum (of a shape, for a :attr:`needs_shape` descriptor)."""
         if self.needs_shape:
-            self.request()
             if getattr(spectrum, "kind", None) not in ("mesh", "pointcloud"):
                 raise SpecdescError(f"{self._label()} reads a shape (a Mesh or PointCloud), not a "
                                     f"{type(spectrum).__name__}")

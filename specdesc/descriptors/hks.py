@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Descriptor, register_descriptor
-from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    surface_summary
+from .base import register_descriptor
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares
+from .signatures import PointSignature
 
 
 def heat_kernel_signature(lam: np.ndarray, phi2: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -15,7 +15,7 @@ def heat_kernel_signature(lam: np.ndarray, phi2: np.ndarray, times: np.ndarray) 
 
 
 @register_descriptor("hks")
-class HKS(Descriptor):
+class HKS(PointSignature):
     """Mass-weighted quantiles over the surface of the heat kernel signature at fixed times.
 
     ``HKS(x, t) = sum_i exp(-t l_i) phi_i(x)^2`` over the first ``n_eigs`` nonzero eigenpairs (the
@@ -46,7 +46,6 @@ class HKS(Descriptor):
     label = "HKS"
     reference = "Sun, Ovsjanikov, Guibas 2009"
 
-    needs_vectors = True
     n_eigs: int = 100
     n_times: int = 8
     t_min: float = 0.01
@@ -57,11 +56,10 @@ class HKS(Descriptor):
         check_grid(self, "t_min", "t_max", "n_times")
         check_quantiles(self)
 
-    def n_features(self) -> int:
-        return int(self.n_times) * len(self.quantiles)
+    def n_values(self) -> int:
+        return int(self.n_times)
 
-    def compute(self, spectrum) -> np.ndarray:
+    def pointwise(self, spectrum) -> np.ndarray:
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
-        h = heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
-                                  np.geomspace(self.t_min, self.t_max, int(self.n_times)))
-        return surface_summary(h, spectrum.mass, self.quantiles)
+        return heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                     np.geomspace(self.t_min, self.t_max, int(self.n_times)))

@@ -13,7 +13,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from ..operators import get_operator
 
 #: the mass-weighted quantiles that turn a per-point signature into a global one, by default
 QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
@@ -22,7 +21,7 @@ QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
 def scale_free_eigenvalues(spectrum, n: int) -> np.ndarray:
     """The first ``n`` nonzero eigenvalues, times the area where the operator's mass measures area."""
     lam = spectrum.nonzero(n)
-    if get_operator(spectrum.operator).area_mass:
+    if spectrum.area_mass:
         if not np.isfinite(spectrum.area) or spectrum.area <= 0:
             raise SpecdescError(f"area normalization needs a positive area, got {spectrum.area}", spectrum.source)
         return lam * float(spectrum.area)

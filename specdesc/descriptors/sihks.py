@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_positive_int, register_descriptor
+from .base import check_positive_int, register_descriptor
 from .hks import heat_kernel_signature
-from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    surface_summary
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares
+from .signatures import PointSignature
 
 
 def si_hks(lam: np.ndarray, phi2: np.ndarray, alpha: float, taus: np.ndarray, n_freqs: int) -> np.ndarray:
@@ -19,7 +19,7 @@ def si_hks(lam: np.ndarray, phi2: np.ndarray, alpha: float, taus: np.ndarray, n_
 
 
 @register_descriptor("sihks")
-class SIHKS(Descriptor):
+class SIHKS(PointSignature):
     """Mass-weighted mean and quantiles of the scale-invariant HKS.
 
     Bronstein and Kokkinos sample the HKS at ``t = alpha^tau`` on a regular grid of ``tau``: a
@@ -55,7 +55,7 @@ class SIHKS(Descriptor):
     label = "SI-HKS"
     reference = "Bronstein, Kokkinos 2010"
 
-    needs_vectors = True
+    summary_mean = True
     n_eigs: int = 100
     alpha: float = 2.0
     tau_min: float = -7.0
@@ -74,11 +74,10 @@ class SIHKS(Descriptor):
                                 f"Fourier terms of {self.n_tau} samples")
         check_quantiles(self)
 
-    def n_features(self) -> int:
-        return int(self.n_freqs) * (1 + len(self.quantiles))
+    def n_values(self) -> int:
+        return int(self.n_freqs)
 
-    def compute(self, spectrum) -> np.ndarray:
+    def pointwise(self, spectrum) -> np.ndarray:
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         taus = np.linspace(self.tau_min, self.tau_max, int(self.n_tau))
-        f = si_hks(lam, scale_free_squares(spectrum, self.n_eigs), float(self.alpha), taus, int(self.n_freqs))
-        return surface_summary(f, spectrum.mass, self.quantiles, mean=True)
+        return si_hks(lam, scale_free_squares(spectrum, self.n_eigs), float(self.alpha), taus, int(self.n_freqs))

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, register_descriptor
-from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares, \
-    surface_summary
+from .base import register_descriptor
+from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares
+from .signatures import PointSignature
 
 
 def wave_kernel_signature(lam: np.ndarray, phi2: np.ndarray, energies: np.ndarray, sigma: float) -> np.ndarray:
@@ -22,7 +22,7 @@ def wave_kernel_signature(lam: np.ndarray, phi2: np.ndarray, energies: np.ndarra
 
 
 @register_descriptor("wks")
-class WKS(Descriptor):
+class WKS(PointSignature):
     """Mass-weighted quantiles over the surface of the wave kernel signature at fixed energies.
 
     The WKS is the probability of a quantum particle of log-energy ``e`` to be measured at ``x``:
@@ -56,7 +56,6 @@ class WKS(Descriptor):
     label = "WKS"
     reference = "Aubry, Schlickewei, Cremers 2011"
 
-    needs_vectors = True
     n_eigs: int = 100
     n_energies: int = 8
     e_min: float = 1.5
@@ -70,11 +69,10 @@ class WKS(Descriptor):
             raise SpecdescError(f"WKS: sigma must be a positive number, got {self.sigma!r}")
         check_quantiles(self)
 
-    def n_features(self) -> int:
-        return int(self.n_energies) * len(self.quantiles)
+    def n_values(self) -> int:
+        return int(self.n_energies)
 
-    def compute(self, spectrum) -> np.ndarray:
+    def pointwise(self, spectrum) -> np.ndarray:
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
-        w = wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
-                                  np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))
-        return surface_summary(w, spectrum.mass, self.quantiles)
+        return wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                     np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))

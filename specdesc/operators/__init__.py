@@ -10,8 +10,8 @@ module of this package that registers itself with :func:`register_operator` from
 """
 
 from .._plugins import import_submodules
-from .base import KINDS, OPERATORS, Operator, get_operator, register_operator
+from .base import KINDS, OPERATORS, Operator, OperatorSpec, get_operator, register_operator
 
 import_submodules(__name__, __path__)
 
-__all__ = ["KINDS", "OPERATORS", "Operator", "register_operator", "get_operator"]
+__all__ = ["KINDS", "OPERATORS", "Operator", "OperatorSpec", "register_operator", "get_operator"]

@@ -116,9 +116,15 @@ class Operator:
                             f"not {_a(kind)}: {hint}", source)
 
     def __call__(self, shape, **params) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """``(A, B)`` of ``shape`` with ``params`` checked and completed first."""
         kind = getattr(shape, "kind", "mesh")
         self.check_kind(kind, getattr(shape, "name", None))
-        A, B = self.funcs[kind](shape, **self.resolve(params, kind))
+        return self.assemble(shape, self.resolve(params, kind))
+
+    def assemble(self, shape, params: dict[str, Any]) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """``(A, B)`` of ``shape`` with ``params`` resolved already (an :meth:`OperatorSpec.for_kind`)."""
+        kind = getattr(shape, "kind", "mesh")
+        A, B = self.funcs[kind](shape, **params)
         A, B = sp.csc_matrix(A, dtype=np.float64), sp.csc_matrix(B, dtype=np.float64)
         for nm, M in (("stiffness", A), ("mass", B)):
             if not np.isfinite(M.data).all():
@@ -128,6 +134,61 @@ class Operator:
                     shape.name,
                 )
         return A, B
+
+
+def _freeze(v: Any) -> Any:
+    """A hashable copy of a parameter value (lists and dicts become tuples)."""
+    if isinstance(v, dict):
+        return tuple(sorted((k, _freeze(x)) for k, x in v.items()))
+    if isinstance(v, (list, tuple)):
+        return tuple(_freeze(x) for x in v)
+    return v
+
+
+@dataclass(frozen=True)
+class OperatorSpec:
+    """An operator and its fully resolved parameters: made once (:meth:`make`), frozen and hashable; what a
+    spectrum request holds, the cache key hashes and a Spectrum records.
+
+    Attributes
+    ----------
+    name : str
+    params : tuple of (name, value)
+        Every parameter of every kind of shape the operator takes, defaults filled in, sorted by name.
+    area_mass : bool
+        Whether the operator's mass measures area (see :class:`Operator`).
+    """
+
+    name: str
+    params: tuple[tuple[str, Any], ...]
+    area_mass: bool = True
+
+    @classmethod
+    def make(cls, name: "str | OperatorSpec", params: dict[str, Any] | None = None) -> "OperatorSpec":
+        """The spec of registered operator ``name`` with ``params`` checked by its signature (None takes
+        the operator's default); an OperatorSpec is returned as it is."""
+        if isinstance(name, OperatorSpec):
+            if params:
+                raise SpecdescError("give an OperatorSpec or an operator name with parameters, not both")
+            return name
+        op = get_operator(name)
+        resolved = op.resolve(params)
+        return cls(op.name, tuple(sorted((k, _freeze(v)) for k, v in resolved.items())), op.area_mass)
+
+    @property
+    def parameters(self) -> dict[str, Any]:
+        return dict(self.params)
+
+    def for_kind(self, kind: str) -> dict[str, Any]:
+        """The parameters the operator's function for ``kind`` of shape takes (a mesh's graph has no
+        ``n_neighbors``); refuses a kind the operator does not take."""
+        op = get_operator(self.name)
+        op.check_kind(kind)
+        own = op.parameters(kind)
+        return {k: v for k, v in self.params if k in own}
+
+    def __str__(self) -> str:
+        return f"{self.name}(" + ", ".join(f"{k}={v!r}" for k, v in self.params) + ")"
 
 
 def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = False, area_mass: bool = True,

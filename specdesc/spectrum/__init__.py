@@ -8,7 +8,7 @@ from .backend import SolveInfo, count_below, eigensolve
 from .cache import SpectrumCache, default_cache_dir
 from .compute import compute_spectrum
 from .record import Spectrum
-from .request import SpectrumRequest, solve_requests
+from .request import ShapeRequest, SpectrumRequest, serve, solve_requests
 
 __all__ = ["Spectrum", "SpectrumCache", "SpectrumRequest", "SolveInfo", "compute_spectrum", "count_below",
-           "default_cache_dir", "eigensolve", "solve_requests"]
+           "default_cache_dir", "eigensolve", "serve", "solve_requests", "ShapeRequest"]

@@ -69,6 +69,7 @@ class SpectrumCache:
                 evals=evals, evecs=evecs, mass=mass, n_components=n_comp, area=float(meta["area"]),
                 volume=float(meta["volume"]), n_verts=int(meta["n_verts"]), operator=meta["operator"],
                 params=meta["params"], source=meta.get("source"), cleaning=meta.get("cleaning", {}),
+                area_mass=bool(meta.get("area_mass", True)),
             )
 
         return self._store.read(key, reader, quiet=quiet)
@@ -81,7 +82,7 @@ class SpectrumCache:
         meta = {
             "k": spec.k, "n_vectors": spec.n_vectors, "n_components": spec.n_components, "area": spec.area,
             "volume": spec.volume, "n_verts": spec.n_verts, "operator": spec.operator, "params": spec.params,
-            "source": spec.source, "cleaning": spec.cleaning,
+            "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass,
         }
         arrays = {"evals": spec.evals, "mass": spec.mass}
         if spec.evecs is not None:

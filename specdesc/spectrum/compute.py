@@ -29,7 +29,7 @@ from ..errors import SpecdescError
 from ..mesh.clean import clean_shape
 from ..mesh.core import Mesh
 from ..mesh.pointcloud import PointCloud
-from ..operators import get_operator
+from ..operators import OperatorSpec, get_operator
 from .backend import SolveInfo, eigensolve
 from .cache import SpectrumCache, spectrum_key
 from .record import Spectrum, wanted
@@ -89,7 +89,7 @@ def as_shape(shape_or_path) -> Mesh | PointCloud:
 
 def compute_spectrum(
     mesh: Mesh | PointCloud | str | os.PathLike,
-    operator: str = "cotangent",
+    operator: "str | OperatorSpec" = "cotangent",
     *,
     k: int | None = None,
     n_nonzero: int | None = None,
@@ -109,8 +109,9 @@ def compute_spectrum(
     ----------
     mesh : Mesh, PointCloud or path
         A shape, or a file (OFF, PLY, OBJ, STL; point clouds also XYZ, PTS, TXT).
-    operator : str, default "cotangent"
-        A registered operator: "cotangent" (meshes), "graph", "lle", "robust".
+    operator : str or OperatorSpec, default "cotangent"
+        A registered operator: "cotangent" (meshes), "graph", "lle", "robust"; or an
+        :class:`~specdesc.operators.OperatorSpec` (its parameters resolved already).
     k, n_nonzero : int
     vectors : bool or int, default False
         Also compute B-orthonormal eigenvectors: True for every eigenvalue, or an int for that
@@ -138,9 +139,10 @@ def compute_spectrum(
     if not isinstance(want, (int, np.integer)) or want < 1:
         raise SpecdescError(f"the number of eigenvalues must be a positive integer, got {want!r}")
     mesh = as_shape(mesh)
-    op = get_operator(operator)
+    spec = OperatorSpec.make(operator, operator_params)  # the parameters checked once, here or by the caller
+    op = get_operator(spec.name)
     op.check_kind(mesh.kind, mesh.name)
-    params = op.resolve(operator_params, mesh.kind)
+    params = spec.for_kind(mesh.kind)
     store = resolve_cache(cache)
     key = None
     if store is not None:
@@ -148,7 +150,7 @@ def compute_spectrum(
         hit = store.load(key, n_nonzero=n_nonzero, k=k, vectors=vectors)
         if hit is not None:
             _count("cache")
-            return replace(hit, source=mesh.name)
+            return replace(hit, source=mesh.name, area_mass=spec.area_mass)
     try:
         e = scale_exponent(mesh)
         if e:
@@ -240,7 +242,7 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     cleaned, report = clean_shape(mesh, drop_zero_area=op.drop_zero_area)
     cloud = cleaned.kind == "pointcloud"
     if cloud:  # the pieces are those of the operator's own neighbourhood graph
-        A, B = op(cleaned, **params)
+        A, B = op.assemble(cleaned, params)
         report = replace(report, n_components=graph_components(A))
         if report.n_components > 1:
             log.warning("%s: the %s operator's neighbourhood graph has %d connected components (%s): one zero "
@@ -258,7 +260,7 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     total, n_vec = wanted(c, k, n_nonzero, vectors)
     _check_size(total, k, n_nonzero, c, cleaned, mesh.name)
     if not cloud:
-        A, B = op(cleaned, **params)
+        A, B = op.assemble(cleaned, params)
     solver = dict(solver)
     info = solver.pop("info", None) or SolveInfo()
     try:
@@ -287,6 +289,7 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
         n_verts=cleaned.n_verts,
         operator=op.name,
         params=params,
+        area_mass=op.area_mass,
         source=mesh.name,
         cleaning=report.as_dict(),
     )

@@ -33,11 +33,14 @@ class Spectrum:
         Vertices of the cleaned mesh, points of the cleaned cloud (the size of the eigenproblem).
     operator : str
     params : dict
-        The operator's parameters, defaults filled in.
+        The operator's parameters for this kind of shape, defaults filled in.
     source : str or None
         The mesh's name.
     cleaning : dict
         The cleaning report (:meth:`specdesc.mesh.clean.CleanReport.as_dict`).
+    area_mass : bool
+        Whether the operator's mass measures area (its eigenvalues scale as 1/length^2), so that a
+        descriptor can put them on a scale-free footing without asking the registry.
     """
 
     evals: np.ndarray
@@ -51,6 +54,7 @@ class Spectrum:
     params: dict[str, Any] = field(default_factory=dict)
     source: str | None = None
     cleaning: dict[str, Any] = field(default_factory=dict)
+    area_mass: bool = True
 
     @property
     def k(self) -> int:

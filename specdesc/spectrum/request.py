@@ -9,7 +9,6 @@ are wanted. It is a value: descriptors make them, but nothing here knows about d
 
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import dataclass
 from typing import Any
@@ -17,47 +16,35 @@ from typing import Any
 import numpy as np
 
 from ..errors import SpecdescError
-from ..operators import get_operator
+from ..operators.base import OperatorSpec, _freeze
 from .compute import CacheArg, compute_spectrum
 from .record import Spectrum
 
 log = logging.getLogger(__name__)
 
 
-def _freeze(v: Any) -> Any:
-    """A hashable copy of a parameter value (lists and dicts become tuples)."""
-    if isinstance(v, dict):
-        return tuple(sorted((k, _freeze(x)) for k, x in v.items()))
-    if isinstance(v, (list, tuple)):
-        return tuple(_freeze(x) for x in v)
-    return v
-
-
 @dataclass(frozen=True)
 class SpectrumRequest:
     """What a consumer (a descriptor) needs from the eigen-backend.
 
-    Build one with :meth:`make`, which checks the operator and its parameters.
+    Build one with :meth:`make`, which checks the operator and its parameters once.
 
     Attributes
     ----------
-    operator : str
-        A registered operator.
-    params : tuple of (name, value)
-        The operator's parameters, defaults filled in, sorted by name.
+    spec : OperatorSpec
+        The operator and its resolved parameters.
     n_nonzero : int
         Nonzero eigenvalues wanted (after one zero mode per connected component).
     n_vectors : int
         How many of them need eigenvectors (0: none).
     """
 
-    operator: str
-    params: tuple[tuple[str, Any], ...]
+    spec: OperatorSpec
     n_nonzero: int
     n_vectors: int = 0
 
     @classmethod
-    def make(cls, operator: str, params: dict[str, Any] | None = None, *, n_nonzero: int,
+    def make(cls, operator: "str | OperatorSpec", params: dict[str, Any] | None = None, *, n_nonzero: int,
              n_vectors: int = 0) -> "SpectrumRequest":
         """A checked request: the operator must be registered and accept ``params``."""
         for what, n, least in (("n_nonzero", n_nonzero, 1), ("n_vectors", n_vectors, 0)):
@@ -65,18 +52,24 @@ class SpectrumRequest:
                 raise SpecdescError(f"a spectrum request needs an integer {what} >= {least}, got {n!r}")
         if n_vectors > n_nonzero:
             raise SpecdescError(f"a spectrum request cannot want {n_vectors} eigenvectors of {n_nonzero} eigenvalues")
-        resolved = get_operator(operator).resolve(params)
-        return cls(operator, tuple(sorted((k, _freeze(v)) for k, v in resolved.items())), int(n_nonzero),
-                   int(n_vectors))
+        return cls(OperatorSpec.make(operator, params), int(n_nonzero), int(n_vectors))
+
+    @property
+    def operator(self) -> str:
+        return self.spec.name
+
+    @property
+    def params(self) -> tuple[tuple[str, Any], ...]:
+        return self.spec.params
 
     @property
     def operator_params(self) -> dict[str, Any]:
-        return dict(self.params)
+        return self.spec.parameters
 
     @property
-    def group(self) -> tuple[str, str]:
-        """Requests with the same group are served by one solve."""
-        return self.operator, json.dumps(self.params, default=repr)
+    def group(self) -> OperatorSpec:
+        """Requests with the same group (operator spec) are served by one solve."""
+        return self.spec
 
     def matches(self, spectrum) -> bool:
         """Whether ``spectrum`` is of this request's operator and, where it records them, parameters.
@@ -90,9 +83,37 @@ class SpectrumRequest:
         return all(k in mine and mine[k] == _freeze(v) for k, v in (spectrum.params or {}).items())
 
     def __str__(self) -> str:
-        ps = ", ".join(f"{k}={v!r}" for k, v in self.params)
         vec = f", {self.n_vectors} eigenvectors" if self.n_vectors else ""
-        return f"{self.operator}({ps}): {self.n_nonzero} eigenvalues{vec}"
+        return f"{self.spec}: {self.n_nonzero} eigenvalues{vec}"
+
+
+@dataclass(frozen=True)
+class ShapeRequest:
+    """What a descriptor that reads the shape itself (Isomap: geodesics over an operator's neighbourhood)
+    needs: the shape, and the operator spec whose neighbourhood it uses. :func:`serve` hands it the shape."""
+
+    spec: OperatorSpec
+
+    @property
+    def operator(self) -> str:
+        return self.spec.name
+
+    @property
+    def operator_params(self) -> dict[str, Any]:
+        return self.spec.parameters
+
+    def __str__(self) -> str:
+        return f"the shape itself (over {self.spec}'s neighbourhood)"
+
+
+def serve(shape, requests: list, *, cache: CacheArg = True, check: bool = False,
+          prefetch: list[SpectrumRequest] | None = None, errors: str = "raise") -> list:
+    """What each request needs of one shape: the Spectrum of a :class:`SpectrumRequest` (one solve per
+    operator spec, :func:`solve_requests`), the shape itself for a :class:`ShapeRequest`. The one
+    dispatch of the notebook API, the batch pipeline and the contract check."""
+    spectral = [r for r in requests if isinstance(r, SpectrumRequest)]
+    solved = iter(solve_requests(shape, spectral, cache=cache, check=check, prefetch=prefetch, errors=errors))
+    return [next(solved) if isinstance(r, SpectrumRequest) else shape for r in requests]
 
 
 def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = True, check: bool = False,
@@ -177,6 +198,5 @@ def _serve_group(mesh, members: list[SpectrumRequest], extra: list[SpectrumReque
 
 def _solve(mesh, req: SpectrumRequest, need: tuple[int, int], cache, check) -> Spectrum:
     n_nonzero, n_vectors = need
-    return compute_spectrum(mesh, req.operator, n_nonzero=n_nonzero, vectors=n_vectors, cache=cache, check=check,
-                            **req.operator_params)
+    return compute_spectrum(mesh, req.spec, n_nonzero=n_nonzero, vectors=n_vectors, cache=cache, check=check)
 

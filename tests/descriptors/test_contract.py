@@ -10,7 +10,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 import specdesc
 from specdesc import DESCRIPTORS, OPERATORS, Descriptor, SpecdescError, describe

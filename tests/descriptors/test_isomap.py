@@ -48,7 +48,10 @@ def test_scale_and_pieces(small_blob):
 
 def test_isomap_reads_the_shape_and_only_the_graph_operator(small_blob):
     assert DESCRIPTORS.get("isomap").operators() == ["graph"]
-    assert DESCRIPTORS.get("isomap")().request() is None
+    from specdesc.spectrum import ShapeRequest
+
+    req = DESCRIPTORS.get("isomap")().request()
+    assert isinstance(req, ShapeRequest) and req.operator == "graph"  # the shape itself, over the graph's neighbourhood
     out = describe_many(small_blob, ["isomap", "lesi"], cache=False)  # shape readers and spectra together
     np.testing.assert_array_equal(out["isomap"], describe(small_blob, "isomap", cache=False))
     with pytest.raises(SpecdescError, match="reads operator 'graph' only"):

@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
 
-import specdesc
 from specdesc import SpecdescError
 from specdesc.datasets import Synthetic
 from specdesc.mesh.shapes import blob, icosphere
