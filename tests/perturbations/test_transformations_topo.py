@@ -134,7 +134,8 @@ def test_midpoint_subdivision_keeps_the_surface():
     s = midpoint_subdivide(m)
     assert s.n_faces == 4 * m.n_faces and s.n_verts == m.n_verts + len(m.edges)
     assert s.is_closed() and s.area == pytest.approx(m.area, rel=1e-12) and s.volume() == pytest.approx(m.volume())
-    assert hausdorff_to(s, m) < 1e-12 * m.bbox_diagonal and np.array_equal(s.verts[: m.n_verts], m.verts)
+    # (pymeshlab measures in single precision: 2e-7 of the diagonal is its round-off)
+    assert hausdorff_to(s, m) < 1e-5 * m.bbox_diagonal and np.array_equal(s.verts[: m.n_verts], m.verts)
 
 
 def test_remesh_ignores_the_input_resolution_and_is_deterministic():
