@@ -139,3 +139,26 @@ def test_the_plugin_descriptor_passes_the_contract_check(installed):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
     assert r.returncode == 0, r.stderr[-3000:]
     assert r.stdout.strip() == "['cotangent', 'umbrella'] eigen ratios True"
+
+
+def test_the_readme_shows_a_plugin_of_each_family_and_each_runs(tmp_path):
+    """The README's operator, dataset and transformation (each one module) register and run as shown."""
+    import re
+
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Add a plugin"):readme.index("## Data")]
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    modules = {m.group(1): code for code in blocks if (m := re.match(r"# (\w+)\.py\n", code))}
+    assert {"my_heat_trace", "umbrella", "toy_blobs", "stretch"} <= set(modules)
+    for name, code in modules.items():
+        (tmp_path / f"{name}.py").write_text(code)
+    check = ("import my_heat_trace, umbrella, toy_blobs, stretch, specdesc\n"
+             "from specdesc.datasets import build_dataset\n"
+             "from specdesc.perturbations import perturb\n"
+             "ds = build_dataset('toy_blobs', per_class=1)\n"
+             "m = ds.load(ds.records()[0])\n"
+             "print(specdesc.describe(m, 'lesi', operator='umbrella', n_eigs=3, cache=False).shape,\n"
+             "      specdesc.describe(perturb(m, 'stretch', strength=5), 'my_heat_trace', cache=False).shape)\n")
+    r = subprocess.run([sys.executable, "-c", check], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.stdout.split() == ["(3,)", "(16,)"]

@@ -9,7 +9,6 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 from ..errors import SpecdescError
 from ..mesh.clean import clean_shape
 from ..mesh.geodesic import edge_length_graph
-from ..operators import get_operator
 from ..spectrum.backend import dense_eigenvalues
 from .base import Descriptor, check_positive_int, register_descriptor
 
@@ -100,7 +99,7 @@ class Isomap(Descriptor):
 
     def compute_shape(self, shape) -> np.ndarray:
         cleaned, _ = clean_shape(shape)
-        k = get_operator("graph").resolve(dict(self.operator_params or {}), "pointcloud")["n_neighbors"]
+        k = self.request().spec.parameters["n_neighbors"]  # the graph operator's, resolved when it was built
         G = geodesic_graph(cleaned, int(k))
         n_comp, label = connected_components(G, directed=False)
         x = cleaned.verts

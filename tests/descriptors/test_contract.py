@@ -181,7 +181,7 @@ def test_a_plugin_from_an_entry_point_passes_without_a_yaml(monkeypatch):
 def test_readme_add_a_descriptor_example_is_one_short_file_that_passes_the_check(scratch_descriptors, tmp_path,
                                                                                   monkeypatch):
     readme = (ROOT / "README.md").read_text()
-    section = readme[readme.index("## Add a descriptor"):]
+    section = readme[readme.index("## Add a plugin"):]
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     body = [ln for ln in code.splitlines() if ln.strip()]
     assert len(body) <= 20, f"the README's descriptor is {len(body)} lines"

@@ -77,6 +77,10 @@ def test_retrieval_end_to_end(tmp_path):
     saved = json.loads((tmp_path / "metrics.json").read_text())
     assert saved["NN"] == m["NN"] and saved["descriptor"] == "lesi" and saved["dataset"] == "synthetic"
     assert saved["ci"]["NN"][0] <= saved["NN"] <= saved["ci"]["NN"][1]  # bootstrap 95% interval over the queries
+    prov = saved["provenance"]  # where the numbers came from
+    assert prov["specdesc"]["version"] and {"numpy", "scipy", "libigl", "pymeshlab", "cholespy"} <= set(prov["packages"])
+    assert sum(v for k, v in prov["solves"].items() if k in ("dense", "block", "arpack", "cache")) >= 12
+    assert any(b["user_api"] == "blas" for b in prov["blas"])
     for f in ("features.npz", "pca.png", "distances.png", "config.yaml"):
         assert (tmp_path / f).stat().st_size > 0
 
@@ -106,6 +110,10 @@ def test_multirun_collect_and_failed_job_isolation(tmp_path):
                        text=True, check=True)
     table = (sweep / "results.md").read_text()
     assert table == c.stdout
+    assert "| specdesc |" in table or " specdesc |" in table.splitlines()[2]  # each run's version and commit
+    p = subprocess.run([sys.executable, "-m", "experiments.collect", str(sweep), "--provenance"], cwd=ROOT,
+                       capture_output=True, text=True, check=True)
+    assert "Provenance:" in p.stdout and "numpy" in p.stdout and "Spectra:" in p.stdout
     assert "| retrieval | synthetic | lesi |" in table and "| retrieval | synthetic | shapedna |" in table
     assert (sweep / "results.csv").read_text().count("\n") == 5  # header + 4 runs (2 failed)
 

@@ -44,6 +44,8 @@ def test_paper_report_on_synthetic(tmp_path):
         assert f"figures/{fig}.png" in report
     assert "Table 1" in report and "Table 2" in report and "95.69%" in report  # the paper's LESI accuracy beside
     assert res["figure2"]["lesi_max_rel_change"] < 1e-9
+    saved = json.loads((tmp_path / "results.json").read_text())  # one results file name for every report
+    assert saved["provenance"]["specdesc"]["version"] and "Provenance" in report
     assert res["figure2"]["shapedna_mean_ratio"] == pytest.approx(1 / 0.7**2, rel=1e-6)
     assert set(res["robustness"]["lesi"]) == {"clean", "noise level=0.005", "noise level=0.01", "noise level=0.02",
                                               "random scale", "downsample 20%"}
