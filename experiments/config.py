@@ -197,6 +197,13 @@ def cache_from_cfg(cfg: DictConfig):
     return SpectrumCache(where) if isinstance(where, Path) else where
 
 
+def feature_cache_from_cfg(cfg: DictConfig):
+    """Where descriptor outputs are cached (``compute.feature_cache: false`` turns it off alone)."""
+    if not cfg.compute.get("feature_cache", True):
+        return False
+    return cache_dir_from_cfg(cfg, "features")
+
+
 def mesh_cache_from_cfg(cfg: DictConfig):
     """Where perturbed meshes are cached."""
     return cache_dir_from_cfg(cfg, "meshes")
@@ -212,7 +219,7 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow
     feats = compute_features(
         ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),
         progress=c.progress, prefetch=list(c.get("prefetch") or []) or None, backend=c.backend,
-        address=c.get("address"),
+        address=c.get("address"), feature_cache=feature_cache_from_cfg(cfg), keep_vectors=c.get("keep_vectors"),
     )
     if not allow_empty:
         require_described(feats, ds)

@@ -1,4 +1,4 @@
-"""Command line: ``python -m specdesc list | describe FILE | demo``."""
+"""Command line: ``python -m specdesc list | describe FILE | demo | cache``."""
 
 from __future__ import annotations
 
@@ -142,6 +142,33 @@ def cmd_demo(args) -> int:
     return 0
 
 
+def cmd_cache(args) -> int:
+    from .caches import KINDS, entries, human, parse_age, parse_size, prune, summary
+    from .store import cache_root
+
+    root = Path(args.root) if args.root else cache_root()
+    kinds = tuple(args.kind) if args.kind else KINDS
+    if args.action == "prune":
+        if args.older_than is None and args.max_size is None and not args.kind and args.dataset is None:
+            raise SpecdescError("cache prune needs what to prune: --kind, --dataset, --older-than or --max-size "
+                                "(`--kind spectra --kind features --kind meshes --kind data` empties it)")
+        gone = prune(root, kinds=kinds, dataset=args.dataset,
+                     older_than=parse_age(args.older_than) if args.older_than else None,
+                     max_size=parse_size(args.max_size) if args.max_size else None, dry_run=args.dry_run)
+        verb = "would remove" if args.dry_run else "removed"
+        print(f"{verb} {len(gone)} entries ({human(sum(e.size for e in gone))}) from {root}")
+    items = [e for e in entries(root, kinds) if args.dataset is None or e.dataset == args.dataset
+             or (args.dataset.endswith("*") and e.dataset.startswith(args.dataset[:-1]))]
+    rows = summary(items)
+    print(f"cache {root}: {len(items)} entries, {human(sum(e.size for e in items))}")
+    if rows:
+        w = max(len(d) for _, d, _, _ in rows)
+        print(f"  {'kind':<9} {'dataset':<{w}} {'entries':>8} {'size':>10}")
+        for kind, d, n, b in rows:
+            print(f"  {kind:<9} {d:<{w}} {n:>8} {human(b):>10}")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="specdesc", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -160,6 +187,19 @@ def main(argv=None) -> int:
     p = sub.add_parser("demo", help="every registered descriptor of one generated mesh")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_demo)
+    p = sub.add_parser("cache", help="what the caches hold, by kind and dataset; prune them",
+                       description="Show the cache (spectra, features, kept transformed meshes, unpacked data) by "
+                                   "kind and dataset, or prune it. Entries of a direct library call name no dataset "
+                                   "('?').")
+    p.add_argument("action", nargs="?", choices=("show", "prune"), default="show")
+    p.add_argument("--root", help="the cache root (default: $SPECDESC_CACHE, else ~/.cache/specdesc)")
+    p.add_argument("--kind", action="append", choices=("spectra", "features", "meshes", "data"),
+                   help="only this kind (repeatable)")
+    p.add_argument("--dataset", help="only this dataset (e.g. tosca+noise; a trailing * matches a prefix: tosca*)")
+    p.add_argument("--older-than", metavar="AGE", help="prune entries not modified for AGE (30d, 12h, 90m)")
+    p.add_argument("--max-size", metavar="SIZE", help="prune oldest first until the cache is at most SIZE (3G, 500M)")
+    p.add_argument("--dry-run", action="store_true", help="say what prune would remove, remove nothing")
+    p.set_defaults(func=cmd_cache)
     args = ap.parse_args(argv)
     try:
         return args.func(args)

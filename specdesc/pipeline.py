@@ -24,7 +24,10 @@ from .descriptors.base import Descriptor, descriptor_labels
 from .errors import SpecdescError
 from .operators import get_operator
 from .features import Failure, FeatureSet, align  # noqa: F401  (re-exported: the pipeline's results)
-from .spectrum.compute import add_solve_counts, solve_counts
+from .caches import check_free_space, estimate_bytes
+from .feature_cache import FeatureCache, feature_key, resolve_feature_cache
+from .spectrum.cache import SpectrumCache
+from .spectrum.compute import _count, add_solve_counts, resolve_cache, solve_counts
 from .spectrum.request import SpectrumRequest, serve
 
 log = logging.getLogger(__name__)
@@ -33,8 +36,12 @@ BACKENDS = ("joblib", "serial", "dask")
 
 
 def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cache=True, check=False,
-                   prefetch: list[SpectrumRequest] | None = None) -> tuple[str, dict[str, Any]]:
-    """Every descriptor of one dataset record: label -> array, or label -> Failure."""
+                   prefetch: list[SpectrumRequest] | None = None, features: FeatureCache | None = None,
+                   keys: dict[str, str] | None = None) -> tuple[str, dict[str, Any]]:
+    """Every descriptor of one dataset record: label -> array, or label -> Failure.
+
+    With a feature cache and ``keys`` (label -> feature key), each success is stored under its key.
+    """
     out: dict[str, Any] = {}
     try:
         mesh = dataset.load(record)
@@ -54,6 +61,9 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
             out[label] = x
         except Exception as exc:
             out[label] = _failure(record.name, label, "descriptor", exc)
+            continue
+        if features is not None and keys and keys.get(label):
+            features.store(keys[label], x, shape=record.name, descriptor=label, dataset=dataset.name or None)
     return record.name, out
 
 
@@ -133,6 +143,8 @@ def compute_features(
     prefetch: Iterable[str | Descriptor] | None = None,
     backend: str = "joblib",
     address: str | None = None,
+    feature_cache=None,
+    keep_vectors: bool | None = None,
 ) -> dict[str, FeatureSet]:
     """Descriptor matrices of a dataset, one FeatureSet per descriptor.
 
@@ -161,6 +173,16 @@ def compute_features(
         must be shared by the workers).
     address : str, optional
         Dask scheduler address, e.g. ``tcp://10.0.0.5:8786``.
+    feature_cache : bool or path, optional
+        The feature cache (:mod:`specdesc.feature_cache`): every descriptor output of every shape,
+        keyed by the shape's content (and transformation), the descriptor's parameters and operator
+        spec, and the code. A shape whose every descriptor is cached is not read at all; a new
+        descriptor computes only its own row. Default: on (``$SPECDESC_CACHE/features``) when
+        ``cache`` is, off when it is off.
+    keep_vectors : bool, optional
+        Whether the spectrum cache keeps eigenvectors (eigenvalues are always kept). Default: yes for a
+        dataset's own shapes, no for a ``transformed`` dataset's (transformations, point sampling),
+        whose features are cached instead.
 
     Returns
     -------
@@ -186,31 +208,85 @@ def compute_features(
                             f"{n_jobs!r} (Hydra: compute.n_jobs=2)")
     show = progress if progress is not None else len(records) > 20
     t0 = time.perf_counter()
-    results: dict[str, dict[str, Any]] = {}
-    bar = _progress(len(records), show, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
-    kw = {"cache": cache, "check": check, "prefetch": pre}
+    spectra = _spectrum_store(cache, dataset, keep_vectors)
+    features = resolve_feature_cache(feature_cache, cache)
+    results, todo = _cached_features(dataset, records, items, features)
+    n_hits = sum(len(items) - len(t[1]) for t in todo.values()) + len(items) * (len(records) - len(todo))
+    if todo and spectra is not False:
+        need = estimate_bytes(_Records(dataset, [r for r, _, _ in todo.values()]), {l: d for l, d in items},
+                              keep_vectors=spectra.keep_vectors, features=features is not None)
+        check_free_space(spectra.root, need, f"describing {len(todo)} shapes of {dataset.name or 'the dataset'}")
+    bar = _progress(len(todo), show and len(todo) > 0, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
+    kw = {"cache": spectra, "check": check, "prefetch": pre, "features": features}
+    jobs = [(r, its, keys) for r, its, keys in todo.values()]
     with _logging_beside(bar):
-        if backend == "serial" or n_jobs == 1 or len(records) <= 1:
-            done = (describe_shape(dataset, r, items, **kw) + ([], None) for r in records)
+        if backend == "serial" or n_jobs == 1 or len(jobs) <= 1:
+            done = (describe_shape(dataset, r, its, keys=keys, **kw) + ([], None) for r, its, keys in jobs)
         elif backend == "dask":
-            done = _dask_map(dataset, records, items, n_jobs=n_jobs, address=address, **kw)
+            done = _dask_map(dataset, jobs, n_jobs=n_jobs, address=address, **kw)
         else:
             from joblib import Parallel, delayed, parallel_config
 
             with parallel_config(backend="loky", initializer=quiet_worker):  # Ctrl-C is the parent's to handle
                 par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
             with _sigint_ignored():  # workers spawned now inherit it, so none is interrupted while it starts
-                done = par(delayed(_describe_in_worker)(dataset, r, items, **kw) for r in records)
+                done = par(delayed(_describe_in_worker)(dataset, r, its, keys=keys, **kw) for r, its, keys in jobs)
         for name, out, logged, counts in done:
             for logger, level, msg in logged:  # what the worker logged, into this process's log
                 logging.getLogger(logger).log(level, "%s", msg)
             if counts:  # how the worker's solves went, into this process's counts
                 add_solve_counts(counts)
-            results[name] = out
+            results.setdefault(name, {}).update(out)
             bar.update(1)
     bar.close()
-    log.info("described %d shapes in %.1f s", len(records), time.perf_counter() - t0)
+    if n_hits:
+        _count("features")  # counted once per call; the number is in the log line
+    cached = f" ({n_hits} of {len(records) * len(items)} features from the cache)" if n_hits else ""
+    log.info("described %d shapes in %.1f s%s", len(records), time.perf_counter() - t0, cached)
     return {label: _collect(label, d, records, results) for label, d in items}
+
+
+def _spectrum_store(cache, dataset, keep_vectors: bool | None):
+    """The spectrum cache the workers write to: ``cache`` resolved, not keeping eigenvectors when the
+    policy (``keep_vectors``, by default: not for a transformed dataset) says so."""
+    store = resolve_cache(cache)
+    if store is None:
+        return False
+    keep = not getattr(dataset, "transformed", False) if keep_vectors is None else bool(keep_vectors)
+    return SpectrumCache(store.root, keep_vectors=keep and store.keep_vectors, dataset=dataset.name or None)
+
+
+class _Records:
+    """``dataset`` restricted to ``records`` (what :func:`~specdesc.caches.estimate_bytes` reads)."""
+
+    def __init__(self, dataset, records):
+        self.records = lambda: records
+        self.transformed = getattr(dataset, "transformed", False)
+        self.store = getattr(dataset, "store", None)
+
+
+def _cached_features(dataset, records, items, features: FeatureCache | None):
+    """(results, todo): the cached features of each record (name -> {label: x}), and for each record
+    with something left to compute, ``(record, items left, label -> feature key)``."""
+    results: dict[str, dict[str, Any]] = {}
+    todo: dict[str, tuple] = {}
+    for r in records:
+        ck = None
+        if features is not None:
+            try:
+                ck = dataset.content_key(r)
+            except OSError:  # an unreadable file: the load fails and says so
+                ck = None
+        if ck is None:
+            todo[r.name] = (r, items, {})
+            continue
+        keys = {label: feature_key(ck, d) for label, d in items}
+        have = {label: x for label, x in ((label, features.load(keys[label])) for label, _ in items) if x is not None}
+        results[r.name] = have
+        left = [(label, d) for label, d in items if label not in have]
+        if left:
+            todo[r.name] = (r, left, {label: keys[label] for label, _ in left})
+    return results, todo
 
 
 def require_described(feats: dict[str, FeatureSet], dataset) -> None:
@@ -235,7 +311,7 @@ def check_unique_names(dataset, records) -> None:
         seen[r.name] = r
 
 
-def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
+def _dask_map(dataset, jobs, *, n_jobs, address, **kw):
     """(name, result) of every record, computed on a Dask cluster, in completion order."""
     dist = require("distributed", "dask[distributed]", "compute backend 'dask'")
     Client, LocalCluster, as_completed = dist.Client, dist.LocalCluster, dist.as_completed
@@ -255,7 +331,7 @@ def _dask_map(dataset, records, items, *, n_jobs, address, **kw):
         client = Client(cluster)
     try:
         ds = client.scatter(dataset, broadcast=True)
-        futures = client.map(_describe_in_worker, [ds] * len(records), records, items=items, pure=False, **kw)
+        futures = [client.submit(_describe_in_worker, ds, r, its, keys=keys, pure=False, **kw) for r, its, keys in jobs]
         for fut in as_completed(futures):
             yield fut.result()
     finally:

@@ -122,3 +122,22 @@ class NpzStore:
             f.unlink()
             n += 1
         return n
+
+
+#: file digests of this process, by (path, size, mtime): a file is hashed once however many records read it
+_DIGESTS: dict[tuple, str] = {}
+
+
+def file_digest(path: str | os.PathLike) -> str:
+    """SHA-256 (hex) of a file's bytes, memoized per (resolved path, size, modification time)."""
+    p = Path(path).resolve()
+    st = p.stat()
+    memo = (str(p), st.st_size, st.st_mtime_ns)
+    hit = _DIGESTS.get(memo)
+    if hit is None:
+        h = hashlib.sha256()
+        with open(p, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+        hit = _DIGESTS[memo] = h.hexdigest()
+    return hit

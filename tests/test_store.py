@@ -65,7 +65,8 @@ def test_an_unwritable_cache_gives_a_clear_error_for_a_benchmark_archive(tmp_pat
 def test_spectra_and_perturbed_meshes_share_the_store_layout(tmp_path):
     m = blob(2, seed=5)
     compute_spectrum(m, "graph", k=5, cache=SpectrumCache(tmp_path / "spectra"))
-    pds = PerturbedDataset(Synthetic(n_classes=1, per_class=1), "noise", {"level": 0.01}, cache=tmp_path / "meshes")
+    pds = PerturbedDataset(Synthetic(n_classes=1, per_class=1), "noise", {"level": 0.01}, cache=tmp_path / "meshes",
+                           keep=True)
     pds.load(pds.records()[0])
     for sub in ("spectra", "meshes"):
         (entry,) = list((tmp_path / sub).rglob("*.npz"))

@@ -16,6 +16,7 @@ from ..mesh.core import Mesh
 from ..mesh.io import read_shape
 from ..mesh.pointcloud import PointCloud
 from ..registry import Registry
+from ..store import file_digest, store_key
 
 DATASETS = Registry("dataset", entry_point_group="specdesc.datasets")
 
@@ -91,6 +92,14 @@ class Dataset:
             raise SpecdescError(f"record {record.name!r} has no file and {type(self).__name__} cannot generate it")
         return read_shape(record.path)
 
+    def content_key(self, record: ShapeRecord) -> str | None:
+        """A key for the shape :meth:`load` gives for ``record``, known without reading it (the feature
+        cache's key): the SHA-256 of its file's bytes. None, meaning "not known, do not cache", for a record
+        without a file and for a subclass that overrides :meth:`load` without overriding this too."""
+        if record.path is None or type(self).load is not Dataset.load:
+            return None
+        return store_key(1, file=file_digest(record.path))
+
     def subset(self, n_per_class: int | None = None, classes: list[str] | None = None) -> "Dataset":
         """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default)."""
         out = _Subset(self)
@@ -120,6 +129,9 @@ class _Subset(Dataset):
 
     def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         return self.parent.load(record)
+
+    def content_key(self, record: ShapeRecord) -> str | None:
+        return self.parent.content_key(record)
 
 
 def build_dataset(name: str, **params) -> Dataset:

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from ..mesh.core import Mesh
+from ..store import file_digest, store_key
 from .base import Dataset, ShapeRecord, register_dataset
 
 
@@ -138,3 +139,11 @@ class Synthetic(Dataset):
         if not record.spec:
             return super().load(record)
         return tube_mesh(name=f"synthetic:{record.name}", **dict(record.spec))
+
+    def content_key(self, record: ShapeRecord) -> str | None:
+        """The generator's recipe for the record (its arguments), or the file's bytes for a file record."""
+        if not record.spec:
+            if record.path is None or type(self).load is not Synthetic.load:
+                return None
+            return store_key(1, file=file_digest(record.path))
+        return store_key(1, generator="tube_mesh", spec=record.spec)

@@ -24,10 +24,21 @@ class PerturbedDataset(Dataset):
 
     Each shape gets its own seed, :func:`shape_seed` of ``seed`` and its name. Perturbed meshes are
     cached (``cache=True``: ``$SPECDESC_CACHE/meshes``; a path; or False) in the same kind of store
-    as spectra, keyed by the input mesh's fingerprint, the perturbation, its parameters and the seed.
+    as spectra, keyed by the input mesh's fingerprint, the perturbation, its parameters and the seed,
+    when ``keep`` says so: by default for the transformations that cost more to redo than to read
+    (registered with ``keep=True``: remesh, sampling, sample_points); the others (noise, flips, ...)
+    take well under a second a shape to redo, and keeping every one of them took 9.9 GB for the
+    SHREC'10 benchmark on TOSCA.
+
+    The dataset is ``transformed``: the batch pipeline then keeps its shapes' eigenvalues in the
+    spectrum cache, not their eigenvectors (their features are cached instead).
     """
 
-    def __init__(self, base: Dataset, perturbation: str, params: dict | None = None, *, seed: int = 0, cache=True):
+    #: its shapes are derived ones: their eigenvectors are not kept by default
+    transformed = True
+
+    def __init__(self, base: Dataset, perturbation: str, params: dict | None = None, *, seed: int = 0, cache=True,
+                 keep: bool | None = None):
         super().__init__()
         self.base = base
         self.perturbation = perturbation
@@ -36,13 +47,24 @@ class PerturbedDataset(Dataset):
         self.name = f"{base.name}+{perturbation}"
         #: what its shapes are: point clouds when the perturbation samples them, else the base's kind
         self.kind = "pointcloud" if perturbation == "sample_points" else getattr(base, "kind", None)
-        root = None if cache is False or cache is None else (default_mesh_cache_dir() if cache is True else Path(cache))
+        self.keep = bool(PERTURBATIONS.meta(perturbation).get("keep", False)) if keep is None else bool(keep)
+        root = None if cache is False or cache is None or not self.keep else (
+            default_mesh_cache_dir() if cache is True else Path(cache))
         self.store = None if root is None else NpzStore(root, "perturbed-mesh")
         self._records = base.records()
 
     @property
     def cache_dir(self) -> Path | None:
         return None if self.store is None else self.store.root
+
+    def content_key(self, record: ShapeRecord) -> str | None:
+        """The base shape's key, the perturbation, its parameters and the shape's seed (None when the
+        base's is not known)."""
+        base = self.base.content_key(record)
+        if base is None:
+            return None
+        return store_key(MESH_CACHE_VERSION, base=base, p=self.perturbation, params=self.params,
+                         seed=shape_seed(self.seed, record.name))
 
     def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         mesh = self.base.load(record)
@@ -54,7 +76,8 @@ class PerturbedDataset(Dataset):
         if hit is not None:
             return hit
         out = perturb(mesh, self.perturbation, seed=seed, **self.params)
-        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name, "name": out.name},
+        self.store.write(key, {"perturbation": self.perturbation, "source": mesh.name, "name": out.name,
+                               "dataset": self.name},
                          **_arrays_of(out))
         return out
 

@@ -12,7 +12,7 @@ from ..registry import AT_LEAST_ONE
 from .base import register_perturbation
 
 
-@register_perturbation("sample_points", label="point sampling")
+@register_perturbation("sample_points", keep=True, label="point sampling")
 def to_points(mesh: Mesh | PointCloud, *, n_points: Annotated[int, AT_LEAST_ONE] | None = 5000, method: Literal[METHODS] = "uniform",
               seed: int = 0) -> PointCloud:
     """``n_points`` points on the surface of ``mesh`` (see :func:`specdesc.sample_points`).

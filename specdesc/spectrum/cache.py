@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -38,10 +39,17 @@ class SpectrumCache:
     ----------
     root : path, optional
         Default :func:`default_cache_dir`.
+    keep_vectors : bool, default True
+        Store eigenvectors with the eigenvalues. False keeps eigenvalues only (what the batch pipeline
+        does for transformed shapes, whose features are cached instead): a later request for
+        eigenvectors of that shape is then a miss, and solves again.
     """
 
-    def __init__(self, root: str | os.PathLike | None = None):
+    def __init__(self, root: str | os.PathLike | None = None, *, keep_vectors: bool = True,
+                 dataset: str | None = None):
         self.root = Path(root) if root is not None else default_cache_dir()
+        self.keep_vectors = bool(keep_vectors)
+        self.dataset = dataset  # recorded in the entries it writes (``specdesc cache`` shows them by dataset)
         self._store = NpzStore(self.root, "spectrum")
 
     def path(self, key: str) -> Path:
@@ -75,14 +83,17 @@ class SpectrumCache:
         return self._store.read(key, reader, quiet=quiet)
 
     def store(self, key: str, spec: Spectrum) -> None:
-        """Write ``spec`` unless the cached entry already holds at least as much."""
+        """Write ``spec`` (without its eigenvectors unless :attr:`keep_vectors`) unless the cached entry
+        already holds at least as much."""
+        if not self.keep_vectors and spec.evecs is not None:
+            spec = replace(spec, evecs=None)
         n_vec = spec.n_vectors - spec.n_components if spec.n_vectors else False
         if self.load(key, k=spec.k, vectors=n_vec, quiet=True) is not None:
             return
         meta = {
             "k": spec.k, "n_vectors": spec.n_vectors, "n_components": spec.n_components, "area": spec.area,
             "volume": spec.volume, "n_verts": spec.n_verts, "operator": spec.operator, "params": spec.params,
-            "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass,
+            "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass, "dataset": self.dataset,
         }
         arrays = {"evals": spec.evals, "mass": spec.mass}
         if spec.evecs is not None:

@@ -68,7 +68,7 @@ def test_downsample_check_fails_loudly():
 
 def test_perturbed_dataset_seeds_per_shape_and_caches(tmp_path, monkeypatch):
     base = Synthetic(n_classes=1, per_class=3)
-    pds = PerturbedDataset(base, "scale", seed=7, cache=tmp_path)
+    pds = PerturbedDataset(base, "scale", seed=7, cache=tmp_path, keep=True)
     recs = base.records()
     meshes = [pds.load(r) for r in recs]
     ratios = [m.bbox_diagonal / base.load(r).bbox_diagonal for m, r in zip(meshes, recs)]

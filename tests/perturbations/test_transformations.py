@@ -174,8 +174,8 @@ def test_transformed_meshes_are_cached_per_strength(tmp_path):
     from specdesc.datasets import Synthetic
 
     base = Synthetic(n_classes=1, per_class=2)
-    a = PerturbedDataset(base, "holes", {"strength": 1}, cache=tmp_path)
-    b = PerturbedDataset(base, "holes", {"strength": 2}, cache=tmp_path)
+    a = PerturbedDataset(base, "holes", {"strength": 1}, cache=tmp_path, keep=True)
+    b = PerturbedDataset(base, "holes", {"strength": 2}, cache=tmp_path, keep=True)
     r = base.records()[0]
     ma, mb = a.load(r), b.load(r)
     assert ma != mb and a.load(r) == ma  # one entry per strength, read back equal

@@ -1,0 +1,237 @@
+"""What specdesc's caches hold, what a run will add to them, and pruning them (``specdesc cache``).
+
+The cache root (:func:`specdesc.store.cache_root`) holds four kinds of entries:
+
+- ``spectra``: eigenvalues (and, for a dataset's own shapes, eigenvectors) per shape and operator spec;
+- ``features``: descriptor outputs per shape, descriptor and code version;
+- ``meshes``: transformed shapes whose transformation costs more to redo than to read, and point clouds;
+- ``data``: unpacked benchmark archives (one folder per archive).
+
+Every store entry records the dataset it was made for (``tosca``, ``tosca+noise``), so that the cache can
+be shown and pruned by kind and by dataset.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import time
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SpecdescError
+from .store import cache_root
+
+KINDS = ("spectra", "features", "meshes", "data")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One cache entry: a store file, or an unpacked archive (a folder) for ``data``."""
+
+    kind: str
+    dataset: str
+    path: Path
+    size: int
+    mtime: float
+
+
+def _dir_size(path: Path) -> tuple[int, float]:
+    size, newest = 0, path.stat().st_mtime
+    for dirpath, _, files in os.walk(path):
+        for f in files:
+            try:
+                st = os.stat(os.path.join(dirpath, f))
+            except OSError:
+                continue
+            size += st.st_size
+            newest = max(newest, st.st_mtime)
+    return size, newest
+
+
+def _dataset_of(path: Path) -> str:
+    """The dataset an entry's metadata names ("?" when it names none: written by a direct call)."""
+    try:
+        with zipfile.ZipFile(path) as zf, zf.open("meta.npy") as fh:
+            meta = json.loads(str(np.lib.format.read_array(fh, allow_pickle=False)))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return "?"
+    return str(meta.get("dataset") or "?")
+
+
+def entries(root: str | os.PathLike | None = None, kinds=KINDS) -> list[Entry]:
+    """Every entry of the cache at ``root`` (default :func:`cache_root`) of the given kinds."""
+    root = Path(root) if root is not None else cache_root()
+    out: list[Entry] = []
+    for kind in kinds:
+        base = root / kind
+        if not base.is_dir():
+            continue
+        if kind == "data":
+            for d in sorted(p for p in base.iterdir() if p.is_dir() and not p.name.startswith(".")):
+                size, mtime = _dir_size(d)
+                out.append(Entry(kind, d.name, d, size, mtime))
+            continue
+        for f in sorted(base.glob("*/*.npz")):
+            try:
+                st = f.stat()
+            except OSError:
+                continue
+            out.append(Entry(kind, _dataset_of(f), f, st.st_size, st.st_mtime))
+    return out
+
+
+def summary(items: list[Entry]) -> list[tuple[str, str, int, int]]:
+    """``(kind, dataset, entries, bytes)`` rows, by kind then dataset."""
+    rows: dict[tuple[str, str], list[int]] = {}
+    for e in items:
+        r = rows.setdefault((e.kind, e.dataset), [0, 0])
+        r[0] += 1
+        r[1] += e.size
+    order = {k: i for i, k in enumerate(KINDS)}
+    return [(k, d, n, b) for (k, d), (n, b) in sorted(rows.items(), key=lambda kv: (order[kv[0][0]], kv[0][1]))]
+
+
+def parse_size(text: str) -> int:
+    """``"3G"``, ``"500M"``, ``"2.5GB"``, ``"1024"`` (bytes) -> bytes (powers of 1024)."""
+    m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+)\s*([kKmMgGtT]?)[iI]?[bB]?\s*", str(text))
+    if not m:
+        raise SpecdescError(f"cannot read {text!r} as a size: give a number with K, M, G or T (e.g. 3G)")
+    return int(float(m.group(1)) * 1024 ** " KMGT".index(m.group(2).upper() or " "))
+
+
+def parse_age(text: str) -> float:
+    """``"30d"``, ``"12h"``, ``"90m"``, ``"45s"`` -> seconds."""
+    m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+)\s*([smhdw])\s*", str(text))
+    if not m:
+        raise SpecdescError(f"cannot read {text!r} as an age: give a number with s, m, h, d or w (e.g. 30d)")
+    return float(m.group(1)) * {"s": 1, "m": 60, "h": 3600, "d": 86400, "w": 604800}[m.group(2)]
+
+
+def prune(root=None, *, kinds=KINDS, dataset: str | None = None, older_than: float | None = None,
+          max_size: int | None = None, dry_run: bool = False) -> list[Entry]:
+    """Delete cache entries; returns those deleted (or that would be, with ``dry_run``).
+
+    The candidates are the entries of ``kinds`` (and ``dataset``, a name or a prefix ending in ``*``,
+    when given). With ``older_than`` (seconds), candidates not modified for that long go. With
+    ``max_size`` (bytes), candidates go oldest first until the whole cache is at most that size. With
+    neither, every candidate goes.
+    """
+    everything = entries(root)
+    cand = [e for e in everything if e.kind in kinds and _matches(e.dataset, dataset)]
+    now = time.time()
+    gone: list[Entry] = []
+    if older_than is not None:
+        gone = [e for e in cand if now - e.mtime > older_than]
+    elif max_size is None:
+        gone = list(cand)
+    if max_size is not None:
+        total = sum(e.size for e in everything) - sum(e.size for e in gone)
+        chosen = {e.path for e in gone}
+        for e in sorted(cand, key=lambda e: e.mtime):
+            if total <= max_size:
+                break
+            if e.path not in chosen:
+                gone.append(e)
+                total -= e.size
+    if not dry_run:
+        for e in gone:
+            if e.path.is_dir():
+                shutil.rmtree(e.path, ignore_errors=True)
+            else:
+                try:
+                    e.path.unlink()
+                except FileNotFoundError:
+                    pass
+    return gone
+
+
+def _matches(name: str, pattern: str | None) -> bool:
+    if pattern is None:
+        return True
+    return name.startswith(pattern[:-1]) if pattern.endswith("*") else name == pattern
+
+
+def human(n: float) -> str:
+    for unit in ("B", "KB", "MB", "GB"):
+        if abs(n) < 1024 or unit == "GB":
+            return f"{n:.0f} {unit}" if unit == "B" else f"{n:.1f} {unit}"
+        n /= 1024
+    return f"{n:.1f} GB"
+
+
+def check_free_space(root: str | os.PathLike, need: int, what: str) -> None:
+    """Raise before any work when the disk holding ``root`` has less than ``need`` bytes free (plus 5%)."""
+    p = Path(root)
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    try:
+        free = shutil.disk_usage(p).free
+    except OSError:
+        return
+    if need * 1.05 > free:
+        raise SpecdescError(
+            f"{what} would add about {human(need)} to the cache at {root}, but only {human(free)} is free there: "
+            f"point the cache at a larger disk (SPECDESC_CACHE, Hydra: paths.cache=...), free space with "
+            f"`specdesc cache prune`, or turn caching off (Hydra: compute.cache=false)")
+
+
+#: bytes an entry costs beyond its arrays (zip headers, metadata, the file system's block)
+ENTRY_OVERHEAD = 4096
+#: bytes per vertex of a kept triangle mesh (float64 coordinates, int64 faces with offsets, about 2 faces a vertex)
+MESH_BYTES_PER_VERTEX = 88
+
+
+def vertex_count_estimate(path: str | os.PathLike) -> int:
+    """A shape file's vertex count read from its header (OFF, PLY), else a bound from its size (text
+    formats hold at least about 30 bytes a vertex)."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            head = fh.read(4096)
+        size = p.stat().st_size
+    except OSError:
+        return 0
+    text = head.decode("latin-1", "replace")
+    if text.startswith("ply"):
+        m = re.search(r"element\s+vertex\s+(\d+)", text)
+        if m:
+            return int(m.group(1))
+    tokens = [t for line in text.splitlines() for t in line.split("#", 1)[0].split()]
+    if len(tokens) > 1 and tokens[0].upper().endswith("OFF") and tokens[1].isdigit():
+        return int(tokens[1])
+    return size // 30
+
+
+def estimate_bytes(dataset, descriptors, *, keep_vectors: bool | None = None, features: bool = True) -> int:
+    """About how many bytes computing ``descriptors`` (name -> Descriptor, or Descriptors) on ``dataset``
+    adds to the caches, from its files' vertex counts: spectra (eigenvalues, mass, and eigenvectors when
+    kept), features, and kept transformed meshes. An upper bound for a cold run; generated shapes count 0."""
+    from .spectrum.request import SpectrumRequest
+
+    ds = list(descriptors.values()) if isinstance(descriptors, dict) else list(descriptors)
+    keep = not getattr(dataset, "transformed", False) if keep_vectors is None else bool(keep_vectors)
+    groups: dict = {}
+    for d in ds:
+        r = d.request()
+        if isinstance(r, SpectrumRequest):
+            k, v = groups.get(r.spec, (0, 0))
+            groups[r.spec] = (max(k, r.n_nonzero), max(v, r.n_vectors))
+    kept_meshes = getattr(dataset, "store", None) is not None
+    total = 0
+    for rec in dataset.records():
+        if rec.path is None:
+            continue
+        n = vertex_count_estimate(rec.path)
+        for k, v in groups.values():
+            total += 8 * (k + n * (1 + (v + 1) * keep)) + ENTRY_OVERHEAD
+        if features:
+            total += len(ds) * ENTRY_OVERHEAD
+        if kept_meshes:
+            total += MESH_BYTES_PER_VERTEX * n + ENTRY_OVERHEAD
+    return total
