@@ -1,12 +1,14 @@
 """Spectrum benchmark: specdesc's eigen-backend against LaPy and the factorization floor.
 
-    python benchmarks/spectrum.py [--sizes 2562,10242,40962,163842] [--tosca cat0,michael0]
-                                  [--ops cotangent,graph] [--k 35] [--vectors] [--reps 3] [--json OUT]
+    python benchmarks/spectrum.py [--sizes 2562,10242,40962,163842,torus1000000] [--tosca cat0,michael0]
+                                  [--ops cotangent,graph] [--k 35] [--vectors [N]] [--reps 3] [--json OUT]
                                   [--runs specdesc,lapy+cholmod,floor]
 
-For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA meshes when
-``SPECDESC_DATA`` has them) and operator, each run gets the ``k`` smallest eigenvalues (with
-``--vectors``, eigenpairs) of the same generalized problem:
+For every mesh (subdivided unit spheres of the given vertex counts, ``torus<N>`` entries of
+``--sizes`` as regular torus grids of about N vertices, plus TOSCA meshes when ``SPECDESC_DATA`` has
+them) and operator, each run gets the ``k`` smallest eigenvalues (with ``--vectors``, eigenpairs; with
+``--vectors N``, all eigenvalues and N eigenvectors after the zero modes on the specdesc side) of the
+same generalized problem:
 
 * ``specdesc``: ``specdesc.compute_spectrum(mesh, op, k=k, cache=False)`` (operator assembly + solve; the
   block Lanczos, which is the default for lumped mass; its default factorization);
@@ -15,7 +17,8 @@ For every mesh (subdivided unit spheres of the given vertex counts, plus TOSCA m
 * ``specdesc-arpack``: the same with ``method="arpack"``, the solver specdesc used before;
 * ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``
   (assembly + solve; cotangent only). LaPy 1.7, what ``pip install lapy`` gives, runs its CHOLMOD
-  path through cholespy (scikit-sparse where installed); the row says which one it used;
+  path through cholespy (scikit-sparse where installed); the row says which one it used. LaPy's
+  ``eigs`` always returns all ``k`` eigenvectors, so its time includes them in every mode;
 * ``eigsh(sigma=-0.01)``: the graph problem solved the way LaPy solves its own (scipy's eigsh,
   SuperLU, LaPy's fixed shift), since LaPy has no graph Laplacian;
 * ``floor``: one Cholesky factorization of ``A - sigma B`` plus the triangular solves specdesc's
@@ -44,6 +47,28 @@ from pathlib import Path
 SINGLE_THREAD = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
 
 
+def torus_grid(n: int, R: float = 1.0, r: float = 0.4):
+    """A regular triangulated torus: an nu x nv grid (nu * nv about ``n``, nu about 2.5 nv, so that
+    the cells are about square at the outer equator), every quad split along the same diagonal,
+    faces oriented outward. Returns (verts, faces) arrays."""
+    import numpy as np
+
+    nv = max(3, round((n / 2.5) ** 0.5))
+    nu = max(3, round(n / nv))
+    u = 2 * np.pi * np.arange(nu) / nu  # around the central axis
+    w = 2 * np.pi * np.arange(nv) / nv  # around the tube
+    U, W = np.meshgrid(u, w, indexing="ij")
+    rho = R + r * np.cos(W)
+    verts = np.stack([rho * np.cos(U), rho * np.sin(U), r * np.sin(W)], axis=-1).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
+    a = i * nv + j
+    b = ((i + 1) % nu) * nv + j
+    c = ((i + 1) % nu) * nv + (j + 1) % nv
+    d = i * nv + (j + 1) % nv
+    faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    return verts, faces.astype(np.int64)
+
+
 def _load(spec: dict):
     import specdesc
     from specdesc.mesh.shapes import icosphere
@@ -52,6 +77,9 @@ def _load(spec: dict):
         n = int(spec["mesh"][6:])
         level = {10 * 4**s + 2: s for s in range(9)}[n]
         return icosphere(level)
+    if spec["mesh"].startswith("torus"):
+        v, f = torus_grid(int(spec["mesh"][5:]))
+        return specdesc.Mesh(v, f, name=spec["mesh"])
     from specdesc.datasets import benchmark_dir
 
     return specdesc.read_mesh(benchmark_dir("tosca_hires") / f"{spec['mesh']}.off")
@@ -71,6 +99,7 @@ def child(spec: dict) -> dict:
     info = None
     t = time.perf_counter()
     used = None
+    factor_s = None
     if run.startswith("specdesc"):
         from specdesc.spectrum import compute_spectrum
         from specdesc.spectrum.backend import SolveInfo
@@ -94,7 +123,7 @@ def child(spec: dict) -> dict:
         from specdesc.operators import get_operator
 
         A, B = get_operator(op)(mesh)
-        out = eigsh(A, k=k, M=B, sigma=-0.01, which="LM", return_eigenvectors=vec)
+        out = eigsh(A, k=k, M=B, sigma=-0.01, which="LM", return_eigenvectors=bool(vec))
         evals = np.sort(out[0] if vec else out)
     elif run == "floor":
         from specdesc.operators import get_operator
@@ -104,6 +133,7 @@ def child(spec: dict) -> dict:
         t = time.perf_counter()  # the floor excludes assembly
         sigma = default_sigma(A, B)
         solve, _ = factorize((A - sigma * B).tocsc())
+        factor_s = time.perf_counter() - t  # shift + factorization; the rest of the floor is the solves
         width = int(spec["block"])
         x = np.random.default_rng(0).random((A.shape[0], width) if width > 1 else A.shape[0])
         for _ in range(int(spec["n_solves"]) // width):
@@ -117,7 +147,8 @@ def child(spec: dict) -> dict:
     return {"time_s": dt, "peak_rss_mb": rss1 / 1024, "rss_growth_mb": (rss1 - rss0) / 1024,
             "evals": None if evals is None else [float(e) for e in evals],
             "n_solves": None if info is None else info.n_solves, "block": None if info is None else info.block,
-            "method": None if info is None else info.method, "n_verts": mesh.n_verts, "cholmod": used}
+            "method": None if info is None else info.method, "n_verts": mesh.n_verts, "cholmod": used,
+            "factor_s": factor_s}
 
 
 def measure(spec: dict) -> dict:
@@ -131,11 +162,14 @@ def measure(spec: dict) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--child", help=argparse.SUPPRESS)
-    ap.add_argument("--sizes", default="2562,10242,40962,163842", help="sphere vertex counts (10*4^s+2)")
+    ap.add_argument("--sizes", default="2562,10242,40962,163842",
+                    help="sphere vertex counts (10*4^s+2), or torus<N> for a torus grid of about N vertices")
     ap.add_argument("--tosca", default="cat0,michael0", help="TOSCA meshes (skipped without SPECDESC_DATA)")
     ap.add_argument("--ops", default="cotangent,graph")
     ap.add_argument("--k", type=int, default=35)
-    ap.add_argument("--vectors", action="store_true", help="eigenpairs instead of eigenvalues")
+    ap.add_argument("--vectors", nargs="?", const=True, default=False, type=int, metavar="N",
+                    help="eigenpairs instead of eigenvalues; with N, N eigenvectors after the zero modes "
+                         "(specdesc's vectors=N; LaPy always computes all k)")
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--json", help="write all measurements here")
     ap.add_argument("--runs", help="only these rows (comma-separated, e.g. specdesc,lapy+cholmod,floor); the "
@@ -148,11 +182,13 @@ def main(argv=None) -> int:
 
     # LaPy's use_cholmod=True: cholespy (LaPy 1.7) or scikit-sparse; not imported here (a child does it)
     have_cholmod = any(importlib.util.find_spec(m) is not None for m in ("cholespy", "sksparse"))
-    meshes = [f"sphere{int(s)}" for s in args.sizes.split(",") if s]
+    meshes = [s if s.startswith("torus") else f"sphere{int(s)}" for s in args.sizes.split(",") if s]
     if os.environ.get("SPECDESC_DATA") and args.tosca:
         meshes += args.tosca.split(",")
     rows = []
-    print(f"k={args.k} {'eigenpairs' if args.vectors else 'eigenvalues'}, {args.reps} repetitions, medians; "
+    mode = ("eigenvalues" if not args.vectors else "eigenpairs" if args.vectors is True
+            else f"eigenvalues + {args.vectors} eigenvectors (LaPy: all {args.k} vectors either way)")
+    print(f"k={args.k} {mode}, {args.reps} repetitions, medians; "
           f"LaPy+CHOLMOD {'included' if have_cholmod else 'not available (neither cholespy nor scikit-sparse)'}\n")
     header = (f"{'mesh':12s} {'n':>7s} {'op':9s} {'run':20s} {'time s':>8s} {'x specdesc':>10s} {'peak MB':>8s} "
               f"{'max rel diff':>12s}  factorization")
@@ -202,11 +238,15 @@ def main(argv=None) -> int:
                     a, b = np.asarray(ev[1:]), np.asarray(ref[1:])
                     diff = float(np.max(np.abs(a - b) / np.abs(b)))
                 n = ok[0]["n_verts"]
+                fac = [o["factor_s"] for o in ok if o.get("factor_s") is not None]
+                fac = statistics.median(fac) if fac else None
                 print(f"{mesh:12s} {n:7d} {op:9s} {r:20s} {med:8.3f} {med / base:9.2f}x {mem:8.0f} {diff:12.1e}  "
-                      f"{ok[0].get('cholmod') or ''}")
+                      f"{ok[0].get('cholmod') or ''}" + (f"factorization {fac:.3f} s of it" if fac is not None else ""))
                 rows.append({"mesh": mesh, "n_verts": n, "op": op, "run": r, "median_s": med,
                              "times_s": [o["time_s"] for o in ok], "ratio_to_specdesc": med / base,
-                             "peak_rss_mb": mem, "max_rel_diff_vs_ref": diff, "reference": ref_run,
+                             "peak_rss_mb": mem,
+                             "rss_growth_mb": max(o["rss_growth_mb"] for o in ok), "factor_s": fac,
+                             "factor_times_s": [o.get("factor_s") for o in ok], "max_rel_diff_vs_ref": diff, "reference": ref_run,
                              "n_solves": ok[0].get("n_solves") or (n_solves if r == "floor" else None),
                              "block": ok[0].get("block") or (block if r == "floor" else None),
                              "method": ok[0].get("method"), "factorization": ok[0].get("cholmod")})

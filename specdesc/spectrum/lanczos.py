@@ -172,6 +172,7 @@ def block_lanczos(
     seed: int = 20260101,
     vectors: bool | int = True,
     info: LanczosInfo | None = None,
+    start: np.ndarray | None = None,
 ):
     """The ``m`` largest eigenpairs of a symmetric positive semidefinite operator.
 
@@ -201,6 +202,9 @@ def block_lanczos(
     vectors : bool or int, default True
         Which Ritz vectors to form (an ``n x basis x count`` product): all ``m`` (True), none (False;
         ``X`` is None), or an int: that many leading ones, those of the largest Ritz values.
+    start : (n, b) array, optional
+        The first block instead of a random one (a warm start: vectors near the wanted invariant
+        subspace, such as a nearby problem's eigenvectors); its width is the block size.
 
     Returns
     -------
@@ -211,6 +215,8 @@ def block_lanczos(
     n_vec = m if isinstance(vectors, (bool, np.bool_)) and vectors else max(0, min(int(vectors), m))  # False: 0
     rng = np.random.default_rng(seed)
     c = 0 if locked is None else locked.shape[1]
+    if start is not None:
+        block = np.asarray(start).shape[1]
     b = int(max(1, min(block, n - c - m)))
     if m < 1 or b < 1:
         raise ValueError(f"cannot find {m} eigenpairs of a problem of size {n} with {c} locked")
@@ -228,7 +234,8 @@ def block_lanczos(
     if c:
         V[:, :c] = locked
     H = np.zeros((max_basis + b, max_basis + b))
-    P, _ = _orthonormal_block(_project_out(rng.standard_normal((n, b)), V[:, :c]), V[:, :c], rng)
+    first = rng.standard_normal((n, b)) if start is None else np.array(start, dtype=np.float64, order="F")[:, :b]
+    P, _ = _orthonormal_block(_project_out(first, V[:, :c]), V[:, :c], rng)
     j = 0  # Krylov columns
     band = 0  # Krylov columns [0, band) that the next block may not couple to in exact arithmetic
     check_at, last = 0, None  # the step of the next convergence check; (step, worst ratio) at the last one

@@ -178,3 +178,19 @@ def test_spaced_convergence_checks_skip_most_projected_solves_and_find_the_same_
 def test_rejects_impossible_requests():
     with pytest.raises(ValueError):
         block_lanczos(diagonal_op(np.ones(10)), 10, 10, block=4)
+
+
+def test_a_start_block_sets_the_block_and_converges_to_the_same_values():
+    rng = np.random.default_rng(5)
+    values = 1.0 / (1.0 + np.arange(2000.0))  # the shape of a shift-inverted Laplacian's spectrum
+    rng.shuffle(values)
+    top = np.argsort(values)[::-1][:12]
+    near = np.zeros((2000, 12))
+    near[top, np.arange(12)] = 1.0
+    near += 1e-3 * rng.standard_normal(near.shape)  # a nearby problem's eigenvectors
+    warm, cold = LanczosInfo(), LanczosInfo()
+    tw, _ = block_lanczos(diagonal_op(values), 2000, 12, tol=1e-8, vectors=False, info=warm, start=near)
+    tc, _ = block_lanczos(diagonal_op(values), 2000, 12, block=4, tol=1e-8, vectors=False, info=cold)
+    np.testing.assert_allclose(tw, np.sort(values)[::-1][:12], rtol=1e-12)
+    np.testing.assert_allclose(tw, tc, rtol=1e-12)
+    assert warm.columns % 12 == 0  # the block is the start's width
