@@ -149,7 +149,10 @@ def trace() -> None:
 
     registry.Registry.resolve, type(ops).resolve, dbase.check_positive_int = reg_resolve, op_resolve, check
     try:
-        run = getattr(specdesc, "pipeline", None) or __import__("specdesc.compute", fromlist=["compute_features"])
+        try:  # the batch pipeline's module: specdesc.pipeline since the redesign, specdesc.compute before
+            import specdesc.pipeline as run
+        except ImportError:
+            import specdesc.compute as run
         d = specdesc.build_descriptor("shapedna", operator="robust")
         run.compute_features(Synthetic(n_classes=1, per_class=2), {"shapedna": d}, cache=False, n_jobs=1)
     finally:
