@@ -26,9 +26,10 @@ class PerturbedDataset(Dataset):
     cached (``cache=True``: ``$SPECDESC_CACHE/meshes``; a path; or False) in the same kind of store
     as spectra, keyed by the input mesh's fingerprint, the perturbation, its parameters and the seed,
     when ``keep`` says so: by default for the transformations that cost more to redo than to read
-    (registered with ``keep=True``: remesh, sampling, sample_points); the others (noise, flips, ...)
-    take well under a second a shape to redo, and keeping every one of them took 9.9 GB for the
-    SHREC'10 benchmark on TOSCA.
+    (registered with ``keep=True``: remesh, 2-45 s a TOSCA shape; topology, 4 s; flips, 2-3 s; sampling,
+    5-8 s; sample_points), not for those that take 0.2-2 s on michael0's 52k vertices (noise, shot noise,
+    scale, local scale, holes, micro-holes, partial; measured on a loaded machine). Keeping every transformed mesh took 9.9 GB for
+    the SHREC'10 benchmark on TOSCA; a rerun reads its features and needs none of them.
 
     The dataset is ``transformed``: the batch pipeline then keeps its shapes' eigenvalues in the
     spectrum cache, not their eigenvectors (their features are cached instead).
