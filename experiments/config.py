@@ -16,6 +16,7 @@ from specdesc.mesh.sampling import METHODS
 from specdesc.perturbations import PERTURBATIONS, setting_tag
 from specdesc.pipeline import compute_features, require_described
 from specdesc.spectrum import SpectrumCache
+from specdesc.store import cache_root
 
 from .plugins import CONF_DIR, perturbation_node
 
@@ -207,6 +208,21 @@ def feature_cache_from_cfg(cfg: DictConfig):
 def mesh_cache_from_cfg(cfg: DictConfig):
     """Where perturbed meshes are cached."""
     return cache_dir_from_cfg(cfg, "meshes")
+
+
+def check_disk(cfg: DictConfig, work: list, what: str) -> None:
+    """Refuse before any work when ``work`` (pairs of a dataset and its descriptors, label -> Descriptor)
+    would add more to the cache than its disk has free (:func:`specdesc.caches.estimate_bytes`)."""
+    from specdesc.caches import check_free_space, estimate_bytes
+
+    where = cache_dir_from_cfg(cfg, "spectra")
+    if where is False:
+        return
+    root = where.parent if isinstance(where, Path) else cache_root()
+    keep = cfg.compute.get("keep_vectors")
+    need = sum(estimate_bytes(ds, descs, keep_vectors=keep, features=bool(cfg.compute.get("feature_cache", True)))
+               for ds, descs in work)
+    check_free_space(root, need, what)
 
 
 def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow_empty: bool = False

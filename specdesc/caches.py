@@ -223,11 +223,19 @@ def estimate_bytes(dataset, descriptors, *, keep_vectors: bool | None = None, fe
             k, v = groups.get(r.spec, (0, 0))
             groups[r.spec] = (max(k, r.n_nonzero), max(v, r.n_vectors))
     kept_meshes = getattr(dataset, "store", None) is not None
+    size = None
+    if getattr(dataset, "perturbation", None):  # a transformed shape's own vertex count, where its plugin bounds it
+        from .perturbations.base import PERTURBATIONS
+
+        size = PERTURBATIONS.meta(dataset.perturbation).get("size")
+        params = dict(getattr(dataset, "params", {}) or {})
     total = 0
     for rec in dataset.records():
         if rec.path is None:
             continue
         n = vertex_count_estimate(rec.path)
+        if size is not None:
+            n = min(n, int(size(params, n)))
         for k, v in groups.values():
             total += 8 * (k + n * (1 + (v + 1) * keep)) + ENTRY_OVERHEAD
         if features:

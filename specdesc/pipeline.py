@@ -263,6 +263,8 @@ class _Records:
         self.records = lambda: records
         self.transformed = getattr(dataset, "transformed", False)
         self.store = getattr(dataset, "store", None)
+        self.perturbation = getattr(dataset, "perturbation", None)
+        self.params = getattr(dataset, "params", None)
 
 
 def _cached_features(dataset, records, items, features: FeatureCache | None):

@@ -196,3 +196,17 @@ def test_cached_and_computed_rows_merge_in_worker_processes(tmp_path):
     for name in ("lesi", "hks"):
         assert np.array_equal(out[name].X, ref[name].X) and list(out[name].names) == list(ref[name].names)
     assert len(entries(tmp_path, ("features",))) == 2 * len(ds)
+
+
+def test_a_transformation_that_shrinks_the_shape_is_estimated_at_its_own_size(tmp_path):
+    folder = tmp_path / "shapes"
+    (folder / "a").mkdir(parents=True)
+    write_mesh(icosphere(4), folder / "a" / "s.off")  # 2,562 vertices
+    ds = build_dataset("folder", root=str(folder))
+    d = [specdesc.build_descriptor("shapedna")]
+    full = estimate_bytes(PerturbedDataset(ds, "noise", {"strength": 1}, cache=tmp_path / "m"), d)
+    kept_full = estimate_bytes(PerturbedDataset(ds, "noise", {"strength": 1}, cache=tmp_path / "m", keep=True), d)
+    small = estimate_bytes(PerturbedDataset(ds, "sampling", {"strength": 5}, cache=tmp_path / "m"), d)
+    assert kept_full > full > small  # a kept mesh costs its vertices; 2.5% of them cost less still
+    assert small < 0.1 * kept_full
+

@@ -34,7 +34,7 @@ from specdesc.datasets import PerturbedDataset
 from specdesc.evaluation import against_clean, check_distance, retrieve, within_class_scale
 from specdesc.perturbations import PERTURBATIONS
 
-from ..config import compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
+from ..config import check_disk, compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
 from ..report import Report, fmt
 
 log = logging.getLogger(__name__)
@@ -80,6 +80,11 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
                      "strengths": strengths, "descriptors": {k: {"name": v["name"], "params": v["params"]}
                                                              for k, v in rows.items()},
                      "clean": {}, "cells": {}, "seconds": {}, "notes": []}
+    cells_of = [(tc.name, s, {k: d for k, d in descs.items() if rows[k]["only"] is None or tc.name in rows[k]["only"]},
+                 int(tc.seed)) for tc in tcfgs.values() for s in strengths]
+    check_disk(cfg, [(base, descs)] + [(PerturbedDataset(base, p, {"strength": s}, seed=seed, cache=mesh_cache_from_cfg(cfg)),
+                                        here) for p, s, here, seed in cells_of],
+               f"the robustness benchmark on {cfg.dataset.name} ({len(cells_of)} cells)")
     tc0 = time.perf_counter()
     clean = compute(cfg, descs, dataset=base)
     results["seconds"]["clean"] = round(time.perf_counter() - tc0, 1)

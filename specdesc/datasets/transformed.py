@@ -25,11 +25,13 @@ class PerturbedDataset(Dataset):
     Each shape gets its own seed, :func:`shape_seed` of ``seed`` and its name. Perturbed meshes are
     cached (``cache=True``: ``$SPECDESC_CACHE/meshes``; a path; or False) in the same kind of store
     as spectra, keyed by the input mesh's fingerprint, the perturbation, its parameters and the seed,
-    when ``keep`` says so: by default for the transformations that cost more to redo than to read
-    (registered with ``keep=True``: remesh, 2-45 s a TOSCA shape; topology, 4 s; flips, 2-3 s; sampling,
-    5-8 s; sample_points), not for those that take 0.2-2 s on michael0's 52k vertices (noise, shot noise,
-    scale, local scale, holes, micro-holes, partial; measured on a loaded machine). Keeping every transformed mesh took 9.9 GB for
-    the SHREC'10 benchmark on TOSCA; a rerun reads its features and needs none of them.
+    when ``keep`` says so: by default for the transformations that cost much more to redo than to read
+    and whose outputs are small (registered with ``keep=True``: remesh, 26-45 s on michael0's 52k
+    vertices, and sampling, 5-8 s, both to fewer vertices; sample_points). The others are redone when a
+    shape is read again: 0.2-2 s on michael0 (noise, shot noise, scale, local scale, holes, micro-holes,
+    partial), 2-4 s for flips and topology, whose full-size outputs would add about 2.4 GB to the
+    SHREC'10 benchmark's cache on TOSCA (keeping every transformed mesh took 9.9 GB). A rerun reads its
+    features and needs none of them; ``keep=True`` keeps them anyway.
 
     The dataset is ``transformed``: the batch pipeline then keeps its shapes' eigenvalues in the
     spectrum cache, not their eigenvectors (their features are cached instead).

@@ -31,7 +31,7 @@ PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbatio
 
 
 def register_perturbation(name: str, *, label: str | None = None, strengths: str | None = None, describe=None,
-                          tag=None, keep: bool = False):
+                          tag=None, keep: bool = False, size=None):
     """Decorator: register ``func(mesh, *, seed, **params) -> Mesh`` under ``name``.
 
     ``label`` is how reports name it; ``strengths`` says what strengths 1..5 mean (for a SHREC'10
@@ -39,11 +39,15 @@ def register_perturbation(name: str, *, label: str | None = None, strengths: str
     list of settings (parameter dicts) does, for a report's caption; ``tag(params) -> str`` names one
     setting in a table (default: ``"<name> <strength>"``, or the parameters). ``keep`` says that its
     outputs are worth keeping in the mesh cache, because they cost more to redo than to read (remeshing,
-    vertex sampling); the others are redone when a shape is read again. All are optional.
+    vertex sampling); the others are redone when a shape is read again. ``size(params, n_verts) -> int``
+    bounds its output's vertex count for an input of ``n_verts`` (for the cache's disk estimate; default
+    ``n_verts``). All are optional.
     """
     meta = {k: v for k, v in (("label", label), ("strengths", strengths), ("describe", describe), ("tag", tag))
             if v is not None}
     meta["keep"] = bool(keep)
+    if size is not None:
+        meta["size"] = size
     return PERTURBATIONS.register(name, **meta)
 
 

@@ -81,7 +81,8 @@ def _collapse(mesh: Mesh, n_faces: int, *, quality: float = 0.3, keep_normals: b
 SAMPLING_FRACTIONS = (0.5, 0.2, 0.1, 0.05, 0.025)
 
 
-@register_perturbation("sampling", keep=True, label="sampling", strengths="50%, 20%, 10%, 5%, 2.5% of the vertices kept")
+@register_perturbation("sampling", keep=True, size=lambda p, n: int(1.05 * n * (p.get("fraction") or at_strength("sampling", SAMPLING_FRACTIONS, p.get("strength", 3)))) + 1,
+                       label="sampling", strengths="50%, 20%, 10%, 5%, 2.5% of the vertices kept")
 def sampling(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """:func:`downsample` at five strengths: quadric edge collapse to 50%, 20%, 10%, 5%, 2.5% of the
     vertices (topology kept; the vertex count within 5% of the target, checked).

@@ -13,7 +13,7 @@ from .edit import triangle_mesh
 TABLE = (0.025, 0.05, 0.10, 0.15, 0.20)
 
 
-@register_perturbation("flips", keep=True, label="flips", strengths="2.5%, 5%, 10%, 15%, 20% of the edges flipped")
+@register_perturbation("flips", label="flips", strengths="2.5%, 5%, 10%, 15%, 20% of the edges flipped")
 def flips(mesh: Mesh, *, strength: Strength = 3, fraction: float | None = None, seed: int = 0) -> Mesh:
     """Flip ``round(fraction * n_edges)`` random interior edges, each independently of the others.
 

@@ -35,7 +35,8 @@ SUBDIVIDE_BELOW = 4.0
 QUALITY = 1.0
 
 
-@register_perturbation("remesh", keep=True, label="remesh", strengths="target edge length 0.010, 0.014, 0.020, 0.028, 0.040 x sqrt(area) (about 11.5k, 5.9k, 2.9k, 1.5k, 720 vertices)")
+@register_perturbation("remesh", keep=True, size=lambda p, n: int(COUNT_RANGE[1] * 2 / (np.sqrt(3) * (p.get("edge_length") or at_strength("remesh", TABLE, p.get("strength", 3))) ** 2)),
+                       label="remesh", strengths="target edge length 0.010, 0.014, 0.020, 0.028, 0.040 x sqrt(area) (about 11.5k, 5.9k, 2.9k, 1.5k, 720 vertices)")
 def remesh(mesh: Mesh, *, strength: Strength = 3, edge_length: float | None = None, seed: int = 0) -> Mesh:
     """A new triangulation of the same surface with about ``2 A / (sqrt(3) L^2)`` vertices, ``L = c sqrt(A)``.
 

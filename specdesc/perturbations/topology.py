@@ -25,7 +25,7 @@ N_SAMPLES = 4000
 MIN_FACING = 0.5
 
 
-@register_perturbation("topology", keep=True, label="topology", strengths="1, 2, 3, 4, 5 welds of parts close in space")
+@register_perturbation("topology", label="topology", strengths="1, 2, 3, 4, 5 welds of parts close in space")
 def topology(mesh: Mesh, *, strength: Strength = 3, n_welds: int | None = None, max_gap: float = 0.05,
              min_ratio: float = 4.0, seed: int = 0) -> Mesh:
     """Weld ``n_welds`` pairs of vertices that are close in space but far along the surface.

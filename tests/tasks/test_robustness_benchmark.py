@@ -130,3 +130,26 @@ def test_no_verdict_is_drawn_from_incomplete_cells(tmp_path):
     assert results["lesi_sizes"]["larger_d_better"] is None and "d = 33 at strength 5" in text
     assert results["triangulation_claim_holds"] is None
     assert text.count("**No verdict**") == 2 and "does not hold" not in text and "holds here" not in text
+
+
+def test_a_benchmark_that_would_fill_the_disk_stops_before_the_clean_shapes(tmp_path, monkeypatch):
+    import shutil
+    from collections import namedtuple
+
+    from specdesc.mesh.io import write_mesh
+    from specdesc.mesh.shapes import icosphere
+    from specdesc.spectrum.compute import solve_counts
+
+    for cls in ("a", "b"):
+        (tmp_path / "shapes" / cls).mkdir(parents=True)
+        for i in range(2):
+            write_mesh(icosphere(3), tmp_path / "shapes" / cls / f"s{i}.off")
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: usage(10 ** 9, 10 ** 9, 100_000))
+    cfg = cfg_with(["experiment=robustness_benchmark", "task.strengths=[1,5]", "dataset=folder",
+                    f"dataset.params.root={tmp_path / 'shapes'}",
+                    f"paths.cache={tmp_path / 'c'}", "compute.n_jobs=1"])
+    before = dict(solve_counts())
+    with pytest.raises(SpecdescError, match=r"the robustness benchmark on folder \(22 cells\) would add about .* only 97.7 KB"):
+        run(cfg, tmp_path / "out")
+    assert solve_counts() == before
