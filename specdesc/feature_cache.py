@@ -108,9 +108,10 @@ class FeatureCache:
 
 def resolve_feature_cache(feature_cache, cache) -> FeatureCache | None:
     """``feature_cache`` as a FeatureCache or None. None follows ``cache`` (the spectrum cache): on at the
-    default place when that is on, off when it is off; True, False or a path say so directly."""
+    default place when that is ``True``, off otherwise (off, or a spectrum cache of its own place, for
+    which the features' place is not known: give it as a path); True, False or a path say so directly."""
     if feature_cache is None:
-        feature_cache = cache is not False and cache is not None
+        feature_cache = cache is True
     if feature_cache is True:
         return FeatureCache()
     if feature_cache is False:

@@ -178,7 +178,7 @@ def compute_features(
         keyed by the shape's content (and transformation), the descriptor's parameters and operator
         spec, and the code. A shape whose every descriptor is cached is not read at all; a new
         descriptor computes only its own row. Default: on (``$SPECDESC_CACHE/features``) when
-        ``cache`` is, off when it is off.
+        ``cache`` is True, off when it is off or a spectrum cache of its own (then give a path).
     keep_vectors : bool, optional
         Whether the spectrum cache keeps eigenvectors (eigenvalues are always kept). Default: yes for a
         dataset's own shapes, no for a ``transformed`` dataset's (transformations, point sampling),

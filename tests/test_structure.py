@@ -50,7 +50,7 @@ LAYERS = [
     {"operators"},
     {"spectrum"},
     {"descriptors", "perturbations"},
-    {"datasets", "features", "evaluation"},
+    {"datasets", "features", "feature_cache", "caches", "evaluation"},
     {"pipeline", "api", "testing", "sklearn", "plotting"},
     {"__init__", "__main__"},
 ]
