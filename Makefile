@@ -35,16 +35,19 @@ clean-cache: $(STAMP)
 
 # The wheel, and the application installed from it into a fresh virtual environment outside the checkout:
 # `specdesc run` from another folder, the default job and a quick preset (CI runs this after the tests).
-WHEEL_TMP ?= $(shell mktemp -d 2>/dev/null || echo /tmp/specdesc-wheel)
+# WHEEL_TMP=DIR keeps the fresh environment there (default: a new temporary folder, removed afterwards).
 wheel: $(STAMP)
 	rm -rf dist && $(BIN)/python -m pip wheel --quiet --no-deps -w dist . && rm -rf build
 
 wheel-check: wheel
-	$(PYTHON) -m venv $(WHEEL_TMP)/venv
-	$(WHEEL_TMP)/venv/bin/python -m pip install --quiet dist/specdesc-*.whl
-	cd $(WHEEL_TMP) && $(WHEEL_TMP)/venv/bin/specdesc run paths.output=$(WHEEL_TMP)/out paths.cache=$(WHEEL_TMP)/cache
-	cd $(WHEEL_TMP) && $(WHEEL_TMP)/venv/bin/specdesc run experiment=paper_quick paths.output=$(WHEEL_TMP)/out \
-	  paths.cache=$(WHEEL_TMP)/cache
-	test -s $(WHEEL_TMP)/out/runs/*/*_paper_quick/report.md
-	cd $(WHEEL_TMP) && $(WHEEL_TMP)/venv/bin/specdesc list > /dev/null
-	rm -rf $(WHEEL_TMP)
+	@set -e; whl=$$(ls $$PWD/dist/specdesc-*.whl); tmp=$${WHEEL_TMP:-$$(mktemp -d)}; \
+	  echo "wheel-check in $$tmp"; \
+	  $(PYTHON) -m venv $$tmp/venv || { $(PYTHON) -m pip install --quiet virtualenv && $(PYTHON) -m virtualenv $$tmp/venv; }; \
+	  $$tmp/venv/bin/python -m pip install --quiet $$whl; \
+	  cd $$tmp; \
+	  $$tmp/venv/bin/specdesc run paths.output=$$tmp/out paths.cache=$$tmp/cache; \
+	  $$tmp/venv/bin/specdesc run experiment=paper_quick paths.output=$$tmp/out paths.cache=$$tmp/cache; \
+	  test -s "$$(ls $$tmp/out/runs/*/*_paper_quick/report.md | head -1)"; \
+	  $$tmp/venv/bin/specdesc list > /dev/null; \
+	  $$tmp/venv/bin/specdesc cache --root $$tmp/cache > /dev/null; \
+	  cd /; if [ -z "$${WHEEL_TMP:-}" ]; then rm -rf $$tmp; fi; echo "wheel-check passed"
