@@ -125,8 +125,17 @@ def test_transformed_shapes_keep_eigenvalues_not_eigenvectors(tmp_path):
     kept = {}
     for e in entries(tmp_path, ("spectra",)):
         with np.load(e.path) as z:
-            kept[e.dataset] = kept.get(e.dataset, set()) | {"evecs" in z.files}
-    assert kept == {"synthetic": {True}, "synthetic+noise": {False}}
+            kept[e.dataset] = kept.get(e.dataset, set()) | {("evecs" in z.files, "mass" in z.files)}
+    assert kept == {"synthetic": {(True, True)}, "synthetic+noise": {(False, False)}}  # no vectors, no mass
+    # an eigenvalues-only entry serves the eigenvalue descriptors as a solve would, without solving
+    for _ in range(2):
+        before = solve_counts().get("cache", 0)
+        served = compute_features(noisy, ["shapedna", "cshapedna"], cache=SpectrumCache(tmp_path / "spectra"),
+                                  feature_cache=False)
+    assert solve_counts().get("cache", 0) == before + len(noisy)  # the second time: one cached spectrum a shape
+    fresh = compute_features(noisy, ["shapedna", "cshapedna"], cache=False)
+    for name in ("shapedna", "cshapedna"):
+        np.testing.assert_allclose(served[name].X, fresh[name].X, rtol=1e-9)
     # asked for, they are kept
     compute_features(noisy, ["gps"], keep_vectors=True, cache=SpectrumCache(tmp_path / "v"), feature_cache=False)
     files = list((tmp_path / "v").glob("*/*.npz"))

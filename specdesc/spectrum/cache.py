@@ -40,9 +40,10 @@ class SpectrumCache:
     root : path, optional
         Default :func:`default_cache_dir`.
     keep_vectors : bool, default True
-        Store eigenvectors with the eigenvalues. False keeps eigenvalues only (what the batch pipeline
-        does for transformed shapes, whose features are cached instead): a later request for
-        eigenvectors of that shape is then a miss, and solves again.
+        Store eigenvectors (and the mass) with the eigenvalues. False keeps eigenvalues only (what the
+        batch pipeline does for transformed shapes, whose features are cached instead): a spectrum read
+        back from such an entry has ``mass=None``, and a later request for eigenvectors of that shape is
+        a miss, and solves again.
     """
 
     def __init__(self, root: str | os.PathLike | None = None, *, keep_vectors: bool = True,
@@ -70,8 +71,8 @@ class SpectrumCache:
                 return None
             evals = np.array(z["evals"][:want_k])
             evecs = np.array(z["evecs"][:, :want_v]) if want_v else None
-            mass = np.array(z["mass"])
-            if evals.shape != (want_k,) or (evecs is not None and evecs.shape != (len(mass), want_v)):
+            mass = np.array(z["mass"]) if "mass" in z.files else None  # None: an eigenvalues-only entry
+            if evals.shape != (want_k,) or (evecs is not None and evecs.shape != (int(meta["n_verts"]), want_v)):
                 raise ValueError("array shapes do not match the metadata")
             return Spectrum(
                 evals=evals, evecs=evecs, mass=mass, n_components=n_comp, area=float(meta["area"]),
@@ -95,7 +96,10 @@ class SpectrumCache:
             "volume": spec.volume, "n_verts": spec.n_verts, "operator": spec.operator, "params": spec.params,
             "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass, "dataset": self.dataset,
         }
-        arrays = {"evals": spec.evals, "mass": spec.mass}
+        # without eigenvectors a transformed shape's entry keeps no mass either: only descriptors that read
+        # eigenvectors read it, and it was 8 bytes a vertex, nearly all of such an entry (43 MB of a TOSCA cell)
+        arrays = {"evals": spec.evals} if (not self.keep_vectors or spec.mass is None) else {"evals": spec.evals,
+                                                                                            "mass": spec.mass}
         if spec.evecs is not None:
             arrays["evecs"] = spec.evecs
         self._store.write(key, meta, **arrays)

@@ -20,8 +20,10 @@ class Spectrum:
         Ascending; the first ``n_components`` are exactly 0 (one zero mode per component).
     evecs : (n_verts, kv) float64 or None
         B-orthonormal eigenvectors of the first ``kv <= k`` eigenvalues, when asked for.
-    mass : (n_verts,) float64
-        Row sums of the mass matrix B (its diagonal for a lumped mass; the degrees for the graph).
+    mass : (n_verts,) float64, or None
+        Row sums of the mass matrix B (its diagonal for a lumped mass; the degrees for the graph). None
+        for a spectrum read from an eigenvalues-only cache entry (a transformed shape's): the descriptors
+        that read the mass read eigenvectors too, which such an entry does not hold.
     n_components : int
         Connected components of the cleaned mesh (of a point cloud: of the operator's graph).
     area : float
@@ -45,7 +47,7 @@ class Spectrum:
 
     evals: np.ndarray
     evecs: np.ndarray | None
-    mass: np.ndarray
+    mass: np.ndarray | None
     n_components: int
     area: float
     volume: float
