@@ -208,7 +208,8 @@ def vertex_count_estimate(path: str | os.PathLike) -> int:
     return size // 30
 
 
-def estimate_bytes(dataset, descriptors, *, keep_vectors: bool | None = None, features: bool = True) -> int:
+def estimate_bytes(dataset, descriptors, *, records=None, keep_vectors: bool | None = None,
+                   features: bool = True) -> int:
     """About how many bytes computing ``descriptors`` (name -> Descriptor, or Descriptors) on ``dataset``
     adds to the caches, from its files' vertex counts: spectra (eigenvalues, mass, and eigenvectors when
     kept), features, and kept transformed meshes. An upper bound for a cold run; generated shapes count 0."""
@@ -230,7 +231,7 @@ def estimate_bytes(dataset, descriptors, *, keep_vectors: bool | None = None, fe
         size = PERTURBATIONS.meta(dataset.perturbation).get("size")
         params = dict(getattr(dataset, "params", {}) or {})
     total = 0
-    for rec in dataset.records():
+    for rec in dataset.records() if records is None else records:
         if rec.path is None:
             continue
         n = vertex_count_estimate(rec.path)

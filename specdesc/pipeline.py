@@ -27,7 +27,7 @@ from .features import Failure, FeatureSet, align  # noqa: F401  (re-exported: th
 from .caches import check_free_space, estimate_bytes
 from .feature_cache import FeatureCache, feature_key, resolve_feature_cache
 from .spectrum.cache import SpectrumCache
-from .spectrum.compute import _count, add_solve_counts, resolve_cache, solve_counts
+from .spectrum.compute import add_solve_counts, resolve_cache, solve_counts
 from .spectrum.request import SpectrumRequest, serve
 
 log = logging.getLogger(__name__)
@@ -213,7 +213,7 @@ def compute_features(
     results, todo = _cached_features(dataset, records, items, features)
     n_hits = sum(len(items) - len(t[1]) for t in todo.values()) + len(items) * (len(records) - len(todo))
     if todo and spectra is not False:
-        need = estimate_bytes(_Records(dataset, [r for r, _, _ in todo.values()]), {l: d for l, d in items},
+        need = estimate_bytes(dataset, {l: d for l, d in items}, records=[r for r, _, _ in todo.values()],
                               keep_vectors=spectra.keep_vectors, features=features is not None)
         check_free_space(spectra.root, need, f"describing {len(todo)} shapes of {dataset.name or 'the dataset'}")
     bar = _progress(len(todo), show and len(todo) > 0, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
@@ -240,7 +240,7 @@ def compute_features(
             bar.update(1)
     bar.close()
     if n_hits:
-        _count("features")  # counted once per call; the number is in the log line
+        add_solve_counts({"features": n_hits})  # descriptor outputs read from the feature cache
     cached = f" ({n_hits} of {len(records) * len(items)} features from the cache)" if n_hits else ""
     log.info("described %d shapes in %.1f s%s", len(records), time.perf_counter() - t0, cached)
     return {label: _collect(label, d, records, results) for label, d in items}
@@ -254,17 +254,6 @@ def _spectrum_store(cache, dataset, keep_vectors: bool | None):
         return False
     keep = not getattr(dataset, "transformed", False) if keep_vectors is None else bool(keep_vectors)
     return SpectrumCache(store.root, keep_vectors=keep and store.keep_vectors, dataset=dataset.name or None)
-
-
-class _Records:
-    """``dataset`` restricted to ``records`` (what :func:`~specdesc.caches.estimate_bytes` reads)."""
-
-    def __init__(self, dataset, records):
-        self.records = lambda: records
-        self.transformed = getattr(dataset, "transformed", False)
-        self.store = getattr(dataset, "store", None)
-        self.perturbation = getattr(dataset, "perturbation", None)
-        self.params = getattr(dataset, "params", None)
 
 
 def _cached_features(dataset, records, items, features: FeatureCache | None):

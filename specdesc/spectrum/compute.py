@@ -45,7 +45,8 @@ _COUNTS: dict[str, int] = {}
 def solve_counts() -> dict[str, int]:
     """How this process's spectra were made so far: ``cache`` (read from the cache), ``dense``,
     ``block`` (block Lanczos), ``arpack``, ``fallback`` (block Lanczos gave up, ARPACK finished) and
-    ``factorization:<name>`` counts. The batch pipeline adds its workers' counts to its own process's."""
+    ``factorization:<name>`` counts. The batch pipeline adds its workers' counts to its own process's,
+    and ``features``: descriptor outputs it read from the feature cache instead."""
     return dict(_COUNTS)
 
 
