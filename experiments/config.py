@@ -9,7 +9,8 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from specdesc import Descriptor, SpecdescError, build_descriptor
+from specdesc import DESCRIPTORS, Descriptor, SpecdescError, build_descriptor
+from specdesc.descriptors.base import setting_params
 from specdesc.datasets import PerturbedDataset, as_point_clouds, build_dataset
 from specdesc.features import FeatureSet
 from specdesc.mesh.sampling import METHODS
@@ -148,6 +149,11 @@ def descriptor_from_cfg(dcfg, kind: str | None = None, cloud_operator: str | Non
     shapes are of a kind it does not take.
     """
     params = dict(plain(dcfg.get("params", {})) or {})
+    setting = dcfg.get("setting")
+    if setting is not None:  # the named setting, then the parameters set away from the defaults
+        defaults = DESCRIPTORS.get(dcfg.name).defaults()
+        params = {**setting_params(dcfg.name, setting),
+                  **{k: v for k, v in params.items() if k not in defaults or v != defaults[k]}}
     op = dcfg.get("operator")
     if op is not None:
         params["operator"] = op

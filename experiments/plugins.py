@@ -138,7 +138,8 @@ def descriptor_node(name: str) -> dict:
 
     cls = DESCRIPTORS.get(name)
     defaults = {k: v for k, v in cls.defaults().items() if k not in ("operator", "operator_params")}
-    return {"name": name, "params": params_type(f"{_camel(name)}Params", defaults, parameter_types(cls)),
+    return {"name": name, "setting": None,
+            "params": params_type(f"{_camel(name)}Params", defaults, parameter_types(cls)),
             "operator": None, "operator_params": operator_params_node()}
 
 

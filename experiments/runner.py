@@ -15,14 +15,15 @@ from specdesc import SpecdescError
 
 from .plugins import load_plugins
 from .report import write_json
-from .reports import descriptors, paper, pointclouds, robustness_benchmark
+from .reports import descriptors, paper, pointclouds, robustness_benchmark, tuning
 from .tasks import classification, retrieval, robustness
 
 log = logging.getLogger(__name__)
 
 TASKS = {"retrieval": retrieval.run, "classification": classification.run, "robustness": robustness.run,
          "paper": paper.run, "pointclouds": pointclouds.run,
-         "descriptors": descriptors.run, "robustness_benchmark": robustness_benchmark.run}
+         "descriptors": descriptors.run, "robustness_benchmark": robustness_benchmark.run,
+         "tune": tuning.run}
 
 
 def run(cfg: DictConfig, outdir: str | Path | None = None) -> dict:

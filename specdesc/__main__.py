@@ -43,6 +43,10 @@ def cmd_list(args) -> int:
         print(f"{name:20s} [{cls.default_operator}{vec}; operators: {ops}]  {params}")
         if doc:
             print(f"{'':20s} {doc}")
+        if cls.search_space:
+            print(f"{'':20s} tuning grid: " + "; ".join(f"{a}: {', '.join(map(str, v))}" for a, v in cls.search_space.items()))
+        for sname, sp in cls.named_settings.items():
+            print(f"{'':20s} setting {sname!r}: " + ", ".join(f"{k}={v!r}" for k, v in sp.items()))
     print("\noperators (descriptor parameter operator=NAME, operator_params={...}):")
     for name in OPERATORS.names():
         op = OPERATORS.get(name)

@@ -216,7 +216,8 @@ def compute_features(
         need = estimate_bytes(dataset, {l: d for l, d in items}, records=[r for r, _, _ in todo.values()],
                               keep_vectors=spectra.keep_vectors, features=features is not None)
         check_free_space(spectra.root, need, f"describing {len(todo)} shapes of {dataset.name or 'the dataset'}")
-    bar = _progress(len(todo), show and len(todo) > 0, f"{dataset.name or 'dataset'}: {', '.join(l for l, _ in items)}")
+    what = ", ".join(l for l, _ in items) if len(items) <= 8 else f"{len(items)} descriptors"
+    bar = _progress(len(todo), show and len(todo) > 0, f"{dataset.name or 'dataset'}: {what}")
     kw = {"cache": spectra, "check": check, "prefetch": pre, "features": features}
     jobs = [(r, its, keys) for r, its, keys in todo.values()]
     with _logging_beside(bar):

@@ -2,7 +2,7 @@
 imported; each registers itself with :func:`register_descriptor`, as a plugin of another package does)."""
 
 from .._plugins import import_submodules
-from .base import DESCRIPTORS, Descriptor, build_descriptor, descriptor_labels, register_descriptor
+from .base import DESCRIPTORS, Descriptor, build_descriptor, descriptor_labels, register_descriptor, setting_params
 
 import_submodules(__name__, __path__)
 from .cshapedna import CShapeDNA

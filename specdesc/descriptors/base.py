@@ -75,6 +75,11 @@ class Descriptor:
     rtol : float
         Relative tolerance to which the descriptor is reproducible under rigid motion and vertex
         renumbering (used by the contract check; sampling-based descriptors need more).
+    named_settings : dict
+        Named parameter sets, e.g. the defaults a tuning replaced (:func:`build_descriptor`'s ``setting``).
+    search_space : dict
+        The small grid :mod:`specdesc.evaluation.tuning` searches (``experiment=tuning``), overridable
+        from the command line (``+task.space.hks.n_eigs=[15,30]``).
     needs_shape : bool
         The descriptor reads the shape itself (:meth:`compute_shape`), not a spectrum of an
         operator: Isomap, whose eigenproblem is a dense MDS of geodesic distances. Its
@@ -89,6 +94,12 @@ class Descriptor:
     needs_area_mass: ClassVar[bool] = False
     rtol: ClassVar[float] = 1e-6
     needs_shape: ClassVar[bool] = False
+    #: the tuning grid: axis -> values (:mod:`specdesc.evaluation.tuning`). An axis is a parameter, several
+    #: joined by ``+`` that move together (values are tuples), ``operator_params.NAME`` or ``distance``
+    search_space: ClassVar[dict[str, list]] = {}
+    #: named parameter sets (``build_descriptor("hks", setting="sun2009")``): a default that the evidence
+    #: replaced stays reachable under a name
+    named_settings: ClassVar[dict[str, dict[str, Any]]] = {}
 
     # defaults of the shared parameters (a subclass's constructor states its own)
     n_eigs: int = 33
@@ -281,12 +292,27 @@ class Descriptor:
         return hash((type(self).__name__, tuple(sorted((k, repr(v)) for k, v in self.get_params().items()))))
 
 
-def build_descriptor(descriptor: "str | Descriptor", **params: Any) -> Descriptor:
-    """A Descriptor instance from a registry name (plus parameters, checked) or an instance."""
+def setting_params(name: str, setting: str) -> dict[str, Any]:
+    """The parameters of the named setting ``setting`` of the registered descriptor ``name``."""
+    cls = DESCRIPTORS.get(name)
+    known = dict(cls.named_settings)
+    if setting not in known:
+        raise SpecdescError(f"{name} has no setting {setting!r}; its named settings: "
+                            f"{', '.join(sorted(known)) or 'none'}")
+    return dict(known[setting])
+
+
+def build_descriptor(descriptor: "str | Descriptor", *, setting: str | None = None, **params: Any) -> Descriptor:
+    """A Descriptor instance from a registry name (plus parameters, checked) or an instance.
+
+    ``setting`` names one of the descriptor's ``named_settings`` (the parameters a tuning replaced, a
+    paper's): its parameters, then ``params`` over them."""
     if isinstance(descriptor, Descriptor):
-        if params:
+        if params or setting:
             raise SpecdescError("pass parameters either to the descriptor instance or by name, not both")
         return descriptor
+    if setting is not None:
+        params = {**setting_params(descriptor, setting), **params}
     return DESCRIPTORS.build(descriptor, **params)
 
 

@@ -44,6 +44,8 @@ class CShapeDNA(Descriptor):
 
     label = "cShape-DNA"
     reference = "Bashiri et al. (after Reuter et al. 2006)"
+    #: the tuning grid (specdesc.evaluation.tuning); a point with more coefficients than the DFT has is left out
+    search_space = {"n_eigs": [34, 66, 100], "n_coeffs": [8, 17, 33, 50]}
 
     needs_area_mass = True
     n_eigs: int = 66

@@ -52,6 +52,8 @@ class DiffusionMap(Descriptor):
 
     label = "diffusion map"
     reference = "Coifman, Lafon 2006"
+    #: the tuning grid (specdesc.evaluation.tuning): each (alpha, t_rule) is a graph of its own
+    search_space = {"alpha": [0.0, 0.5, 1.0], "t_rule": ["dmax", "median"]}
 
     default_operator = "graph"
     n_eigs: int = 33

@@ -71,6 +71,9 @@ class GPS(Descriptor):
 
     label = "GPS"
     reference = "Rustamov 2007"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [10, 15, 25], "n_shells": [2, 4], "n_bins": [8, 16], "sampling": ["area", "vertex"],
+                    "distance": ["euclidean", "chi2"]}
 
     needs_vectors = True
     rtol = 1e-4

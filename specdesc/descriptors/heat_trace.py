@@ -47,6 +47,9 @@ class HeatTrace(Descriptor):
 
     label = "heat trace"
     reference = "Gebal, Baerentzen, Aanaes, Larsen 2009"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"normalization": ["none", "empty", "complete"],
+                    "t_min+t_max": [(0.01, 1.0), (0.003, 0.3), (0.03, 3.0)]}
 
     n_eigs: int = 100
     n_times: int = 16

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import register_descriptor
-from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares
+from .kernels import QUANTILES, check_grid, log_of, check_quantiles, scale_free_eigenvalues, scale_free_squares
 from .signatures import PointSignature
 
 
@@ -34,6 +34,10 @@ class HKS(PointSignature):
         Times of a unit-area shape (Sun et al.'s range, ``4 ln 10 / l_max`` to ``4 ln 10 / l_1``,
         is about 0.007 to 0.3-2 on area-normalized spectra of 100 eigenvalues).
     quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
+    log : bool, default False
+        Summarize ``log HKS(x, t)`` instead (its quantiles are the logs of the HKS's, but the
+        Euclidean distance then weighs every time alike, where raw values weigh the short times,
+        whose heat is largest, most).
     operator : str, default "cotangent"
     operator_params : dict, optional
 
@@ -45,12 +49,15 @@ class HKS(PointSignature):
 
     label = "HKS"
     reference = "Sun, Ovsjanikov, Guibas 2009"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [15, 50, 100], "t_min+t_max": [(0.01, 1.0), (0.003, 0.3)], "log": [False, True]}
 
     n_eigs: int = 100
     n_times: int = 8
     t_min: float = 0.01
     t_max: float = 1.0
     quantiles: tuple = QUANTILES
+    log: bool = False
 
     def check_params(self) -> None:
         check_grid(self, "t_min", "t_max", "n_times")
@@ -61,5 +68,6 @@ class HKS(PointSignature):
 
     def pointwise(self, spectrum) -> np.ndarray:
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
-        return heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
-                                     np.geomspace(self.t_min, self.t_max, int(self.n_times)))
+        h = heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                  np.geomspace(self.t_min, self.t_max, int(self.n_times)))
+        return log_of(h) if self.log else h

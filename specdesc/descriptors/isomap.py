@@ -81,6 +81,8 @@ class Isomap(Descriptor):
 
     label = "Isomap"
     reference = "Tenenbaum, de Silva, Langford 2000"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_landmarks": [50, 100, 200]}
 
     default_operator = "graph"
     needs_shape = True

@@ -34,6 +34,12 @@ def scale_free_squares(spectrum, n: int) -> np.ndarray:
     return phi**2 * float(np.sum(spectrum.mass))
 
 
+def log_of(values: np.ndarray) -> np.ndarray:
+    """``log`` of a nonnegative signature, a value that underflowed to 0 taken as the smallest positive
+    double (a sum of squared eigenvectors is 0 only where every one of them vanishes)."""
+    return np.log(np.maximum(values, np.finfo(np.float64).tiny))
+
+
 def weighted_quantiles(values: np.ndarray, weights: np.ndarray, qs) -> np.ndarray:
     """(len(qs), n_cols) quantiles of each column of ``values`` (n_points, n_cols) under ``weights``:
     the smallest value at which the weight below reaches ``q`` of the total, interpolated

@@ -47,6 +47,8 @@ class LESI(Descriptor):
 
     label = "LESI"
     reference = "Bashiri et al."
+    #: the tuning grid (specdesc.evaluation.tuning): eigenvalues kept, and the heat kernel's width rule
+    search_space = {"n_eigs": [10, 20, 33, 50, 66, 100], "operator_params.t_rule": ["dmax", "median"]}
 
     default_operator = "graph"
     n_eigs: int = 33

@@ -32,6 +32,9 @@ class LLE(Descriptor):
 
     label = "LLE"
     reference = "Roweis, Saul 2000"
+    #: the tuning grid (specdesc.evaluation.tuning): the regularization of the 1-ring fits (on a mesh the
+    #: neighbours are the 1-ring; a point cloud's ``operator_params.n_neighbors`` can be added from the command line)
+    search_space = {"operator_params.reg": [1e-4, 1e-3, 1e-2, 1e-1], "normalize": [True, False]}
 
     default_operator = "lle"
     n_eigs: int = 33

@@ -65,6 +65,9 @@ class ShapeDNA(Descriptor):
 
     label = "Shape-DNA"
     reference = "Reuter, Wolter, Peinecke 2006"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [10, 20, 33, 50, 100], "normalize": ["none", "area", "reweight"],
+                    "distance": ["euclidean", "wesd"]}
 
     n_eigs: int = 33
     normalize: Literal[NORMALIZATIONS] = "none"

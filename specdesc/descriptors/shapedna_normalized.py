@@ -30,6 +30,8 @@ class ShapeDNANormalized(Descriptor):
 
     label = "Shape-DNA (normalized)"
     reference = "Reuter, Wolter, Peinecke 2006; Bashiri et al."
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [10, 20, 33, 50, 100], "distance": ["euclidean", "wesd"]}
 
     n_eigs: int = 33
 

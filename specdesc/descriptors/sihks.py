@@ -54,6 +54,8 @@ class SIHKS(PointSignature):
 
     label = "SI-HKS"
     reference = "Bronstein, Kokkinos 2010"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [15, 50, 100], "tau_min+tau_max": [(-7.0, 1.0), (-10.0, 0.0)], "n_freqs": [3, 6]}
 
     summary_mean = True
     n_eigs: int = 100

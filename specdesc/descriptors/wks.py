@@ -6,7 +6,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from .base import register_descriptor
-from .kernels import QUANTILES, check_grid, check_quantiles, scale_free_eigenvalues, scale_free_squares
+from .kernels import QUANTILES, check_grid, log_of, check_quantiles, scale_free_eigenvalues, scale_free_squares
 from .signatures import PointSignature
 
 
@@ -44,6 +44,8 @@ class WKS(PointSignature):
         The Gaussians' width in log-energy (Aubry et al. take 7 times the spacing of 100 energies
         over the spectrum's log range, about 0.4 here).
     quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
+    log : bool, default False
+        Summarize ``log WKS(x, e)`` instead.
     operator : str, default "cotangent"
     operator_params : dict, optional
 
@@ -55,6 +57,9 @@ class WKS(PointSignature):
 
     label = "WKS"
     reference = "Aubry, Schlickewei, Cremers 2011"
+    #: the tuning grid (specdesc.evaluation.tuning)
+    search_space = {"n_eigs": [15, 50, 100], "e_min+e_max": [(1.5, 7.0), (1.0, 5.5)], "sigma": [0.2, 0.4, 0.8],
+                    "log": [False, True]}
 
     n_eigs: int = 100
     n_energies: int = 8
@@ -62,6 +67,7 @@ class WKS(PointSignature):
     e_max: float = 7.0
     sigma: float = 0.4
     quantiles: tuple = QUANTILES
+    log: bool = False
 
     def check_params(self) -> None:
         check_grid(self, "e_min", "e_max", "n_energies", positive=False)
@@ -74,5 +80,6 @@ class WKS(PointSignature):
 
     def pointwise(self, spectrum) -> np.ndarray:
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
-        return wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
-                                     np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))
+        w = wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
+                                  np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))
+        return log_of(w) if self.log else w

@@ -239,6 +239,38 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
     return fig
 
 
+def sensitivity(panels: dict, *, ylabel: str = "mAP", title: str = "", marks: dict | None = None):
+    """One panel per search axis ``axis -> {line: (values, y)}``: the values as evenly spaced
+    categories in their order (a number, a rule or a pair alike), one line per dataset; ``marks``
+    (``axis -> value``) draws a dashed vertical line at the default's value."""
+    plt = _plt()
+    fig, axes = _grid(len(panels), min(len(panels), 4), size=(3.4, 2.9))
+    names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
+    cmap = plt.get_cmap("tab10")
+    for ax, (axis, lines) in zip(axes, panels.items()):
+        ticks: list[str] = []
+        for i, (k, (xs, y)) in enumerate(lines.items()):
+            ticks = ticks or [str(x) for x in xs]
+            pos = [ticks.index(str(x)) for x in xs]
+            yy = np.array([np.nan if v is None else v for v in y], dtype=float)
+            ax.plot(pos, yy, marker="osD^v"[names.index(k) % 5], ms=4, color=cmap(names.index(k) % 10), label=k)
+        mark = (marks or {}).get(axis)
+        if mark is not None and str(mark) in ticks:
+            ax.axvline(ticks.index(str(mark)), color="0.5", ls="--", lw=0.9)
+        ax.set_xticks(range(len(ticks)))
+        ax.set_xticklabels(ticks, rotation=30 if max(map(len, ticks), default=0) > 6 else 0, ha="right"
+                           if max(map(len, ticks), default=0) > 6 else "center", fontsize=7)
+        ax.set_title(axis, fontsize=9)
+        ax.set_ylabel(ylabel, fontsize=8)
+        ax.tick_params(axis="y", labelsize=7)
+        ax.grid(alpha=0.3)
+    handles = [plt.Line2D([], [], marker="osD^v"[i % 5], color=cmap(i % 10), label=k) for i, k in enumerate(names)]
+    handles.append(plt.Line2D([], [], color="0.5", ls="--", label="default"))
+    fig.suptitle(title, fontsize=10)
+    fig.legend(handles=handles, loc="outside right center", fontsize=8)
+    return fig
+
+
 def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
     their logarithms, and the normalized spectra ``log l_i - log l_1``.

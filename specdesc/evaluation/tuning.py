@@ -1,0 +1,343 @@
+"""Tuning a descriptor fairly: its declared search space, scored by retrieval, chosen on one dataset.
+
+Every descriptor declares a small search space on its class (``Descriptor.search_space``): axis ->
+values. An axis is
+
+* a constructor parameter (``"n_eigs"``),
+* several parameters that move together, joined by ``+`` (``"t_min+t_max": [(0.01, 1.0), ...]``),
+* a parameter of the operator it reads (``"operator_params.t_rule"``),
+* or ``"distance"``, the distance the retrieval compares descriptors with (it changes no feature).
+
+:func:`grid` makes the settings of a space (its Cartesian product, the descriptor's defaults always
+among them and first), each checked by building it; the ones the descriptor refuses are returned
+apart, with the reason. Settings that differ only in distance share one feature matrix
+(:attr:`Setting.features`), so a dataset's grid needs one feature set per distinct descriptor, and
+since the pipeline serves all descriptors of a shape with one solve per operator spec, one solve per
+shape and operator spec.
+
+Choosing never looks at the data it is reported on:
+
+* :func:`choose` picks the setting of highest ``metric`` (mAP) on a source dataset, the earliest of
+  equals (the default first); the transferred score is that setting's on another dataset;
+* the oracle, the best setting on the reported dataset itself, is an upper bound, not a result;
+* :func:`nested_cv` gives a linear SVM's accuracy with the setting and ``C`` chosen in an inner
+  cross-validation of each outer training fold only.
+"""
+
+from __future__ import annotations
+
+import itertools
+import warnings
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import SpecdescError
+
+#: the axis that chooses the retrieval distance
+DISTANCE = "distance"
+#: the prefix of an axis on the operator's parameters
+OPERATOR = "operator_params."
+#: the retrieval scores a tuning table keeps
+SCORES = ("mAP", "FT", "NN", "ST", "E", "DCG")
+#: the SVM's C values an inner cross-validation tries by default (the first is the untuned default)
+C_GRID = (1.0, 0.1, 10.0)
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One point of a descriptor's search space.
+
+    Attributes
+    ----------
+    descriptor : str
+        The registry name.
+    values : tuple of (axis, value)
+        The value of every axis of the space, in the space's order (coupled axes give a tuple).
+    distance : str
+        The retrieval distance.
+    default : bool
+        Whether every axis is at the descriptor's default.
+    """
+
+    descriptor: str
+    values: tuple
+    distance: str = "euclidean"
+    default: bool = False
+
+    def kwargs(self) -> dict[str, Any]:
+        """The descriptor's constructor keywords of this setting (operator parameters merged into
+        ``operator_params``)."""
+        out: dict[str, Any] = {}
+        ops: dict[str, Any] = {}
+        for axis, value in self.values:
+            if axis == DISTANCE:
+                continue
+            for name, v in zip(axis.split("+"), value if "+" in axis else (value,)):
+                if name.startswith(OPERATOR):
+                    ops[name[len(OPERATOR):]] = v
+                else:
+                    out[name] = v
+        if ops:
+            out["operator_params"] = {**(out.get("operator_params") or {}), **ops}
+        return out
+
+    def build(self):
+        """The Descriptor of this setting."""
+        from ..descriptors import DESCRIPTORS
+
+        return DESCRIPTORS.build(self.descriptor, **self.kwargs())
+
+    @property
+    def label(self) -> str:
+        """``axis=value`` for every axis, comma-separated: how reports name the setting."""
+        return ", ".join(f"{a}={format_value(v)}" for a, v in self.values) or "defaults"
+
+    @property
+    def features(self) -> str:
+        """A key shared by the settings that have the same features (all axes but the distance)."""
+        return f"{self.descriptor}[" + ", ".join(f"{a}={format_value(v)}" for a, v in self.values if a != DISTANCE) + "]"
+
+    def changed(self) -> str:
+        """The axes where this setting leaves the descriptor's default, ``axis=value`` (``defaults``: none)."""
+        base = dict(default_setting(self.descriptor, [a for a, _ in self.values]).values)
+        moved = [f"{a}={format_value(v)}" for a, v in self.values if not same_value(base.get(a), v)]
+        return ", ".join(moved) or "defaults"
+
+
+def format_value(v) -> str:
+    if isinstance(v, (tuple, list)):
+        return "(" + ", ".join(format_value(x) for x in v) + ")"
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
+
+
+def same_value(a, b) -> bool:
+    """Equal as a report shows them (0.01 and 1e-2 alike, True and 1 not)."""
+    return format_value(a) == format_value(b)
+
+
+def _cls(descriptor):
+    from ..descriptors import DESCRIPTORS
+
+    return DESCRIPTORS.get(descriptor) if isinstance(descriptor, str) else descriptor
+
+
+def search_space(descriptor, override: Mapping[str, Any] | None = None, *,
+                 declared: Mapping[str, Any] | None = None) -> dict[str, list]:
+    """The search space of ``descriptor`` (a registry name or class): its declared
+    ``search_space`` (or ``declared``), with the axes of ``override`` replacing (or adding) axes; an
+    axis set to None or an empty list is removed. Every axis name is checked against the
+    descriptor's parameters."""
+    cls = _cls(descriptor)
+    base = getattr(cls, "search_space", {}) if declared is None else declared
+    space = {k: list(v) for k, v in dict(base or {}).items()}
+    for k, v in (override or {}).items():
+        if v is None or (isinstance(v, Sequence) and not isinstance(v, str) and len(v) == 0):
+            space.pop(str(k), None)
+        elif isinstance(v, str) or not isinstance(v, Sequence):
+            raise SpecdescError(f"{cls.name or cls.__name__}: the search axis {k!r} needs a list of values, got {v!r}")
+        else:
+            space[str(k)] = list(v)
+    params = set(cls.param_names())
+    for axis, values in space.items():
+        if axis == DISTANCE:
+            continue
+        parts = axis.split("+")
+        for p in parts:
+            if not (p.startswith(OPERATOR) and len(p) > len(OPERATOR)) and p not in params:
+                raise SpecdescError(f"{cls.name or cls.__name__}: search axis {axis!r} names {p!r}, which is not one of "
+                                    f"its parameters ({', '.join(sorted(params))}), an operator parameter "
+                                    f"(operator_params.NAME) or 'distance'")
+        if len(parts) > 1:
+            for v in values:
+                if not isinstance(v, Sequence) or isinstance(v, str) or len(v) != len(parts):
+                    raise SpecdescError(f"{cls.name or cls.__name__}: each value of the coupled axis {axis!r} must "
+                                        f"list {len(parts)} values, got {v!r}")
+    return space
+
+
+def default_setting(descriptor, axes: Sequence[str]) -> Setting:
+    """The setting of ``descriptor`` with every one of ``axes`` at its default (distance: euclidean;
+    an operator parameter: the operator's default, as the descriptor sets it)."""
+    cls = _cls(descriptor)
+    d = cls()
+    ops = d.request().operator_params
+    vals = []
+    for axis in axes:
+        if axis == DISTANCE:
+            vals.append((axis, "euclidean"))
+            continue
+        got = []
+        for p in axis.split("+"):
+            got.append(ops.get(p[len(OPERATOR):]) if p.startswith(OPERATOR) else getattr(d, p))
+        vals.append((axis, tuple(got) if "+" in axis else got[0]))
+    return Setting(cls.name, tuple(vals), dict(vals).get(DISTANCE, "euclidean"), default=True)
+
+
+def grid(descriptor, space: Mapping[str, Any] | None = None, *, override: Mapping[str, Any] | None = None
+         ) -> tuple[list[Setting], list[tuple[Setting, str]]]:
+    """The settings of a search space, the default first, and the settings the descriptor refuses.
+
+    Parameters
+    ----------
+    descriptor : str or Descriptor class
+    space : mapping, optional
+        The space to take instead of the declared one (then ``override`` applies to it).
+    override : mapping, optional
+        Axes replacing the declared ones (see :func:`search_space`).
+
+    Returns
+    -------
+    (settings, refused): the settings (each built and checked, the default first, each once) and
+    ``(setting, reason)`` for every point of the product that the descriptor refuses.
+    """
+    cls = _cls(descriptor)
+    axes = search_space(cls, override, declared=space)
+    names = list(axes)
+    base = default_setting(cls, names)
+    settings, refused, seen = [], [], set()
+    points = [base] + [Setting(cls.name, tuple(zip(names, combo)), dict(zip(names, combo)).get(DISTANCE, "euclidean"))
+                       for combo in itertools.product(*axes.values())]
+    from .distances import check_distance
+
+    for s in points:
+        key = s.label
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            d = s.build()
+            d.request()
+            check_distance(s.distance, eigenvalues=d.values_are_eigenvalues(), what=cls.name)
+        except SpecdescError as exc:
+            if s.default:
+                raise SpecdescError(f"{cls.name}: its defaults are refused in its own search space: {exc}") from None
+            refused.append((s, str(exc)))
+            continue
+        settings.append(s)
+    return settings, refused
+
+
+def score(fs, distance: str = "euclidean") -> dict[str, float]:
+    """The retrieval scores (:data:`SCORES`) of a FeatureSet under ``distance`` (each shape a query)."""
+    from .retrieval import retrieve
+
+    entry, _ = retrieve(fs, distance)
+    return {k: float(entry[k]) for k in SCORES if k in entry}
+
+
+def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") -> int:
+    """The index of the best of ``scores`` by ``metric`` (None or a missing metric: never chosen);
+    the earliest of equals, so that with the default first a tie keeps the default."""
+    best, top = -1, -np.inf
+    for i, s in enumerate(scores):
+        v = None if s is None else s.get(metric)
+        if v is not None and np.isfinite(v) and v > top:
+            best, top = i, float(v)
+    if best < 0:
+        raise SpecdescError(f"no setting has a {metric} score to choose by")
+    return best
+
+
+def profile(settings: Sequence[Setting], scores: Sequence[Mapping[str, float] | None], axis: str,
+            metric: str = "mAP") -> tuple[list, list]:
+    """Sensitivity along one axis: for each of its values, in the space's order, the best ``metric``
+    over the settings with that value (the other axes at their best). ``(values, best scores)``.
+    The values come in the order of the space (the default's own place in it), as :func:`grid` made them."""
+    rest = [format_value(dict(s.values)[axis]) for s in settings[1:]]
+    order = list(dict.fromkeys(rest + [format_value(dict(settings[0].values)[axis])] if settings else []))
+    best: dict = {k: None for k in order}
+    for s, sc in zip(settings, scores):
+        k = format_value(dict(s.values)[axis])
+        x = None if sc is None else sc.get(metric)
+        if x is not None and np.isfinite(x) and (best[k] is None or x > best[k]):
+            best[k] = float(x)
+    return order, [best[k] for k in order]
+
+
+def _inner_score(X, y, splits, C, scale) -> float:
+    from .classification import make_classifier
+
+    accs = []
+    for tr, te in splits:
+        clf = make_classifier(scale=scale, C=C).fit(X[tr], y[tr])
+        accs.append(float(np.mean(clf.predict(X[te]) == y[te])))
+    return float(np.mean(accs))
+
+
+def _outer_fold(Xs, y, train, test, Cs, inner_splits, seed, scale):
+    from sklearn.model_selection import StratifiedKFold
+
+    from .classification import make_classifier
+
+    ytr = y[train]
+    with warnings.catch_warnings():  # a class smaller than the inner fold count spreads over fewer folds
+        warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
+        inner = list(StratifiedKFold(n_splits=inner_splits, shuffle=True, random_state=seed).split(train, ytr))
+    best, top = (0, Cs[0]), -1.0
+    for i, X in enumerate(Xs):
+        Xtr = X[train]
+        for C in Cs:
+            acc = _inner_score(Xtr, ytr, inner, C, scale)
+            if acc > top + 1e-12:  # strictly better: ties keep the earlier (the default setting, the first C)
+                best, top = (i, C), acc
+    i, C = best
+    clf = make_classifier(scale=scale, C=C).fit(Xs[i][train], ytr)
+    return float(np.mean(clf.predict(Xs[i][test]) == y[test])), i, float(C), top
+
+
+def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_splits: int = 10, n_repeats: int = 3,
+              inner_splits: int = 3, seed: int = 0, scale: bool = True, n_jobs: int = 1) -> dict:
+    """Nested cross-validation of a linear SVM over feature matrices of one descriptor's settings.
+
+    The outer loop is ``n_repeats`` x ``n_splits`` stratified folds (the same folds as
+    :func:`~specdesc.evaluation.cross_validate` with the same seed, so two descriptors are compared
+    fold by fold). In each outer training fold, an inner ``inner_splits``-fold stratified
+    cross-validation chooses the setting (a matrix of ``Xs``) and ``C`` of ``Cs`` of highest mean
+    accuracy (the earliest of equals); the SVM so chosen is refitted on the whole training fold and
+    scored on the outer test fold, which took no part in the choice.
+
+    Parameters
+    ----------
+    Xs : sequence of (n, d_i) arrays
+        The features of every setting, rows in the same order as ``y``.
+    y : (n,) labels
+
+    Returns
+    -------
+    dict with ``accuracy_mean``, ``accuracy_std``, ``fold_accuracies`` (repeat-major), ``chosen``
+    (the setting index and C of every outer fold), ``inner_accuracies`` and the fold counts.
+    """
+    from sklearn.model_selection import RepeatedStratifiedKFold
+
+    from .classification import _check
+
+    Xs = [np.asarray(X, dtype=np.float64) for X in Xs]
+    y = np.asarray(y)
+    if not Xs:
+        raise SpecdescError("nested cross-validation needs at least one feature matrix")
+    for X in Xs:
+        _check(X, y, n_splits)
+    if inner_splits < 2:
+        raise SpecdescError(f"the inner cross-validation needs at least 2 folds, got {inner_splits}")
+    cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
+        splits = list(cv.split(Xs[0], y))
+    jobs = [(Xs, y, tr, te, tuple(Cs), inner_splits, seed + j, scale) for j, (tr, te) in enumerate(splits)]
+    if n_jobs == 1 or len(jobs) == 1:
+        out = [_outer_fold(*a) for a in jobs]
+    else:
+        from joblib import Parallel, delayed
+
+        out = Parallel(n_jobs=n_jobs)(delayed(_outer_fold)(*a) for a in jobs)
+    accs = np.array([o[0] for o in out])
+    n_test = float(np.mean([len(te) for _, te in splits]))
+    return {"accuracy_mean": float(accs.mean()), "accuracy_std": float(accs.std(ddof=1)) if len(accs) > 1 else 0.0,
+            "fold_accuracies": accs.tolist(), "chosen": [(int(o[1]), float(o[2])) for o in out],
+            "inner_accuracies": [float(o[3]) for o in out], "n_splits": n_splits, "n_repeats": n_repeats,
+            "inner_splits": inner_splits, "test_over_train": n_test / (len(y) - n_test)}
