@@ -5,7 +5,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.specdesc-installed
 
-.PHONY: run test install bench clean-cache wheel wheel-check
+.PHONY: run test install bench clean-cache wheel wheel-check docs
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV) || \
@@ -51,3 +51,14 @@ wheel-check: wheel
 	  $$tmp/venv/bin/specdesc list > /dev/null; \
 	  $$tmp/venv/bin/specdesc cache --root $$tmp/cache > /dev/null; \
 	  cd /; if [ -z "$${WHEEL_TMP:-}" ]; then rm -rf $$tmp; fi; echo "wheel-check passed"
+
+# The documentation site: the API reference, the configuration reference from the registries and the
+# gallery (its examples executed; on TOSCA when SPECDESC_DATA is set), warnings as errors -> docs/_build/html
+DOCS_STAMP := $(VENV)/.specdesc-docs-installed
+$(DOCS_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[docs]'
+	@touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	@start=$$(date +%s); MPLBACKEND=Agg $(BIN)/python -m sphinx -W --keep-going -b html docs docs/_build/html && \
+	  echo "docs built in $$(( $$(date +%s) - start )) s -> docs/_build/html/index.html"

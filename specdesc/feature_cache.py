@@ -1,6 +1,7 @@
 """On-disk feature cache: one descriptor's output for one shape, so that a rerun reads features, not spectra.
 
 An entry is named by the SHA-256 of
+
 - the shape's content key (:meth:`specdesc.datasets.Dataset.content_key`: the source file's bytes, or a
   generated shape's recipe, and the transformation with its parameters and seed), known before the shape
   is read;

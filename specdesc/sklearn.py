@@ -52,6 +52,9 @@ class _Shapes(Dataset):
 class DescriptorTransformer(TransformerMixin, BaseEstimator):
     """Map a list of shape files (or Mesh / PointCloud objects) to their descriptor matrix ``(n_shapes, d)``.
 
+    A shape that cannot be described raises :class:`~specdesc.SpecdescError` naming it (a feature
+    matrix cannot leave a row out).
+
     Parameters
     ----------
     descriptor : str or Descriptor, default "lesi"
@@ -65,9 +68,6 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
     **params
         The descriptor's parameters (``n_eigs``, ``operator``, ``operator_params``, ...): each is a
         parameter of the transformer too, so ``GridSearchCV`` can search them.
-
-    A shape that cannot be described raises :class:`~specdesc.SpecdescError` naming it (a feature
-    matrix cannot leave a row out).
     """
 
     def __init__(self, descriptor: str | Descriptor = "lesi", *, cache=True, check: bool = False, n_jobs: int = 1,

@@ -18,5 +18,5 @@ from .shapedna_normalized import ShapeDNANormalized
 from .sihks import SIHKS
 from .wks import WKS
 
-__all__ = ["DESCRIPTORS", "Descriptor", "build_descriptor", "descriptor_labels", "register_descriptor",
+__all__ = ["DESCRIPTORS", "Descriptor", "build_descriptor", "descriptor_labels", "register_descriptor", "setting_params",
            "CShapeDNA", "DiffusionMap", "GPS", "HKS", "HeatTrace", "Isomap", "LESI", "LLE", "SIHKS", "ShapeDNA", "ShapeDNANormalized", "WKS"]

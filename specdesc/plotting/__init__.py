@@ -271,6 +271,62 @@ def sensitivity(panels: dict, *, ylabel: str = "mAP", title: str = "", marks: di
     return fig
 
 
+def _surface_axes(fig, nrows, ncols, i):
+    ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
+    ax.set_axis_off()
+    return ax
+
+
+def _fit_view(ax, pts: np.ndarray, view) -> None:
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    mid, half = (lo + hi) / 2, (hi - lo).max() / 2 or 1.0
+    for setter, c in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid):
+        setter(c - half, c + half)
+    ax.set_box_aspect((1, 1, 1), zoom=1.4)
+    ax.view_init(*view)
+
+
+def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: str = "viridis",
+             view=(20, -60), size: float = 2.6, colorbar: bool = False):
+    """One 3-D panel per entry ``title -> (shape, values)``: a mesh drawn as its triangles, coloured by
+    ``values`` per vertex (each face the mean of its corners), or shaded grey when ``values`` is None;
+    a point cloud as its points, coloured likewise. Each panel is scaled to its own shape, equal axes;
+    ``colorbar`` adds one per panel (values are not comparable across panels unless the caller says so)."""
+    plt = _plt()
+    from matplotlib import colors
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    n = len(panels)
+    ncols = ncols or min(n, 4)
+    nrows = (n + ncols - 1) // ncols
+    fig = plt.figure(figsize=(size * ncols + (0.6 * ncols if colorbar else 0), size * nrows + 0.5),
+                     layout="constrained")
+    cm = plt.get_cmap(cmap)
+    for i, (name, (shape, values)) in enumerate(panels.items()):
+        ax = _surface_axes(fig, nrows, ncols, i)
+        pts = np.asarray(getattr(shape, "verts", None) if getattr(shape, "kind", "mesh") == "mesh" else shape.points)
+        vals = None if values is None else np.asarray(values, dtype=float)
+        norm = colors.Normalize(*(np.nanpercentile(vals, [1, 99]) if vals is not None else (0, 1)))
+        if getattr(shape, "kind", "mesh") == "mesh":
+            tri = pts[shape.faces]
+            if vals is None:
+                nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+                nrm /= np.linalg.norm(nrm, axis=1, keepdims=True) + 1e-300
+                shade = 0.35 + 0.6 * np.abs(nrm @ np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8]))
+                fc = np.column_stack([shade, shade, shade * 1.02, np.ones_like(shade)]).clip(0, 1)
+            else:
+                fc = cm(norm(vals[shape.faces].mean(axis=1)))
+            ax.add_collection3d(Poly3DCollection(tri, facecolors=fc, edgecolors="none", linewidths=0))
+        else:
+            ax.scatter(*pts.T, s=1.5, c="0.35" if vals is None else cm(norm(vals)), depthshade=False)
+        _fit_view(ax, pts, view)
+        ax.set_title(name, fontsize=8)
+        if colorbar and vals is not None:
+            fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cm), ax=ax, shrink=0.6, pad=0.0)
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
 def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
     their logarithms, and the normalized spectra ``log l_i - log l_1``.

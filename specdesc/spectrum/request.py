@@ -120,6 +120,11 @@ def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = T
                    prefetch: list[SpectrumRequest] | None = None, errors: str = "raise") -> list[Spectrum]:
     """The spectrum serving each request, one solve per (operator, parameters) group.
 
+    A shared solve never fails a request that could be served alone: when the solve sized for the
+    group (and the prefetch) fails, a mesh too small for the largest need say, the group is solved
+    again for smaller needs, largest first, and each request gets the first spectrum that covers
+    it, or the error of the solve sized for its own need.
+
     Parameters
     ----------
     mesh : Mesh
@@ -130,11 +135,6 @@ def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = T
         Further needs added to the solve of their group when it runs anyway, so that the cache then
         serves other consumers later (other jobs of a sweep). Requests of groups that nothing in
         ``requests`` asks for are not solved.
-
-    A shared solve never fails a request that could be served alone: when the solve sized for the
-    group (and the prefetch) fails, a mesh too small for the largest need say, the group is solved
-    again for smaller needs, largest first, and each request gets the first spectrum that covers
-    it, or the error of the solve sized for its own need.
     errors : {"raise", "return"}
         ``"return"`` puts the exception of a failed group in place of its spectrum, so that one
         operator failing does not stop the others.

@@ -1,0 +1,66 @@
+"""Sphinx configuration of the specdesc documentation (``make docs``; warnings are errors)."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent / "_ext"))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import specdesc  # noqa: E402
+
+project = "specdesc"
+author = "the specdesc developers"
+copyright = "2026, the specdesc developers"
+release = version = specdesc.__version__
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+    "numpydoc",
+    "sphinx_gallery.gen_gallery",
+    "specdesc_docs",  # the config reference from the registries, the public-name and parameter checks
+]
+
+templates_path = ["_templates"]
+exclude_patterns = ["_build", "generated/gallery/*.ipynb", "**.md5", "**.py", "**.zip"]
+html_theme = "pydata_sphinx_theme"
+html_title = f"specdesc {version}"
+html_theme_options = {"navigation_with_keys": False, "show_prev_next": False}
+html_static_path: list[str] = []
+
+autosummary_generate = True
+autosummary_imported_members = True
+autodoc_default_options = {"members": True, "inherited-members": False, "show-inheritance": True}
+autodoc_typehints = "none"  # numpydoc sections say the types
+autodoc_member_order = "bysource"
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+# a documented parameter that is not in the signature (PR02) fails the build; the check that every
+# parameter of a function with a Parameters section is documented is specdesc_docs's (see there)
+numpydoc_validation_checks = {"PR02"}
+# registries are instances (numpydoc would read the Registry class's constructor as theirs), and numpydoc
+# takes a first parameter named ``cls`` for a classmethod's implicit one (check_descriptor's is real)
+numpydoc_validation_exclude = {r"\.__init__$", r"\._", r"\.[A-Z_]+$", r"\.check_descriptor$"}
+
+sphinx_gallery_conf = {
+    "examples_dirs": str(ROOT / "examples"),
+    "gallery_dirs": "generated/gallery",
+    "filename_pattern": r"/plot_",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "within_subsection_order": "FileNameSortKey",
+    "matplotlib_animations": False,
+    "image_scrapers": ("matplotlib",),
+    "show_memory": False,
+    "run_stale_examples": True,
+}
+nitpicky = False
+suppress_warnings = ["autosummary.import_cycle"]

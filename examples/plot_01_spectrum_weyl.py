@@ -1,0 +1,34 @@
+"""
+Describe a shape, and its spectrum against Weyl's law
+=====================================================
+
+A shape's Laplace-Beltrami eigenvalues grow like Weyl's law, ``lambda_i ~ 4 pi i / area``. Here one
+shape of the synthetic set is described by Shape-DNA and LESI, and its cotangent spectrum (the first
+100 nonzero eigenvalues) is drawn beside Weyl's line.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import specdesc
+from specdesc.datasets import build_dataset
+
+ds = build_dataset("synthetic", n_classes=2, per_class=1)
+mesh = ds.load(ds.records()[0])
+print(mesh)
+
+shapedna = specdesc.describe(mesh, "shapedna", n_eigs=100)
+lesi = specdesc.describe(mesh, "lesi")
+print("Shape-DNA, first five:", np.round(shapedna[:5], 4))
+print("LESI (log-normalized), first five:", np.round(lesi[:5], 4))
+
+i = np.arange(1, len(shapedna) + 1)
+area = specdesc.compute_spectrum(mesh, "cotangent", k=10).area
+fig, ax = plt.subplots(figsize=(5.5, 3.8), layout="constrained")
+ax.plot(i, shapedna, "o", ms=3, label="cotangent eigenvalues")
+ax.plot(i, 4 * np.pi * i / area, "-", label=r"Weyl: $4\pi i / A$")
+ax.set_xlabel("i")
+ax.set_ylabel(r"$\lambda_i$")
+ax.set_title(f"{mesh.name}: {mesh.n_verts} vertices, area {area:.2f}")
+ax.legend()
+plt.show()
