@@ -24,11 +24,14 @@ extensions = [
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
     "numpydoc",
+    "myst_parser",  # the Markdown pages
     "sphinx_gallery.gen_gallery",
     "specdesc_docs",  # the config reference from the registries, the public-name and parameter checks
 ]
 
 templates_path = ["_templates"]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+myst_heading_anchors = 3
 exclude_patterns = ["_build", "generated/gallery/*.ipynb", "**.md5", "**.py", "**.zip"]
 html_theme = "pydata_sphinx_theme"
 html_title = f"specdesc {version}"
@@ -60,7 +63,7 @@ sphinx_gallery_conf = {
     "matplotlib_animations": False,
     "image_scrapers": ("matplotlib",),
     "show_memory": False,
-    "run_stale_examples": True,
+    "run_stale_examples": False,
 }
 nitpicky = False
 suppress_warnings = ["autosummary.import_cycle"]

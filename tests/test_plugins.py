@@ -141,12 +141,11 @@ def test_the_plugin_descriptor_passes_the_contract_check(installed):
     assert r.stdout.strip() == "['cotangent', 'umbrella'] eigen ratios True"
 
 
-def test_the_readme_shows_a_plugin_of_each_family_and_each_runs(tmp_path):
-    """The README's operator, dataset and transformation (each one module) register and run as shown."""
+def test_the_docs_show_a_plugin_of_each_family_and_each_runs(tmp_path):
+    """The documentation's operator, dataset and transformation (each one module) register and run as shown."""
     import re
 
-    readme = (ROOT / "README.md").read_text()
-    section = readme[readme.index("## Add a plugin"):readme.index("## Data")]
+    section = (ROOT / "docs" / "extending.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", section, re.S)
     modules = {m.group(1): code for code in blocks if (m := re.match(r"# (\w+)\.py\n", code))}
     assert {"my_heat_trace", "umbrella", "toy_blobs", "stretch"} <= set(modules)

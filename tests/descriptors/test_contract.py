@@ -178,13 +178,12 @@ def test_a_plugin_from_an_entry_point_passes_without_a_yaml(monkeypatch):
     check_descriptor(cls, operators=["graph"])
 
 
-def test_readme_add_a_descriptor_example_is_one_short_file_that_passes_the_check(scratch_descriptors, tmp_path,
+def test_the_documented_descriptor_example_is_one_short_file_that_passes_the_check(scratch_descriptors, tmp_path,
                                                                                   monkeypatch):
-    readme = (ROOT / "README.md").read_text()
-    section = readme[readme.index("## Add a plugin"):]
+    section = (ROOT / "docs" / "extending.md").read_text()
     code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
     body = [ln for ln in code.splitlines() if ln.strip()]
-    assert len(body) <= 20, f"the README's descriptor is {len(body)} lines"
+    assert len(body) <= 20, f"the documented descriptor is {len(body)} lines"
     name = re.search(r'@register_descriptor\("(\w+)"\)', code).group(1)
     module = re.search(r"# (\w+)\.py", code).group(1)
     (tmp_path / f"{module}.py").write_text(code)
