@@ -137,3 +137,45 @@ def report_datasets(cfg, results: dict, report: str) -> dict:
     if not datasets:
         raise SpecdescError(f"no dataset available for the {report}: " + "; ".join(results["notes"]))
     return datasets
+
+
+def picture_records(ds, per_class: bool = False) -> list:
+    """The dataset's smallest file (or each class's), a cheap stand-in for its shape of fewest
+    vertices, for the reports' pictures; generated shapes (no file) count as equal, the first wins."""
+    import os
+
+    def size(r):
+        return os.path.getsize(r.path) if r.path and os.path.isfile(r.path) else 0
+
+    best: dict = {}
+    for r in ds.records():
+        key = r.label if per_class else ""
+        if key not in best or size(r) < size(best[key]):
+            best[key] = r
+    return list(best.values())
+
+
+def transformation_pictures(base, transformations: dict, strengths: list[int], mesh_cache, rep: "Report") -> None:
+    """One shape (the smallest) clean and under every transformation at ``strengths``, as the benchmark
+    made them (same seeds, the mesh cache): a row per transformation; a transformation that refuses
+    the shape says why in its panel. ``transformations``: name -> its config (``name``, ``seed``)."""
+    from specdesc.datasets import PerturbedDataset
+
+    rec = picture_records(base)[0]
+    clean = base.load(rec)
+    panels = {}
+    for tc in transformations.values():
+        panels[f"{tc.name}: clean ({clean.n_verts:,} v)"] = (clean, None)
+        for s in strengths:
+            ds = PerturbedDataset(base, tc.name, {"strength": s}, seed=int(tc.seed), cache=mesh_cache)
+            try:
+                out = ds.load(rec)
+                panels[f"{tc.name} {s}: {out.n_verts:,} v"] = (out, None)
+            except SpecdescError as exc:
+                panels[f"{tc.name} {s}"] = (None, f"refused: {exc.fault}")
+    fig = plotting.surfaces(panels, ncols=len(strengths) + 1, size=2.2, share_rows=True,
+                            title=f"{rec.name}: every transformation at strengths {', '.join(map(str, strengths))}")
+    rep.figure(fig, "transformations.png", f"What each transformation does to {rec.name} (the dataset's smallest "
+                                           f"file), at strengths {', '.join(map(str, strengths))}, with the "
+                                           f"benchmark's seeds; each row at one scale.")
+

@@ -27,3 +27,4 @@ claims:            # the paper's claims the report weighs, and who they are abou
     transformation: noise
 distance: euclidean
 figures: true
+picture_strengths: [1, 3, 5]   # the report draws its smallest shape under every transformation at these ([] : none)

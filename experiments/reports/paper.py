@@ -29,7 +29,7 @@ from specdesc.features import align
 from specdesc.perturbations import describe_settings
 
 from ..config import cache_from_cfg, compute, plain, svm_kwargs, sweep
-from ..report import Report, diff, fmt, report_datasets
+from ..report import Report, diff, fmt, picture_records, report_datasets
 
 log = logging.getLogger(__name__)
 
@@ -57,13 +57,16 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     t0 = time.perf_counter()
     task = cfg.task
     names = list(task.descriptors)
-    descs = {n: build_descriptor(n) for n in names}  # bad parameters fail before any work
+    settings = plain(task.get("settings")) or {}  # the paper's own settings where a default moved on
+    descs = {n: build_descriptor(n, setting=settings.get(n)) for n in names}  # bad parameters fail before any work
     rep = Report(outdir)
     rep.h("Bashiri et al., *An Application of Manifold Learning in Global Shape Descriptors*: regenerated", 1)
     rep.p("Every table and figure below was computed by specdesc from the meshes (`python run.py "
           "experiment=paper`). Published values stand beside ours with the difference (ours minus paper).")
     results: dict = {"task": "paper", "table1": {}, "table2": {}, "robustness": {}, "notes": []}
     datasets = report_datasets(cfg, results, "paper report")
+    if task.get("thumbnails", True):
+        _thumbnails(datasets, rep)
     feats = {dname: compute(cfg, descs, dataset=ds) for dname, ds in datasets.items()}
     _table1(task, names, datasets, feats, rep, results)
     _figures_pca(task, names, datasets, feats, rep)
@@ -71,6 +74,22 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     _figure2(cfg, task, datasets, rep, results)
     _robustness(cfg, task, names, descs, datasets, feats, rep, results)
     return rep.finish(results, "paper report", t0)
+
+
+def _thumbnails(datasets, rep: Report) -> None:
+    """One shape of each class of each dataset (its smallest file), drawn."""
+    rep.h("The datasets")
+    for dname, ds in datasets.items():
+        recs = picture_records(ds, per_class=True)
+        panels = {}
+        for r in recs:
+            try:
+                panels[f"{r.label}: {r.name}"] = (ds.load(r), None)
+            except SpecdescError as exc:
+                panels[f"{r.label}: {r.name}"] = (None, f"unreadable: {exc.fault}")
+        rep.figure(plotting.surfaces(panels, ncols=min(len(panels), 7), size=1.7, title=dname),
+                   f"thumbnails_{dname}.png", f"{dname}: one shape of each of its {len(recs)} classes (the "
+                                                f"smallest file of the class).")
 
 
 def _published(task) -> tuple[dict, dict, dict]:

@@ -26,17 +26,30 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig
 
-from specdesc import DESCRIPTORS, build_descriptor, plotting
+from specdesc import DESCRIPTORS, build_descriptor, plotting, sample_points
 from specdesc.evaluation import METRIC_NAMES, check_distance, retrieve, retrieve_across
 
 from ..config import MESH, cloud_representation, compute, descriptor_for, represent
-from ..report import Report, fmt, refuse_single_groups, report_datasets
+from ..report import Report, fmt, picture_records, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
 
 
 def cloud_rep(task, n_points: int) -> DictConfig:
     return cloud_representation(n_points, task.method, int(task.seed), task.surface_operator)
+
+
+def _clouds_picture(task, datasets, rep: Report) -> None:
+    """The first dataset's smallest shape as a mesh and as clouds of 2,000 and 10,000 points."""
+    dname, ds = next(iter(datasets.items()))
+    rec = picture_records(ds)[0]
+    mesh = ds.load(rec)
+    panels = {f"mesh, {mesh.n_verts:,} vertices": (mesh, None)}
+    for n in (2000, 10000):
+        panels[f"{n:,} points ({task.method})"] = (sample_points(mesh, n, seed=int(task.seed), method=task.method), None)
+    rep.figure(plotting.surfaces(panels, ncols=3, size=2.8, title=f"{dname}: {rec.name}"), "clouds.png",
+               f"{rec.name} of {dname} as its mesh and as point clouds of 2,000 and 10,000 points, sampled as the "
+               f"report samples them.")
 
 
 def _timed(cfg, descs, ds):
@@ -67,6 +80,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
           f"`specdesc.sample_points`). On point clouds LESI reads the kNN graph (`graph` operator, "
           f"{_graph_defaults()}) and the cotangent descriptors read `{task.surface_operator}`, robust-laplacian's "
           f"point-cloud Laplacian (Sharp and Crane 2020). Distances: {task.distance}.")
+    if task.get("figures", True):
+        _clouds_picture(task, datasets, rep)
     mesh_feats: dict = {}
     by_key = {"mesh": MESH, **{f"{n} points": rp for n, rp in reps.items()}}
     for dname, base in datasets.items():

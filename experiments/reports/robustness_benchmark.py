@@ -35,7 +35,7 @@ from specdesc.evaluation import against_clean, check_distance, retrieve, within_
 from specdesc.perturbations import PERTURBATIONS
 
 from ..config import check_disk, compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
-from ..report import Report, fmt
+from ..report import Report, fmt, transformation_pictures
 
 log = logging.getLogger(__name__)
 
@@ -118,6 +118,10 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     _write_cells(results, outdir / "cells.csv")
     rep = Report(outdir)
     _report(cfg, task, base, rows, strengths, results, rep)
+    shown = [s for s in plain(task.get("picture_strengths") or []) if int(s) in strengths]
+    if task.figures and shown:
+        rep.h("What the transformations do")
+        transformation_pictures(base, tcfgs, [int(s) for s in shown], mesh_cache_from_cfg(cfg), rep)
     return rep.finish(results, "robustness benchmark", t0)
 
 

@@ -9,6 +9,7 @@ are laid out by matplotlib's constrained layout, so a title sits right above its
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -277,6 +278,10 @@ def _surface_axes(fig, nrows, ncols, i):
     return ax
 
 
+def _points_of(shape) -> np.ndarray:
+    return np.asarray(shape.verts if getattr(shape, "kind", "mesh") == "mesh" else shape.points)
+
+
 def _fit_view(ax, pts: np.ndarray, view) -> None:
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     mid, half = (lo + hi) / 2, (hi - lo).max() / 2 or 1.0
@@ -287,11 +292,13 @@ def _fit_view(ax, pts: np.ndarray, view) -> None:
 
 
 def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: str = "viridis",
-             view=(20, -60), size: float = 2.6, colorbar: bool = False):
+             view=(20, -60), size: float = 2.6, colorbar: bool = False, share_rows: bool = False):
     """One 3-D panel per entry ``title -> (shape, values)``: a mesh drawn as its triangles, coloured by
     ``values`` per vertex (each face the mean of its corners), or shaded grey when ``values`` is None;
     a point cloud as its points, coloured likewise. Each panel is scaled to its own shape, equal axes;
-    ``colorbar`` adds one per panel (values are not comparable across panels unless the caller says so)."""
+    ``colorbar`` adds one per panel (values are not comparable across panels unless the caller says so).
+    A panel whose shape is None shows its ``values`` as text: why that shape is missing. With
+    ``share_rows`` the panels of a row share one scale (a scaled or cut shape then looks it)."""
     plt = _plt()
     from matplotlib import colors
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -302,9 +309,21 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
     fig = plt.figure(figsize=(size * ncols + (0.6 * ncols if colorbar else 0), size * nrows + 0.5),
                      layout="constrained")
     cm = plt.get_cmap(cmap)
-    for i, (name, (shape, values)) in enumerate(panels.items()):
+    items = list(panels.items())
+    row_pts = {}
+    if share_rows:
+        for i, (_, (shape, _v)) in enumerate(items):
+            if shape is not None:
+                row_pts.setdefault(i // ncols, []).append(_points_of(shape))
+        row_pts = {r: np.vstack(p) for r, p in row_pts.items()}
+    for i, (name, (shape, values)) in enumerate(items):
         ax = _surface_axes(fig, nrows, ncols, i)
-        pts = np.asarray(getattr(shape, "verts", None) if getattr(shape, "kind", "mesh") == "mesh" else shape.points)
+        if shape is None:  # a shape that could not be made: the panel says why
+            ax.text2D(0.5, 0.5, "\n".join(textwrap.wrap(str(values), 28)), ha="center", va="center", fontsize=7,
+                      color="0.3", transform=ax.transAxes)
+            ax.set_title(name, fontsize=8)
+            continue
+        pts = _points_of(shape)
         vals = None if values is None else np.asarray(values, dtype=float)
         norm = colors.Normalize(*(np.nanpercentile(vals, [1, 99]) if vals is not None else (0, 1)))
         if getattr(shape, "kind", "mesh") == "mesh":
@@ -318,8 +337,15 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
                 fc = cm(norm(vals[shape.faces].mean(axis=1)))
             ax.add_collection3d(Poly3DCollection(tri, facecolors=fc, edgecolors="none", linewidths=0))
         else:
-            ax.scatter(*pts.T, s=1.5, c="0.35" if vals is None else cm(norm(vals)), depthshade=False)
-        _fit_view(ax, pts, view)
+            size = float(np.clip(2500.0 / len(pts), 0.05, 3.0))  # as dense-looking at 2,000 points as at 10,000
+            if vals is None:  # grey by depth along the view, so the cloud's shape reads
+                el, az = np.radians(view[0]), np.radians(view[1])
+                depth = pts @ np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+                col = plt.get_cmap("Greys")(0.35 + 0.5 * (depth - depth.min()) / (np.ptp(depth) or 1.0))
+            else:
+                col = cm(norm(vals))
+            ax.scatter(*pts.T, s=size, c=col, depthshade=False, linewidths=0)
+        _fit_view(ax, row_pts.get(i // ncols, pts), view)
         ax.set_title(name, fontsize=8)
         if colorbar and vals is not None:
             fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cm), ax=ax, shrink=0.6, pad=0.0)

@@ -54,3 +54,19 @@ def test_a_grid_title_sits_on_its_panels(tmp_path):
     title_bottom = fig._suptitle.get_window_extent().y0
     panels_top = max(ax.get_window_extent().y1 for ax in fig.axes if ax.get_visible() and ax.axison)
     assert 0 <= title_bottom - panels_top < 0.05 * fig.bbox.height
+
+
+def test_surfaces_draw_meshes_clouds_and_say_why_a_shape_is_missing(tmp_path):
+    from specdesc import sample_points
+    from specdesc.mesh.shapes import icosphere
+
+    m = icosphere(2)
+    small = m.with_verts(m.verts * 0.5)
+    fig = plotting.surfaces({"mesh": (m, m.verts[:, 2]), "half": (small, None), "cloud": (sample_points(m, 500), None),
+                             "missing": (None, "refused: no pairs to weld")}, ncols=2, share_rows=True)
+    axes = fig.axes
+    assert len(axes) == 4 and axes[3].texts[0].get_text().startswith("refused")
+    # one scale in a row: the half-size sphere sits in the same limits as the full one
+    assert axes[0].get_xlim() == axes[1].get_xlim()
+    plotting.save(fig, tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 5_000

@@ -126,6 +126,7 @@ def test_the_quick_point_cloud_report_end_to_end(tmp_path):
                    "LESI's kNN graph", "The paper's claim"):
         assert needle in text
     assert (tmp_path / "out" / "figures" / "ft_points_synthetic.png").is_file()
+    assert (tmp_path / "out" / "figures" / "clouds.png").stat().st_size > 10_000 and "figures/clouds.png" in text
     r = res["datasets"]["synthetic"]["retrieval"]
     assert set(r["lesi"]) == {"mesh", "300 points", "600 points"} and r["gps"]["300 points"]["operator"] == "robust"
     assert set(res["knn_sweep"]) == {"n_neighbors=6, t_rule=dmax", "n_neighbors=6, t_rule=median"}

@@ -39,7 +39,8 @@ def test_paper_report_on_synthetic(tmp_path):
     res = run(cfg, tmp_path)
     report = (tmp_path / "report.md").read_text()
     for fig in ("fig2_scale", "fig_pca_synthetic", "fig5_pca_noise", "fig6_pca_scale", "fig7_pca_downsample",
-                "fig8_distances_noise", "fig9_distances_scale", "fig10_distances_downsample", "fig11_confusion"):
+                "fig8_distances_noise", "fig9_distances_scale", "fig10_distances_downsample", "fig11_confusion",
+                "thumbnails_synthetic"):
         assert (tmp_path / "figures" / f"{fig}.png").stat().st_size > 10_000
         assert f"figures/{fig}.png" in report
     assert "Table 1" in report and "Table 2" in report and "95.69%" in report  # the paper's LESI accuracy beside

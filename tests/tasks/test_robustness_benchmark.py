@@ -61,6 +61,8 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
     assert set(res["cells"]) == {names.get(x, x) for x in t}
     for x in res["cells"]:
         assert (tmp_path / "out" / "figures" / f"map_{x}.png").is_file()
+    assert (tmp_path / "out" / "figures" / "transformations.png").stat().st_size > 20_000  # every one, drawn
+    assert "What the transformations do" in text
     assert set(res["cells"]["sampling"]) >= {"LESI d=66", "LESI d=100"}
     assert "LESI d=66" not in res["cells"]["holes"]
     assert set(res["cells"]["holes"]["LESI"]) == {1, 5}
