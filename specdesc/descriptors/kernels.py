@@ -10,6 +10,8 @@ is 1 on any shape of any size.
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from ..errors import SpecdescError
@@ -28,10 +30,23 @@ def scale_free_eigenvalues(spectrum, n: int) -> np.ndarray:
     return lam.copy()
 
 
+#: spectrum -> {n: its scale-free squares}: the signatures of one shape (a tuning grid holds dozens) share them
+_SQUARES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def scale_free_squares(spectrum, n: int) -> np.ndarray:
-    """(n_verts, n) squared eigenvectors ``phi_i(x)^2 * M`` of the first ``n`` nonzero eigenpairs."""
-    phi = spectrum.nonzero_vectors(n)
-    return phi**2 * float(np.sum(spectrum.mass))
+    """(n_verts, n) squared eigenvectors ``phi_i(x)^2 * M`` of the first ``n`` nonzero eigenpairs (read-only:
+    computed once per spectrum and count, for every signature of the shape)."""
+    try:
+        memo = _SQUARES.setdefault(spectrum, {})
+    except TypeError:  # not weakly referenceable: computed each time
+        memo = {}
+    if n not in memo:
+        phi = spectrum.nonzero_vectors(n)
+        sq = phi**2 * float(np.sum(spectrum.mass))
+        sq.setflags(write=False)
+        memo[n] = sq
+    return memo[n]
 
 
 def log_of(values: np.ndarray) -> np.ndarray:
