@@ -197,3 +197,25 @@ def test_numeric_ranges_are_refused_before_any_work():
                         ({"n_neighbors": 0}, "n_neighbors must be an integer >= 1")):
         with pytest.raises(SpecdescError, match=msg):
             specdesc.build_descriptor("lesi", operator_params=params)
+
+
+def test_a_named_setting_builds_its_parameters_and_an_unknown_one_is_named(scratch_descriptors):
+    from specdesc import Descriptor, SpecdescError, build_descriptor, register_descriptor
+    from specdesc.descriptors import setting_params
+
+    @register_descriptor("with_settings")
+    class WithSettings(Descriptor):
+        named_settings = {"old": {"n_eigs": 12, "scale": 2.0}}
+        scale: float = 1.0
+
+        def compute(self, spectrum):
+            return self.scale * spectrum.nonzero(self.n_eigs)
+
+    d = build_descriptor("with_settings", setting="old")
+    assert (d.n_eigs, d.scale) == (12, 2.0)
+    assert build_descriptor("with_settings", setting="old", n_eigs=5).n_eigs == 5  # given parameters win
+    assert setting_params("with_settings", "old") == {"n_eigs": 12, "scale": 2.0}
+    with pytest.raises(SpecdescError, match="has no setting 'new'; its named settings: old"):
+        build_descriptor("with_settings", setting="new")
+    with pytest.raises(SpecdescError, match="not both"):
+        build_descriptor(d, setting="old")
