@@ -21,7 +21,7 @@ transfer:                       # (chosen on, reported on)
   - [synthetic, tosca]
   - [synthetic, shrec07]
 default_from: [tosca, shrec07]  # a default changes where the choices on these two agree
-nested_cv: true
+nested_cv: true                 # true, false, or the datasets to run it on: [tosca]
 inner_splits: 3                 # the inner cross-validation that chooses the setting and C
 C_grid: [1.0, 0.1, 10.0]        # the first is the untuned C, which ties keep
 figures: true

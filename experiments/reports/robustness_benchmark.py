@@ -46,9 +46,11 @@ SIZE_GAIN = 0.01
 def rows_of(task) -> dict[str, dict]:
     """label -> {"name", "params", "only"}: the task's descriptors (null: every registered one) and its variants."""
     names = list(task.descriptors) if task.get("descriptors") is not None else DESCRIPTORS.names()
-    rows = {DESCRIPTORS.label(n): {"name": n, "params": {}, "only": None} for n in names}
+    settings = plain(task.get("settings")) or {}  # a descriptor's named setting here (the paper's)
+    rows = {DESCRIPTORS.label(n): {"name": n, "params": {}, "only": None, "setting": settings.get(n)} for n in names}
     for label, v in (plain(task.get("variants")) or {}).items():
-        rows[label] = {"name": v["name"], "params": dict(v.get("params") or {}), "only": v.get("only")}
+        rows[label] = {"name": v["name"], "params": dict(v.get("params") or {}), "only": v.get("only"),
+                       "setting": v.get("setting", settings.get(v["name"]))}
     return rows
 
 
@@ -62,7 +64,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         raise SpecdescError("the robustness benchmark transforms meshes: leave representation=mesh")
     check_distance(task.distance)
     rows = rows_of(task)
-    descs = {label: build_descriptor(r["name"], **r["params"]) for label, r in rows.items()}  # bad ones fail here
+    descs = {label: build_descriptor(r["name"], setting=r["setting"], **r["params"])  # bad ones fail here
+             for label, r in rows.items()}
     for label, d in descs.items():
         d.request()
         check_distance(task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
@@ -352,8 +355,8 @@ def _output_size(results, rows, strengths, rep: Report, *, descriptor: str, tran
     """The paper: LESI's loss under downsampling "could also be improved by increasing the size of the
     output vector": ``descriptor``'s rows that differ in ``n_eigs`` only, under ``transformation``."""
     cells = results["cells"].get(transformation)
-    sized = {label: int(r["params"].get("n_eigs", DESCRIPTORS.get(descriptor)().n_eigs)) for label, r in rows.items()
-             if r["name"] == descriptor and set(r["params"]) <= {"n_eigs"}}
+    sized = {label: int(build_descriptor(r["name"], setting=r["setting"], **r["params"]).n_eigs)
+             for label, r in rows.items() if r["name"] == descriptor and set(r["params"]) <= {"n_eigs"}}
     if not cells or len(sized) < 2:
         return
     name = DESCRIPTORS.label(descriptor)

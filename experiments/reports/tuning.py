@@ -89,8 +89,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     for dname in datasets:
         _scores_section(rep, dname, names, grids, scores, chosen, pairs, results)
     _chosen_section(rep, names, grids, chosen, datasets)
-    if task.nested_cv:
-        for dname, ds in datasets.items():
+    cv_on = task.nested_cv  # true, false, or the datasets to run it on
+    for dname, ds in datasets.items():
+        if cv_on is True or (not isinstance(cv_on, bool) and cv_on is not None and dname in list(cv_on)):
             _svm_section(cfg, rep, dname, ds, names, grids, scores, feats_by[dname], results)
     if task.figures:
         _sensitivity(rep, names, grids, scores, metric)

@@ -18,7 +18,12 @@ class ShapeDNANormalized(Descriptor):
 
     Parameters
     ----------
-    n_eigs : int, default 33
+    n_eigs : int, default 10
+        Chosen by ``experiment=tuning`` (2026-12-20), where both transfer directions agree: mAP by
+        n_eigs in {10, 20, 33, 50, 100} picks 10 on TOSCA and on SHREC'07 (TOSCA mAP / FT 0.767 /
+        0.677 at 33 -> 0.844 / 0.777; SHREC'07 0.357 / 0.324 -> 0.455 / 0.424): the higher
+        eigenvalues over the first vary more within a class than between classes. The paper's 33 is
+        the named setting ``"paper"`` (``experiment=paper`` and the robustness benchmark use it).
     operator : str, default "cotangent"
     operator_params : dict, optional
 
@@ -33,7 +38,9 @@ class ShapeDNANormalized(Descriptor):
     #: the tuning grid (specdesc.evaluation.tuning)
     search_space = {"n_eigs": [10, 20, 33, 50, 100], "distance": ["euclidean", "wesd"]}
 
-    n_eigs: int = 33
+    named_settings = {"paper": {"n_eigs": 33}}  # Bashiri et al.'s, the default before the tuning
+
+    n_eigs: int = 10
 
     def values_are_eigenvalues(self) -> bool:
         return True

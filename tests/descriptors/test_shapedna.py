@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+
+from specdesc import build_descriptor
 from scipy.sparse.linalg import eigsh
 
 import specdesc
@@ -56,6 +58,8 @@ def test_normalizations_by_hand():
 def test_normalized_variant_equals_first_normalization():
     m = blob(3, seed=33)
     np.testing.assert_allclose(describe(m, "shapedna_normalized", cache=False),
+                               describe(m, "shapedna", normalize="first", n_eigs=10, cache=False), rtol=1e-12)
+    np.testing.assert_allclose(describe(m, build_descriptor("shapedna_normalized", setting="paper"), cache=False),
                                describe(m, "shapedna", normalize="first", cache=False), rtol=1e-12)
 
 

@@ -52,7 +52,8 @@ def test_every_option_composes(group, option, tmp_path):
         extra.append("task=robustness")
     cfg = cfg_with([f"{group}={option}"] + extra)
     if group == "experiment":  # presets write into the global config
-        assert cfg.task.name == option.removesuffix("_quick")
+        preset = option.removesuffix("_quick")
+        assert cfg.task.name == {"tuning": "tune"}.get(preset, preset)  # experiment=tuning runs task=tune
     else:
         assert cfg[group] is not None
     if group == "descriptor":
@@ -79,7 +80,10 @@ def test_retrieval_end_to_end(tmp_path):
     assert saved["ci"]["NN"][0] <= saved["NN"] <= saved["ci"]["NN"][1]  # bootstrap 95% interval over the queries
     prov = saved["provenance"]  # where the numbers came from
     assert prov["specdesc"]["version"] and {"numpy", "scipy", "libigl", "pymeshlab", "cholespy"} <= set(prov["packages"])
-    assert sum(v for k, v in prov["solves"].items() if k in ("dense", "block", "arpack", "cache")) >= 12
+    # where each of the 12 came from: a solve, the spectrum cache, or the feature cache (a docs build before the
+    # tests fills it with these very shapes)
+    assert sum(v for k, v in prov["solves"].items() if k in ("dense", "block-lanczos", "arpack", "cache", "features")) >= 12, \
+        prov["solves"]
     assert any(b["user_api"] == "blas" for b in prov["blas"])
     for f in ("features.npz", "pca.png", "distances.png", "config.yaml"):
         assert (tmp_path / f).stat().st_size > 0
@@ -305,3 +309,13 @@ def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
         os.killpg(p.pid, signal.SIGINT)
         _, err = p.communicate(timeout=120)
         assert p.returncode == 130 and "Traceback" not in err and "specdesc: interrupted" in err, err[-2000:]
+
+
+def test_a_named_setting_is_chosen_on_the_command_line():
+    from experiments.config import descriptor_from_cfg
+
+    cfg = cfg_with(["descriptor=shapedna_normalized", "descriptor.setting=paper"])
+    assert descriptor_from_cfg(cfg.descriptor).n_eigs == 33  # the paper's, where the default is now 10
+    cfg = cfg_with(["descriptor=shapedna_normalized", "descriptor.setting=paper", "descriptor.params.n_eigs=20"])
+    assert descriptor_from_cfg(cfg.descriptor).n_eigs == 20  # a parameter set away from the default wins
+    assert descriptor_from_cfg(cfg_with(["descriptor=shapedna_normalized"]).descriptor).n_eigs == 10
