@@ -31,4 +31,4 @@ for name in names:
             print(f"{name} at strength {s} refuses {mesh.name}: {exc.fault}")
             continue
         panels[f"{name} {s}: {out.n_verts:,} vertices"] = (out, None)
-    plotting.surfaces(panels, ncols=4, title=f"{name}: {PERTURBATIONS.meta(name).get('strengths', '')}"[:110])
+    plotting.surfaces(panels, ncols=4, share_rows=True, title=f"{name}: {PERTURBATIONS.meta(name).get('strengths', '')}"[:110])
