@@ -355,7 +355,7 @@ def _output_size(results, rows, strengths, rep: Report, *, descriptor: str, tran
     """The paper: LESI's loss under downsampling "could also be improved by increasing the size of the
     output vector": ``descriptor``'s rows that differ in ``n_eigs`` only, under ``transformation``."""
     cells = results["cells"].get(transformation)
-    sized = {label: int(build_descriptor(r["name"], setting=r["setting"], **r["params"]).n_eigs)
+    sized = {label: int(build_descriptor(r["name"], setting=r.get("setting"), **r["params"]).n_eigs)
              for label, r in rows.items() if r["name"] == descriptor and set(r["params"]) <= {"n_eigs"}}
     if not cells or len(sized) < 2:
         return

@@ -97,7 +97,7 @@ class Descriptor:
     #: the tuning grid: axis -> values (:mod:`specdesc.evaluation.tuning`). An axis is a parameter, several
     #: joined by ``+`` that move together (values are tuples), ``operator_params.NAME`` or ``distance``
     search_space: ClassVar[dict[str, list]] = {}
-    #: named parameter sets (``build_descriptor("hks", setting="sun2009")``): a default that the evidence
+    #: named parameter sets (``build_descriptor("shapedna_normalized", setting="paper")``): a default that the evidence
     #: replaced stays reachable under a name
     named_settings: ClassVar[dict[str, dict[str, Any]]] = {}
 

@@ -301,6 +301,7 @@ def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
 
     for delay in (2.5, 6.0):
         p = subprocess.Popen([sys.executable, "run.py", "compute.cache=false", "compute.n_jobs=2",
+                              "dataset.params.per_class=60",  # long enough to be interrupted at 6 s
                               f"paths.output={tmp_path}"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True, start_new_session=True)
         time.sleep(delay)
@@ -308,6 +309,8 @@ def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
             pytest.skip("the run ended before it could be interrupted")
         os.killpg(p.pid, signal.SIGINT)
         _, err = p.communicate(timeout=120)
+        if p.returncode == 0 and "interrupted" not in err:
+            continue  # it ended between the poll and the signal: nothing was interrupted
         assert p.returncode == 130 and "Traceback" not in err and "specdesc: interrupted" in err, err[-2000:]
 
 
