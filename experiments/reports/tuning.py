@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from omegaconf import DictConfig
+from omegaconf import DictConfig, ListConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import check_folds, corrected_resampled_t, holm
@@ -74,8 +74,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
           + (", ".join(f"{a} -> {b}" for a, b in pairs) or "(no pair of datasets loaded)")
           + "; the oracle (the best setting on the reported dataset itself) is an upper bound, not a result.")
     scores, feats_by = {}, {}
+    items = {s.features: s.build() for n in names for s in grids[n]}  # one descriptor per feature set
     for dname, ds in datasets.items():
-        items = {s.features: s.build() for n in names for s in grids[n]}
         t1 = time.perf_counter()
         feats = compute(cfg, items, dataset=ds, allow_empty=True)
         feats_by[dname] = feats
@@ -91,7 +91,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     _chosen_section(rep, names, grids, chosen, datasets)
     cv_on = task.nested_cv  # true, false, or the datasets to run it on
     for dname, ds in datasets.items():
-        if cv_on is True or (not isinstance(cv_on, bool) and cv_on is not None and dname in list(cv_on)):
+        if cv_on is True or (isinstance(cv_on, ListConfig) and dname in cv_on):
             _svm_section(cfg, rep, dname, ds, names, grids, scores, feats_by[dname], results)
     if task.figures:
         _sensitivity(rep, names, grids, scores, metric)
@@ -101,18 +101,23 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     return rep.finish(results, "tuning report", t0)
 
 
-def _score(fs, distance: str) -> dict | None:
+def _score(fs, distance: str) -> dict:
     if fs.n_shapes < 2:
         return {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
     return {**score(fs, distance), "n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
 
 
-def _choose(scs: list, metric: str) -> int | None:
-    """The best setting among those that fail on the fewest shapes (a setting that leaves shapes out
-    is not compared with one scored on all of them); None when none has a score."""
+def _fewest_failed(scs: list) -> list[bool]:
+    """Which settings fail on the fewest shapes: the only ones compared (a setting that leaves shapes
+    out is not compared with one scored on all of them)."""
     fewest = min(s["n_failed"] for s in scs)
+    return [s["n_failed"] == fewest for s in scs]
+
+
+def _choose(scs: list, metric: str) -> int | None:
+    """The best setting among those that fail on the fewest shapes; None when none has a score."""
     try:
-        return choose([s if s["n_failed"] == fewest else None for s in scs], metric)
+        return choose([s if ok else None for s, ok in zip(scs, _fewest_failed(scs))], metric)
     except SpecdescError:
         return None
 
@@ -190,8 +195,7 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
     t1 = time.perf_counter()
     per = {}
     for n in names:  # the settings that fail on the fewest shapes, one matrix per feature set
-        fewest = min(s["n_failed"] for s in scores[dname][n])
-        keys = list(dict.fromkeys(s.features for s, sc in zip(grids[n], scores[dname][n]) if sc["n_failed"] == fewest))
+        keys = list(dict.fromkeys(s.features for s, ok in zip(grids[n], _fewest_failed(scores[dname][n])) if ok))
         per[n] = [k for k in keys if feats[k].n_shapes > 0]
     sets = [feats[k] for n in names for k in per[n]]
     if not sets:

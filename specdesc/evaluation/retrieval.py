@@ -49,12 +49,13 @@ METRIC_NAMES = ("NN", "FT", "ST", "E", "DCG")
 RECALL_LEVELS = tuple(np.round(np.arange(1, 11) / 10, 1))
 
 
-def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, float]:
+def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32, ci: bool = True) -> dict[str, float]:
     """NN, FT, ST, E, DCG and mAP of a distance matrix ``D`` (n, n) and class ``labels`` (n,).
 
     Returns a dict with those keys plus ``n_queries`` (queries averaged over), ``pr`` (the mean
-    interpolated precision at :data:`RECALL_LEVELS`) and ``per_class`` (class -> NN, FT and the
-    number of queries of that class).
+    interpolated precision at :data:`RECALL_LEVELS`), ``per_class`` (class -> NN, FT and the
+    number of queries of that class) and, with ``ci``, ``ci`` (the bootstrap intervals; a caller
+    that scores hundreds of settings and reports none of them leaves them out).
     """
     D = np.asarray(D, dtype=np.float64)
     labels = np.asarray(labels)
@@ -82,7 +83,7 @@ def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32) -> dict[str, 
         order = others[np.argsort(D[q, others], kind="stable")]
         _score((lab[order] == lab[q]).astype(np.float64), r, m_e, per)
         per["_class"].append(labels[q])
-    out = _averages(per)
+    out = _averages(per, ci=ci)
     out["n_classes"] = int(len(sizes))
     if warn:
         out["warnings"] = warn
@@ -158,12 +159,13 @@ def _score(rel: np.ndarray, r: int, m_e: int, per: dict) -> None:
     per["pr"].append(best[np.minimum(at, len(rel) - 1)])
 
 
-def _averages(per: dict) -> dict:
+def _averages(per: dict, ci: bool = True) -> dict:
     if not per["NN"]:
         raise SpecdescError("every class has a single shape: nothing to retrieve")
     out = {k: float(np.mean(per[k])) for k in (*METRIC_NAMES, "mAP")}
     out["n_queries"] = len(per["NN"])
-    out["ci"] = {k: bootstrap_ci(per[k]) for k in (*METRIC_NAMES, "mAP")}
+    if ci:
+        out["ci"] = {k: bootstrap_ci(per[k]) for k in (*METRIC_NAMES, "mAP")}
     out["pr"] = [float(x) for x in np.mean(per["pr"], axis=0)]
     cls = np.asarray(per["_class"])
     out["per_class"] = {str(c): {"NN": float(np.mean(np.asarray(per["NN"])[cls == c])),

@@ -223,11 +223,13 @@ def grid(descriptor, space: Mapping[str, Any] | None = None, *, override: Mappin
 
 
 def score(fs, distance: str = "euclidean") -> dict[str, float]:
-    """The retrieval scores (:data:`SCORES`) of a FeatureSet under ``distance`` (each shape a query)."""
-    from .retrieval import retrieve
+    """The retrieval scores (:data:`SCORES`) of a FeatureSet under ``distance`` (each shape a query;
+    no bootstrap intervals: a grid's hundreds of scores report none)."""
+    from .distances import pairwise_distances
+    from .retrieval import retrieval_metrics
 
-    entry, _ = retrieve(fs, distance)
-    return {k: float(entry[k]) for k in SCORES if k in entry}
+    m = retrieval_metrics(pairwise_distances(fs.X, distance), fs.labels, ci=False)
+    return {k: float(m[k]) for k in SCORES if k in m}
 
 
 def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") -> int:
