@@ -337,14 +337,14 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
                 fc = cm(norm(vals[shape.faces].mean(axis=1)))
             ax.add_collection3d(Poly3DCollection(tri, facecolors=fc, edgecolors="none", linewidths=0))
         else:
-            size = float(np.clip(2500.0 / len(pts), 0.05, 3.0))  # as dense-looking at 2,000 points as at 10,000
+            dot = float(np.clip(2500.0 / len(pts), 0.05, 3.0))  # as dense-looking at 2,000 points as at 10,000
             if vals is None:  # grey by depth along the view, so the cloud's shape reads
                 el, az = np.radians(view[0]), np.radians(view[1])
                 depth = pts @ np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
                 col = plt.get_cmap("Greys")(0.35 + 0.5 * (depth - depth.min()) / (np.ptp(depth) or 1.0))
             else:
                 col = cm(norm(vals))
-            ax.scatter(*pts.T, s=size, c=col, depthshade=False, linewidths=0)
+            ax.scatter(*pts.T, s=dot, c=col, depthshade=False, linewidths=0)
         _fit_view(ax, row_pts.get(i // ncols, pts), view)
         ax.set_title(name, fontsize=8)
         if colorbar and vals is not None:
