@@ -16,6 +16,18 @@ from specdesc.evaluation import METRIC_NAMES
 RESULTS = "results.json"
 
 
+def capped_note(capped: dict[str, tuple[int, int]]) -> str:
+    """A sentence naming the SVM evaluations some of whose fits stopped at libsvm's iteration cap
+    (label -> (capped fits, fits)); empty when none did."""
+    from specdesc.evaluation.classification import MAX_ITER
+
+    hit = [f"{k} {c}/{n}" for k, (c, n) in capped.items() if c]
+    if not hit:
+        return ""
+    return (f"Some SVM fits stopped at libsvm's iteration cap ({MAX_ITER:,} per class pair) before its tolerance: "
+            + ", ".join(hit) + " (fits capped / fits).")
+
+
 def markdown_table(cols: list[str], rows: list[list[str]]) -> str:
     """A Markdown table: the header, the rule, one line per row (the one formatter of every report
     and of ``experiments.collect``)."""

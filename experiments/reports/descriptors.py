@@ -27,7 +27,7 @@ from specdesc.features import align
 from specdesc.pipeline import compute_features
 
 from ..config import MESH, compute, descriptor_for, plain, svm_kwargs
-from ..report import Report, fmt, refuse_single_groups, report_datasets
+from ..report import Report, capped_note, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
 
@@ -100,14 +100,15 @@ def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
         rep.p(f"No SVM table for {dname}: {exc}")
         return
     fsets = dict(zip(names, align(*(feats[n] for n in names))))  # the same shapes in every row
-    rows, tests = [], {}
+    rows, tests, capped = [], {}, {}
     for n in names:
         cv = classify(fsets[n], **svm_kwargs(task))
+        capped[_label(n)] = (cv["n_capped"], len(cv["fold_accuracies"]))
         tt = compare(fsets[ref], fsets[n], **svm_kwargs(task)) if n != ref else None
         if tt is not None:
             tests[n] = tt
         res["svm"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
-                         f"ttest_vs_{ref}": tt}
+                         f"ttest_vs_{ref}": tt, "n_capped": cv["n_capped"]}
         rows.append([_label(n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
                      "" if tt is None else f"{tt['p']:.3g}", ""])
     adjusted = dict(zip(tests, holm([tt["p"] for tt in tests.values()])))
@@ -118,7 +119,7 @@ def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
     rep.h(f"{dname}: linear-SVM classification", 3)
     rep.p(f"{fsets[names[0]].n_shapes} shapes held by every descriptor. p: corrected resampled t-test (Nadeau and "
           f"Bengio 2003) against {_label(ref)} on the same {task.n_repeats} x {task.n_splits} folds; Holm: adjusted "
-          f"for the {len(tests)} comparisons.")
+          f"for the {len(tests)} comparisons." + (" " + capped_note(capped)).rstrip())
     rep.table(["descriptor", "accuracy", f"p vs {_label(ref)}", "p (Holm)"], rows)
     res["best_svm"] = max(res["svm"], key=lambda n: res["svm"][n]["accuracy_mean"])
 

@@ -29,7 +29,7 @@ from specdesc.features import align
 from specdesc.perturbations import describe_settings
 
 from ..config import cache_from_cfg, compute, plain, svm_kwargs, sweep
-from ..report import Report, diff, fmt, picture_records, report_datasets
+from ..report import Report, capped_note, diff, fmt, picture_records, report_datasets
 
 log = logging.getLogger(__name__)
 
@@ -155,7 +155,7 @@ def _table2(task, names, feats, rep: Report, results) -> None:
     ref_name = task.reference if task.get("reference") in names else names[0]
     ref_label = DESCRIPTORS.label(ref_name)
     svm = svm_kwargs(task)
-    rows, ref_cv, tests = [], None, {}
+    rows, ref_cv, tests, capped = [], None, {}, {}
     same = svm_ds == "mcgill"  # the published values are McGill's: a difference means something only there
     for n in names:
         cv = classify(fsets[n], **svm)
@@ -165,8 +165,9 @@ def _table2(task, names, feats, rep: Report, results) -> None:
         if tt is not None:
             tests[n] = tt
         paper = table2.get(n)
+        capped[DESCRIPTORS.label(n)] = (cv["n_capped"], len(cv["fold_accuracies"]))
         results["table2"][n] = {"accuracy_mean": cv["accuracy_mean"], "accuracy_std": cv["accuracy_std"],
-                                "paper_mcgill": paper, f"ttest_vs_{ref_name}": tt}
+                                "paper_mcgill": paper, f"ttest_vs_{ref_name}": tt, "n_capped": cv["n_capped"]}
         rows.append([DESCRIPTORS.label(n), f"{100 * cv['accuracy_mean']:.2f}% +- {100 * cv['accuracy_std']:.2f}",
                      f"{paper:.2f}%" if paper is not None else "",
                      *([f"{100 * cv['accuracy_mean'] - paper:+.2f}" if paper is not None else ""] if same else []),
@@ -185,7 +186,7 @@ def _table2(task, names, feats, rep: Report, results) -> None:
           f"descriptor on the same {task.n_repeats} x {task.n_splits} folds, whose overlapping training sets the "
           f"plain paired t-test ignores; *Holm*: adjusted for the {len(tests)} comparisons (Holm 1979)."
           + ("" if same else " The paper's accuracies are McGill's, another dataset than this one: they are "
-                             "shown for reference, with no difference column."))
+                             "shown for reference, with no difference column.") + (" " + capped_note(capped)).rstrip())
     rep.table(["descriptor", "accuracy (ours)", "accuracy (paper, McGill)" if same else
                "accuracy (paper, on McGill: another dataset)", *(["diff (points)"] if same else []),
                f"p vs {ref_label}", "p (Holm)"], rows)

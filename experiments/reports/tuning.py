@@ -29,6 +29,7 @@ from omegaconf import DictConfig, ListConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import check_folds, corrected_resampled_t, holm
+from specdesc.evaluation.classification import MAX_ITER
 from specdesc.evaluation.tuning import SCORES, choose, format_value, grid, nested_cv, profile, same_value, score
 from specdesc.features import align
 
@@ -97,7 +98,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         _sensitivity(rep, names, grids, scores, metric)
     _winners(rep, names, pairs, results)
     _defaults(rep, names, grids, scores, chosen, [d for d in (plain(task.default_from) or []) if d in datasets],
-              results)
+              results, metric)
     return rep.finish(results, "tuning report", t0)
 
 
@@ -229,7 +230,8 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
         rows.append([_label(n), f"{100 * o['accuracy_mean']:.2f}% +- {100 * o['accuracy_std']:.2f}",
                      _p(tt, "p"), _p(tt, "p_holm"),
                      f"{picks.count(top)}/{len(picks)}: {_short(top)}",
-                     ", ".join(f"{c:g} x{Cs_used.count(c)}" for c in sorted(set(Cs_used)))])
+                     ", ".join(f"{c:g} x{Cs_used.count(c)}" for c in sorted(set(Cs_used))),
+                     f"{o['n_capped']}/{o['n_fits']}"])
     res = results["datasets"][dname]
     res["nested_cv"] = {n: {**out[n], f"ttest_vs_{best}": tests.get(n)} for n in names}
     res["best_nested_cv"] = best
@@ -239,9 +241,11 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
           f"folds; inside each training fold, a {task.inner_splits}-fold cross-validation chooses the setting and C "
           f"(of {', '.join(f'{c:g}' for c in Cs)}); only the outer accuracy is reported. p: corrected resampled t-test "
           f"against {_label(best)}, the best, on the same outer folds; Holm-adjusted over {len(tests)} comparisons. "
+          f"Capped: the SVM fits (inner and outer) that stopped at libsvm's iteration cap ({MAX_ITER:,} per class "
+          f"pair; unbounded, it can cycle forever on a degenerate pair) before its tolerance. "
           f"{res['nested_cv_time_s']:.0f} s.")
-    rep.table(["descriptor", "outer accuracy", f"p vs {_label(best)}", "p (Holm)", "setting chosen most", "C chosen"],
-              rows)
+    rep.table(["descriptor", "outer accuracy", f"p vs {_label(best)}", "p (Holm)", "setting chosen most", "C chosen",
+               "capped"], rows)
 
 
 def _p(tt: dict | None, key: str) -> str:
@@ -286,14 +290,16 @@ def _winners(rep, names, pairs, results) -> None:
     rep.p("\n".join(lines) or "No pair of datasets was loaded.")
 
 
-def _defaults(rep, names, grids, scores, chosen, sources, results) -> None:
+def _defaults(rep, names, grids, scores, chosen, sources, results, metric: str = "mAP") -> None:
     rep.h("Defaults on the evidence")
     if len(sources) < 2:
         rep.p("Needs two datasets in `task.default_from` that loaded; no verdict.")
         return
     a, b = sources[:2]
-    rep.p(f"A setting becomes the proposed default where the choices on {a} and on {b} (the two transfer directions) "
-          f"are the same setting and it is not the default. Scores: {a} and {b} mAP / FT, default -> that setting.")
+    rep.p(f"A setting becomes the proposed default where the two transfer directions agree: the choices on {a} and on "
+          f"{b} are the same setting, other than the default; or, where they differ, the axes on which both left the "
+          f"default for the same value, moved alone, beat the default by {metric} on both {a} and {b}. Scores: {a} "
+          f"and {b} mAP / FT, default -> that setting.")
     rows, out = [], {}
     for n in names:
         ia, ib = chosen[n][a], chosen[n][b]
@@ -305,7 +311,13 @@ def _defaults(rep, names, grids, scores, chosen, sources, results) -> None:
             verdict, new = "keep (both chose the default)", None
         else:
             agree = _agreeing_axes(grids[n], ia, ib)
-            verdict, new = "keep (the directions differ" + (f"; they agree on {agree}" if agree else "") + ")", None
+            j = _moved(grids[n], ia, ib) if agree else None
+            if j is not None and all(_beats(scores[d][n][j], scores[d][n][0], metric) for d in (a, b)):
+                verdict, new = f"change: {agree} (the axes both directions moved alike)", j
+            else:
+                why = "" if not agree else (f"; they agree on {agree}, which alone " + (
+                    "is not in the grid" if j is None else f"does not beat the default on both by {metric}"))
+                verdict, new = f"keep (the directions differ{why})", None
         cells = []
         for d in (a, b):
             s0 = scores[d][n][0]
@@ -317,6 +329,22 @@ def _defaults(rep, names, grids, scores, chosen, sources, results) -> None:
         out[n] = {"verdict": verdict, "setting": grids[n][new].label if new is not None else None}
     results["defaults"] = out
     rep.table(["descriptor", f"chosen on {a}", f"chosen on {b}", "verdict", f"{a} mAP / FT", f"{b} mAP / FT"], rows)
+
+
+def _beats(s: dict, base: dict, metric: str) -> bool:
+    x, y = s.get(metric), base.get(metric)
+    return x is not None and y is not None and s.get("n_failed", 0) <= base.get("n_failed", 0) and x > y
+
+
+def _moved(settings, i: int, j: int) -> int | None:
+    """The index of the setting that is the default with only the axes that settings i and j both moved
+    to the same value moved (None: not in the grid)."""
+    base, si, sj = dict(settings[0].values), dict(settings[i].values), dict(settings[j].values)
+    want = {a: (si[a] if same_value(si[a], sj[a]) else v) for a, v in base.items()}
+    for k, s in enumerate(settings):
+        if all(same_value(v, want[a]) for a, v in s.values):
+            return k
+    return None
 
 
 def _agreeing_axes(settings, i: int, j: int) -> str:

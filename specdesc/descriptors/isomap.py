@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, dijkstra
@@ -34,17 +36,37 @@ def farthest_point_geodesics(G: sp.csr_matrix, x: np.ndarray, m: int) -> tuple[n
     The start is the vertex farthest (in space) from the centroid, so that the landmarks do not
     depend on the numbering or placement of the shape; each next landmark is the vertex farthest
     from those chosen. One Dijkstra run per landmark (``scipy.sparse.csgraph``)."""
-    start = int(np.argmax(np.einsum("ij,ij->i", x - x.mean(axis=0), x - x.mean(axis=0))))
-    rows = np.empty((m, G.shape[0]))
-    chosen = np.empty(m, dtype=np.int64)
-    nearest = np.full(G.shape[0], np.inf)
-    nxt = start
-    for i in range(m):
-        chosen[i] = nxt
-        rows[i] = dijkstra(G, directed=False, indices=nxt)
-        nearest = np.minimum(nearest, rows[i])
-        nxt = int(np.argmax(nearest))
-    return chosen, rows
+    return _Sampler(G, x).take(m)
+
+
+class _Sampler:
+    """Geodesic farthest-point sampling that can be resumed: the first ``m`` landmarks of a longer
+    sampling are the sampling of ``m`` (each step is determined by the ones before), so the settings
+    of one shape with 50, 100 and 200 landmarks share 200 Dijkstra runs instead of 350."""
+
+    def __init__(self, G: sp.csr_matrix, x: np.ndarray):
+        self.G = G
+        self.x = x
+        self.nearest = np.full(G.shape[0], np.inf)
+        self.chosen: list[int] = []
+        self.rows: list[np.ndarray] = []
+        c = x - x.mean(axis=0)
+        self.next = int(np.argmax(np.einsum("ij,ij->i", c, c)))
+
+    def take(self, m: int) -> tuple[np.ndarray, np.ndarray]:
+        while len(self.chosen) < m:
+            row = dijkstra(self.G, directed=False, indices=self.next)
+            self.chosen.append(self.next)
+            self.rows.append(row)
+            self.nearest = np.minimum(self.nearest, row)
+            self.next = int(np.argmax(self.nearest))
+        return np.asarray(self.chosen[:m], dtype=np.int64), np.vstack(self.rows[:m])
+
+
+#: id(shape) -> {n_neighbors: its sampler}, while the shape lives: the Isomap settings of one shape (a
+#: tuning grid holds several landmark counts) extend one sampling. Keyed by id with a finalizer, as
+#: shapes compare by value and are not hashable.
+_SAMPLERS: dict[int, dict[int, _Sampler]] = {}
 
 
 @register_descriptor("isomap")
@@ -114,7 +136,7 @@ class Isomap(Descriptor):
             what = "points" if cleaned.kind == "pointcloud" else "vertices"
             raise SpecdescError(f"Isomap: {m} landmarks asked (for {self.n_eigs} eigenvalues), the shape has {len(x)} "
                                 f"{what}" + (" in its largest piece" if n_comp > 1 else ""), shape.name)
-        chosen, rows = farthest_point_geodesics(G, x, m)
+        chosen, rows = _sampler(shape, int(k), G, x).take(m)
         D = rows[:, chosen]
         D2 = (0.5 * (D + D.T)) ** 2
         J = np.eye(m) - 1.0 / m
@@ -122,3 +144,19 @@ class Isomap(Descriptor):
         if not ev[0] > 0:
             raise SpecdescError("Isomap: the landmarks' MDS has no positive eigenvalue", shape.name)
         return ev / ev[0]
+
+
+def _sampler(shape, k: int, G, x) -> _Sampler:
+    """The shape's resumable sampling for neighbourhood ``k`` (a new one for a shape that cannot be
+    weakly referenced)."""
+    key = id(shape)
+    memo = _SAMPLERS.get(key)
+    if memo is None:
+        try:
+            weakref.finalize(shape, _SAMPLERS.pop, key, None)
+        except TypeError:  # not weakly referenceable
+            return _Sampler(G, x)
+        memo = _SAMPLERS[key] = {}
+    if k not in memo:
+        memo[k] = _Sampler(G, x)
+    return memo[k]

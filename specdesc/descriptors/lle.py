@@ -33,8 +33,10 @@ class LLE(Descriptor):
     label = "LLE"
     reference = "Roweis, Saul 2000"
     #: the tuning grid (specdesc.evaluation.tuning): the regularization of the 1-ring fits (on a mesh the
-    #: neighbours are the 1-ring; a point cloud's ``operator_params.n_neighbors`` can be added from the command line)
-    search_space = {"operator_params.reg": [1e-4, 1e-3, 1e-2, 1e-1], "normalize": [True, False]}
+    #: neighbours are the 1-ring; a point cloud's ``operator_params.n_neighbors`` can be added from the command line).
+    #: mAP rose with reg over 1e-4..0.1 on TOSCA, SHREC'07 and the synthetic set (TOSCA 0.24 -> 0.91 normalized,
+    #: 2026-12-20), so the grid reaches up to 1 and leaves out 1e-4, the dearest solve (a seventh of TOSCA's grid)
+    search_space = {"operator_params.reg": [1e-3, 1e-2, 1e-1, 1.0], "normalize": [True, False]}
 
     default_operator = "lle"
     n_eigs: int = 33

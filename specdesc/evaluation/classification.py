@@ -13,6 +13,14 @@ References
 ----------
 Nadeau, C., Bengio, Y. "Inference for the generalization error." Machine Learning 52, 239-281 (2003).
 Holm, S. "A simple sequentially rejective multiple test procedure." Scand. J. Statist. 6, 65-70 (1979).
+
+libsvm's iterations are capped (:data:`MAX_ITER` per class pair). Unbounded, libsvm can cycle
+forever on a degenerate pair: on SHREC'07, LESI with 100 eigenvalues (``t_rule=dmax``), C = 10 and
+one inner training fold of the tuning report's nested cross-validation, the bearing-vs-mech pair ran
+10^7 iterations (and 10 minutes in the report) without reaching tolerance, its training accuracy the
+same after 10^5 iterations as after 10^7; the slowest pair that converged in that fold took 7,253
+and the median 60. A fit that stops at the cap is counted, never hidden: ``n_capped`` in every
+result.
 """
 
 from __future__ import annotations
@@ -25,26 +33,48 @@ from sklearn.metrics import confusion_matrix
 from sklearn.model_selection import RepeatedStratifiedKFold
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
+from sklearn.exceptions import ConvergenceWarning
 from sklearn.svm import SVC
 
 from ..errors import SpecdescError
 
 
-def make_classifier(*, scale: bool = True, C: float = 1.0):
-    """A linear SVM (libsvm, one-vs-one), after per-feature standardization when ``scale``."""
-    svm = SVC(kernel="linear", C=C)
+#: libsvm's iteration cap per class pair (see the module docstring); a fit that reaches it is counted
+MAX_ITER = 100_000
+
+
+def make_classifier(*, scale: bool = True, C: float = 1.0, max_iter: int | None = None):
+    """A linear SVM (libsvm, one-vs-one; at most ``max_iter`` iterations per class pair, default
+    :data:`MAX_ITER`, -1: no cap), after per-feature standardization when ``scale``."""
+    svm = SVC(kernel="linear", C=C, max_iter=MAX_ITER if max_iter is None else max_iter)
     return make_pipeline(StandardScaler(), svm) if scale else svm
+
+
+def fit_classifier(X, y, *, scale: bool = True, C: float = 1.0):
+    """``(fitted classifier, capped)``: :func:`make_classifier` fitted on ``X, y``; ``capped`` says
+    whether libsvm stopped at :data:`MAX_ITER` on some class pair before reaching its tolerance."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ConvergenceWarning)
+        clf = make_classifier(scale=scale, C=C).fit(X, y)
+    capped = False
+    for w in caught:
+        if issubclass(w.category, ConvergenceWarning):
+            capped = True
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return clf, capped
 
 
 def _fold_accuracies(X, y, splits, scale, C):
     classes = np.unique(y)
-    accs, cm = [], np.zeros((len(classes), len(classes)), dtype=np.int64)
+    accs, cm, capped = [], np.zeros((len(classes), len(classes)), dtype=np.int64), 0
     for train, test in splits:
-        clf = make_classifier(scale=scale, C=C).fit(X[train], y[train])
+        clf, cap = fit_classifier(X[train], y[train], scale=scale, C=C)
+        capped += cap
         pred = clf.predict(X[test])
         accs.append(float(np.mean(pred == y[test])))
         cm += confusion_matrix(y[test], pred, labels=classes)
-    return np.array(accs), cm, classes
+    return np.array(accs), cm, classes, capped
 
 
 def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True,
@@ -55,7 +85,8 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
     -------
     dict with ``accuracy_mean``, ``accuracy_std`` (over all folds of all repeats),
     ``fold_accuracies`` (n_repeats * n_splits, repeat-major), ``confusion`` (summed over all
-    repeats, rows = true class) and ``classes``.
+    repeats, rows = true class), ``classes`` and ``n_capped`` (the fits that stopped at
+    :data:`MAX_ITER`).
     """
     X = np.asarray(X, dtype=np.float64)
     y = np.asarray(y)
@@ -63,7 +94,7 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
     cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
-        accs, cm, classes = _fold_accuracies(X, y, cv.split(X, y), scale, C)
+        accs, cm, classes, capped = _fold_accuracies(X, y, cv.split(X, y), scale, C)
     return {
         "accuracy_mean": float(accs.mean()),
         "accuracy_std": float(accs.std(ddof=1)) if len(accs) > 1 else 0.0,
@@ -72,6 +103,7 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
         "classes": [str(c) for c in classes],
         "n_splits": n_splits,
         "n_repeats": n_repeats,
+        "n_capped": int(capped),
     }
 
 
@@ -83,7 +115,8 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
     Returns
     -------
     dict with ``t``, ``p``, ``mean_difference`` (accuracy of ``X1`` minus that of ``X2``), both
-    per-fold accuracy lists (repeat-major), ``n_splits``, ``n_repeats`` and ``test``. A ``p`` of NaN
+    per-fold accuracy lists (repeat-major), ``n_splits``, ``n_repeats``, ``n_capped`` (fits of either
+    side that stopped at :data:`MAX_ITER`) and ``test``. A ``p`` of NaN
     means the two accuracy vectors are identical on every fold (the test is undefined).
     """
     X1, X2, y = np.asarray(X1, float), np.asarray(X2, float), np.asarray(y)
@@ -94,12 +127,12 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
     with warnings.catch_warnings():  # a class smaller than n_splits is fine: its shapes spread over fewer folds
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
         splits = list(cv.split(X1, y))
-        a1, _, _ = _fold_accuracies(X1, y, splits, scale, C)
-        a2, _, _ = _fold_accuracies(X2, y, splits, scale, C)
+        a1, _, _, c1 = _fold_accuracies(X1, y, splits, scale, C)
+        a2, _, _, c2 = _fold_accuracies(X2, y, splits, scale, C)
     n_test = float(np.mean([len(te) for _, te in splits]))
     t, p = corrected_resampled_t(a1 - a2, n_test / (len(y) - n_test))
     return {"t": t, "p": p, "mean_difference": float(np.mean(a1 - a2)), "accuracies_a": a1.tolist(),
-            "accuracies_b": a2.tolist(), "n_splits": n_splits, "n_repeats": n_repeats,
+            "accuracies_b": a2.tolist(), "n_splits": n_splits, "n_repeats": n_repeats, "n_capped": int(c1 + c2),
             "test": "corrected resampled t-test (Nadeau and Bengio 2003)"}
 
 

@@ -261,35 +261,37 @@ def profile(settings: Sequence[Setting], scores: Sequence[Mapping[str, float] | 
     return order, [best[k] for k in order]
 
 
-def _inner_score(X, y, splits, C, scale) -> float:
-    from .classification import make_classifier
+def _inner_score(X, y, splits, C, scale) -> tuple[float, int]:
+    from .classification import fit_classifier
 
-    accs = []
+    accs, capped = [], 0
     for tr, te in splits:
-        clf = make_classifier(scale=scale, C=C).fit(X[tr], y[tr])
+        clf, cap = fit_classifier(X[tr], y[tr], scale=scale, C=C)
+        capped += cap
         accs.append(float(np.mean(clf.predict(X[te]) == y[te])))
-    return float(np.mean(accs))
+    return float(np.mean(accs)), capped
 
 
 def _outer_fold(Xs, y, train, test, Cs, inner_splits, seed, scale):
     from sklearn.model_selection import StratifiedKFold
 
-    from .classification import make_classifier
+    from .classification import fit_classifier
 
     ytr = y[train]
     with warnings.catch_warnings():  # a class smaller than the inner fold count spreads over fewer folds
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
         inner = list(StratifiedKFold(n_splits=inner_splits, shuffle=True, random_state=seed).split(train, ytr))
-    best, top = (0, Cs[0]), -1.0
+    best, top, capped = (0, Cs[0]), -1.0, 0
     for i, X in enumerate(Xs):
         Xtr = X[train]
         for C in Cs:
-            acc = _inner_score(Xtr, ytr, inner, C, scale)
+            acc, cap = _inner_score(Xtr, ytr, inner, C, scale)
+            capped += cap
             if acc > top + 1e-12:  # strictly better: ties keep the earlier (the default setting, the first C)
                 best, top = (i, C), acc
     i, C = best
-    clf = make_classifier(scale=scale, C=C).fit(Xs[i][train], ytr)
-    return float(np.mean(clf.predict(Xs[i][test]) == y[test])), i, float(C), top
+    clf, cap = fit_classifier(Xs[i][train], ytr, scale=scale, C=C)
+    return float(np.mean(clf.predict(Xs[i][test]) == y[test])), i, float(C), top, capped + cap
 
 
 def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_splits: int = 10, n_repeats: int = 3,
@@ -312,7 +314,9 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
     Returns
     -------
     dict with ``accuracy_mean``, ``accuracy_std``, ``fold_accuracies`` (repeat-major), ``chosen``
-    (the setting index and C of every outer fold), ``inner_accuracies`` and the fold counts.
+    (the setting index and C of every outer fold), ``inner_accuracies``, the fold counts, ``n_fits``
+    and ``n_capped`` (the SVM fits that stopped at libsvm's iteration cap,
+    :data:`~specdesc.evaluation.classification.MAX_ITER`).
     """
     from sklearn.model_selection import RepeatedStratifiedKFold
 
@@ -336,10 +340,13 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
     else:
         from joblib import Parallel, delayed
 
-        out = Parallel(n_jobs=n_jobs)(delayed(_outer_fold)(*a) for a in jobs)
+        # one outer fold per task: folds differ in cost (a fit may run to libsvm's iteration cap), and
+        # joblib's automatic batching left one of two workers idle for minutes
+        out = Parallel(n_jobs=n_jobs, batch_size=1)(delayed(_outer_fold)(*a) for a in jobs)
     accs = np.array([o[0] for o in out])
     n_test = float(np.mean([len(te) for _, te in splits]))
     return {"accuracy_mean": float(accs.mean()), "accuracy_std": float(accs.std(ddof=1)) if len(accs) > 1 else 0.0,
             "fold_accuracies": accs.tolist(), "chosen": [(int(o[1]), float(o[2])) for o in out],
             "inner_accuracies": [float(o[3]) for o in out], "n_splits": n_splits, "n_repeats": n_repeats,
+            "n_fits": len(splits) * (len(Xs) * len(Cs) * inner_splits + 1), "n_capped": int(sum(o[4] for o in out)),
             "inner_splits": inner_splits, "test_over_train": n_test / (len(y) - n_test)}

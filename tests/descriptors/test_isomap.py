@@ -60,3 +60,34 @@ def test_isomap_reads_the_shape_and_only_the_graph_operator(small_blob):
         describe(small_blob, "isomap", n_landmarks=20, cache=False)
     with pytest.raises(SpecdescError, match="700 landmarks asked \\(for 33 eigenvalues\\), the shape has 642 vertices"):
         describe(small_blob, "isomap", n_landmarks=700, cache=False)
+
+
+def test_landmark_counts_of_one_shape_share_one_sampling_and_match_a_fresh_one():
+    """The settings of a grid (50, 100, 200 landmarks) extend one farthest-point sampling per shape;
+    each must equal what a fresh sampling gives, in either order of asking."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import dijkstra
+
+    from specdesc.descriptors import isomap as iso
+
+    m = blob(subdivisions=3, seed=4)
+    fresh = {k: DESCRIPTORS.build("isomap", n_eigs=10, n_landmarks=k)(blob(subdivisions=3, seed=4))
+             for k in (30, 60, 15)}
+    shared = {k: DESCRIPTORS.build("isomap", n_eigs=10, n_landmarks=k)(m) for k in (30, 60, 15)}
+    for k in fresh:
+        np.testing.assert_array_equal(shared[k], fresh[k])
+    assert len(iso._SAMPLERS[id(m)]) == 1 and len(next(iter(iso._SAMPLERS[id(m)].values())).chosen) == 60
+    # the resumed sampling is farthest-point sampling: each landmark is the vertex farthest from the ones before
+    G = iso.geodesic_graph(m, 10)
+    chosen, rows = iso.farthest_point_geodesics(G, m.verts, 12)
+    assert sp.issparse(G) and len(set(chosen.tolist())) == 12
+    for i in range(1, 12):
+        d = dijkstra(G, directed=False, indices=chosen[:i]).min(axis=0)
+        assert d[chosen[i]] == pytest.approx(d.max())
+    np.testing.assert_allclose(rows, dijkstra(G, directed=False, indices=chosen))
+    key = id(m)
+    del m, shared
+    import gc
+
+    gc.collect()
+    assert key not in iso._SAMPLERS  # a shape's sampling goes with the shape

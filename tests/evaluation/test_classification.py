@@ -89,3 +89,21 @@ def test_holm_by_hand():
     # sorted 0.01, 0.02, 0.04 of m = 3: 0.03, 0.04, 0.04 (monotone); NaN is not counted
     assert holm([0.04, 0.01, float("nan"), 0.02]) == pytest.approx([0.04, 0.03, float("nan"), 0.04], nan_ok=True)
     assert holm([0.9, 0.8]) == [1.0, 1.0]
+
+
+def test_fits_stopped_at_the_iteration_cap_are_counted(monkeypatch):
+    """libsvm's iterations are capped (it can cycle forever on a degenerate class pair); every fit
+    that stops at the cap is counted in the result, none when the cap is far away."""
+    from specdesc.evaluation import classification as cl
+    from specdesc.evaluation.tuning import nested_cv
+
+    X, y = blobs(sep=0.3, n=20, k=3)  # overlapping classes: libsvm needs more than a few iterations
+    r = cross_validate(X, y, n_repeats=1)
+    assert r["n_capped"] == 0
+    monkeypatch.setattr(cl, "MAX_ITER", 2)
+    r = cross_validate(X, y, n_repeats=1)
+    assert r["n_capped"] == 10  # every fold's fit stopped early
+    t = paired_ttest(X, X[:, ::-1], y, n_repeats=1)
+    assert t["n_capped"] == 20
+    cv = nested_cv([X, X[:, :2]], y, Cs=[1.0, 10.0], n_splits=5, n_repeats=1, inner_splits=2)
+    assert cv["n_fits"] == 5 * (2 * 2 * 2 + 1) == cv["n_capped"]
