@@ -3,9 +3,11 @@ Describe a shape, and its spectrum against Weyl's law
 =====================================================
 
 A shape's Laplace-Beltrami eigenvalues grow like Weyl's law, ``lambda_i ~ 4 pi i / area``. Here one
-shape of the synthetic set is described by Shape-DNA and LESI, and its cotangent spectrum (the first
+shape (a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape) is described by Shape-DNA and LESI, and its cotangent spectrum (the first
 100 nonzero eigenvalues) is drawn beside Weyl's line.
 """
+
+import os
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -13,8 +15,12 @@ import numpy as np
 import specdesc
 from specdesc.datasets import build_dataset
 
-ds = build_dataset("synthetic", n_classes=2, per_class=1)
-mesh = ds.load(ds.records()[0])
+if os.environ.get("SPECDESC_DATA"):  # a TOSCA wolf (4,344 vertices) when the archives are there
+    ds = build_dataset("tosca", classes=["wolf"])
+    mesh = ds.load(ds.records()[0])
+else:
+    ds = build_dataset("synthetic", n_classes=2, per_class=1)
+    mesh = ds.load(ds.records()[0])
 print(mesh)
 
 shapedna = specdesc.describe(mesh, "shapedna", n_eigs=100)

@@ -5,10 +5,12 @@ Eigenfunctions of three operators on one shape
 The operator is a free axis of specdesc: every descriptor reads the spectrum of any registered
 Laplacian. Here the first four nonzero eigenfunctions of the cotangent Laplace-Beltrami operator, of
 LESI's heat-kernel graph Laplacian (``graph``) and of Sharp and Crane's robust Laplacian are drawn on
-one shape. The cotangent and robust ones agree (both discretize the Laplace-Beltrami operator, up to
+one shape: a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape. The cotangent and robust ones agree (both discretize the Laplace-Beltrami operator, up to
 sign); the graph's follow the mesh's edge lengths and degrees, so they differ where the sampling is
 uneven.
 """
+
+import os
 
 import numpy as np
 
@@ -16,8 +18,12 @@ import specdesc
 from specdesc import plotting
 from specdesc.datasets import build_dataset
 
-ds = build_dataset("synthetic", n_classes=3, per_class=1)
-mesh = ds.load(ds.records()[2])
+if os.environ.get("SPECDESC_DATA"):  # a TOSCA wolf (4,344 vertices) when the archives are there
+    ds = build_dataset("tosca", classes=["wolf"])
+    mesh = ds.load(ds.records()[0])
+else:
+    ds = build_dataset("synthetic", n_classes=3, per_class=1)
+    mesh = ds.load(ds.records()[2])
 
 panels = {}
 for op in ("cotangent", "graph", "robust"):

@@ -71,7 +71,7 @@ def test_the_operator_axis_reads_the_named_laplacian():
     m = blob(3, seed=75)
     L, M = robust_laplacian.mesh_laplacian(m.verts, m.triangles)
     ref = sla.eigh(L.toarray(), M.toarray(), eigvals_only=True)[1:34]
-    np.testing.assert_allclose(describe(m, "shapedna", operator="robust", cache=False), ref, rtol=1e-8)
+    np.testing.assert_allclose(describe(m, "shapedna", normalize="none", operator="robust", cache=False), ref, rtol=1e-8)
     C = -igl.cotmatrix(m.verts, m.triangles)
     B = igl.massmatrix(m.verts, m.triangles, igl.MASSMATRIX_TYPE_VORONOI)
     lam = sla.eigh(C.toarray(), B.toarray(), eigvals_only=True)[1:34]
@@ -89,7 +89,7 @@ def test_pointwise_signatures_are_public_and_made_global_by_one_step():
     from specdesc.mesh.shapes import blob
 
     m = blob(3, seed=1)
-    for name, n_values, mean in (("hks", 8, False), ("wks", 8, False), ("sihks", 6, True)):
+    for name, n_values, mean in (("hks", 8, False), ("wks", 8, False), ("sihks", 3, True)):
         h = specdesc.signature(m, name, cache=False)
         assert h.shape == (m.n_verts, n_values) and np.isfinite(h).all()
         spec = specdesc.compute_spectrum(m, "cotangent", n_nonzero=100, vectors=100, cache=False)

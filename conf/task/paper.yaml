@@ -16,7 +16,7 @@ defaults:
 name: paper
 mcgill_root: null                   # the real McGill articulated set in its published layout, when available
 descriptors: [shapedna, shapedna_normalized, cshapedna, gps, lesi]
-settings: {shapedna_normalized: paper}  # descriptor -> the named setting it runs with here (the paper's, where a
+settings: {shapedna: paper, shapedna_normalized: paper}  # descriptor -> the named setting it runs with here (the paper's, where a
                                     # tuned default moved away from it: python -m specdesc list names them)
 thumbnails: true                    # one shape of each class of each dataset, drawn
 svm_dataset: shrec07_mcgill         # Table 2 and Figure 11 (McGill when mcgill_root is set)

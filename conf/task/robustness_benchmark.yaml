@@ -6,7 +6,7 @@ defaults:
 name: robustness_benchmark
 command: python run.py experiment=robustness_benchmark   # how the report says it was made
 descriptors: [shapedna, shapedna_normalized, cshapedna, gps, lesi]   # null: every registered descriptor
-settings: {shapedna_normalized: paper}  # descriptor -> the named setting its rows run with (the paper's, where a default moved on)
+settings: {shapedna: paper, shapedna_normalized: paper}  # descriptor -> the named setting its rows run with (the paper's, where a default moved on)
 variants:          # more rows: label -> {name, params, only: [transformations] (default all)}
   "GPS (vertex sampling)": {name: gps, params: {sampling: vertex}}
   "LESI d=66": {name: lesi, params: {n_eigs: 66}, only: [sampling]}

@@ -30,7 +30,8 @@ from omegaconf import DictConfig, ListConfig
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import check_folds, corrected_resampled_t, holm
 from specdesc.evaluation.classification import MAX_ITER
-from specdesc.evaluation.tuning import SCORES, choose, format_value, grid, nested_cv, profile, same_value, score
+from specdesc.evaluation.tuning import (SCORES, choose, format_value, grid, nested_cv, profile, same_value, score,
+                                        search_space)
 from specdesc.features import align
 
 from ..config import compute, plain
@@ -95,7 +96,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         if cv_on is True or (isinstance(cv_on, ListConfig) and dname in cv_on):
             _svm_section(cfg, rep, dname, ds, names, grids, scores, feats_by[dname], results)
     if task.figures:
-        _sensitivity(rep, names, grids, scores, metric)
+        _sensitivity(rep, names, grids, scores, metric, spaces)
     _winners(rep, names, pairs, results)
     _defaults(rep, names, grids, scores, chosen, [d for d in (plain(task.default_from) or []) if d in datasets],
               results, metric)
@@ -259,7 +260,7 @@ def _short(features_key: str) -> str:
     return features_key.split("[", 1)[1].rstrip("]") if "[" in features_key else features_key
 
 
-def _sensitivity(rep, names, grids, scores, metric) -> None:
+def _sensitivity(rep, names, grids, scores, metric, spaces) -> None:
     rep.h("Sensitivity")
     rep.p(f"For each descriptor, {metric} along each axis of its space: at each value, the best over the other axes; "
           "one line per dataset; the dashed line marks the default.")
@@ -267,7 +268,8 @@ def _sensitivity(rep, names, grids, scores, metric) -> None:
         axes = [a for a, _ in grids[n][0].values]
         if not axes:
             continue
-        panels = {a: {d: profile(grids[n], scores[d][n], a, metric) for d in scores} for a in axes}
+        space = search_space(n, spaces.get(n))
+        panels = {a: {d: profile(grids[n], scores[d][n], a, metric, space.get(a)) for d in scores} for a in axes}
         marks = {a: _val(grids[n][0], a) for a in axes}
         rep.figure(plotting.sensitivity(panels, ylabel=metric, title=f"{_label(n)}: {metric} along each axis",
                                         marks=marks),

@@ -28,7 +28,13 @@ class HKS(PointSignature):
 
     Parameters
     ----------
-    n_eigs : int, default 100
+    n_eigs : int, default 15
+        Chosen by ``experiment=tuning`` (2026-12-20): the setting chosen by mAP on TOSCA (15, log, t in
+        [0.003, 0.3]) and the one chosen on SHREC'07 (15, raw, t in [0.01, 1]) agree on 15
+        eigenpairs, which alone beats the old 100 on both (TOSCA mAP / FT 0.931 / 0.883 -> 0.953 /
+        0.911, SHREC'07 0.541 / 0.481 -> 0.543 / 0.482). They disagree on the rest: the named
+        setting ``"plain"`` (15, log, t in [0.003, 0.3]) scores TOSCA FT 0.964 but SHREC'07 mAP 0.540,
+        below the default's 0.543 there, so it is not the default. ``"hand_set"`` is the old 100.
     n_times : int, default 8
     t_min, t_max : float, default 0.01, 1.0
         Times of a unit-area shape (Sun et al.'s range, ``4 ln 10 / l_max`` to ``4 ln 10 / l_1``,
@@ -51,8 +57,10 @@ class HKS(PointSignature):
     reference = "Sun, Ovsjanikov, Guibas 2009"
     #: the tuning grid (specdesc.evaluation.tuning)
     search_space = {"n_eigs": [15, 50, 100], "t_min+t_max": [(0.01, 1.0), (0.003, 0.3)], "log": [False, True]}
+    named_settings = {"hand_set": {"n_eigs": 100},  # the default before the tuning
+                      "plain": {"n_eigs": 15, "log": True, "t_min": 0.003, "t_max": 0.3}}  # TOSCA's choice
 
-    n_eigs: int = 100
+    n_eigs: int = 15
     n_times: int = 8
     t_min: float = 0.01
     t_max: float = 1.0

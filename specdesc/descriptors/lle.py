@@ -22,7 +22,15 @@ class LLE(Descriptor):
     normalize : bool, default True
     operator : str, default "lle"
     operator_params : dict, optional
-        ``{"reg": ...}``; ``{"n_neighbors": ...}`` on point clouds.
+        ``{"reg": ...}``, default 1.0 here (the operator's own is scikit-learn's 1e-3);
+        ``{"n_neighbors": ...}`` on point clouds. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose reg 1
+        unnormalized and SHREC'07 reg 1 normalized; reg 1 alone beats 1e-3 on both (TOSCA mAP /
+        FT 0.379 / 0.339 -> 0.956 / 0.925, SHREC'07 0.187 / 0.186 -> 0.482 / 0.443). A strong
+        regularization pulls the weights towards the 1-ring's plain average, and the operator
+        towards the squared umbrella Laplacian of the connectivity alone: TOSCA's poses of a class
+        share one triangulation, which such an operator tells apart perfectly, so part of TOSCA's
+        gain is that; SHREC'07's meshes are triangulated each anew, and gain too. The old 1e-3 is
+        the named setting ``"hand_set"``.
 
     References
     ----------
@@ -37,10 +45,14 @@ class LLE(Descriptor):
     #: mAP rose with reg over 1e-4..0.1 on TOSCA, SHREC'07 and the synthetic set (TOSCA 0.24 -> 0.91 normalized,
     #: 2026-12-20), so the grid reaches up to 1 and leaves out 1e-4, the dearest solve (a seventh of TOSCA's grid)
     search_space = {"operator_params.reg": [1e-3, 1e-2, 1e-1, 1.0], "normalize": [True, False]}
+    named_settings = {"hand_set": {"operator_params": {"reg": 1e-3}}}  # the default before the tuning
 
     default_operator = "lle"
     n_eigs: int = 33
     normalize: bool = True
+
+    def operator_defaults(self) -> dict:
+        return {"reg": 1.0} if self.operator == "lle" else {}
 
     def values_are_eigenvalues(self) -> bool:
         return not self.normalize

@@ -36,12 +36,16 @@ class SIHKS(PointSignature):
     ----------
     n_eigs : int, default 100
     alpha : float, default 2.0
-    tau_min, tau_max : float, default -7.0, 1.0
-        ``t`` from ``2^-7 = 0.008`` to 2 (times of a unit-area shape).
+    tau_min, tau_max : float, default -10.0, 0.0
+        ``t`` from ``2^-10 = 0.001`` to 1 (times of a unit-area shape). Chosen by ``experiment=tuning`` (2026-12-20), with
+        ``n_freqs``: TOSCA and SHREC'07 both chose (-10, 0) and 3 magnitudes (with 50 and 15
+        eigenpairs); those two alone beat the old (-7, 1) and 6 on both (TOSCA mAP / FT 0.728 /
+        0.609 -> 0.792 / 0.691, SHREC'07 0.325 / 0.287 -> 0.389 / 0.348). The old ones are the
+        named setting ``"hand_set"``.
     n_tau : int, default 33
-        Samples of ``tau`` (steps of 1/4 with the defaults).
-    n_freqs : int, default 6
-        Fourier magnitudes kept (Bronstein and Kokkinos keep the first 6).
+        Samples of ``tau`` (steps of 5/16 with the defaults).
+    n_freqs : int, default 3
+        Fourier magnitudes kept (Bronstein and Kokkinos keep the first 6, ``"hand_set"``).
     quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
     operator : str, default "cotangent"
     operator_params : dict, optional
@@ -56,14 +60,15 @@ class SIHKS(PointSignature):
     reference = "Bronstein, Kokkinos 2010"
     #: the tuning grid (specdesc.evaluation.tuning)
     search_space = {"n_eigs": [15, 50, 100], "tau_min+tau_max": [(-7.0, 1.0), (-10.0, 0.0)], "n_freqs": [3, 6]}
+    named_settings = {"hand_set": {"tau_min": -7.0, "tau_max": 1.0, "n_freqs": 6}}  # the defaults before the tuning
 
     summary_mean = True
     n_eigs: int = 100
     alpha: float = 2.0
-    tau_min: float = -7.0
-    tau_max: float = 1.0
+    tau_min: float = -10.0
+    tau_max: float = 0.0
     n_tau: int = 33
-    n_freqs: int = 6
+    n_freqs: int = 3
     quantiles: tuple = QUANTILES
 
     def check_params(self) -> None:

@@ -40,9 +40,12 @@ class WKS(PointSignature):
     n_energies : int, default 8
     e_min, e_max : float, default 1.5, 7.0
         Natural logarithms of area-normalized eigenvalues.
-    sigma : float, default 0.4
-        The Gaussians' width in log-energy (Aubry et al. take 7 times the spacing of 100 energies
-        over the spectrum's log range, about 0.4 here).
+    sigma : float, default 0.8
+        The Gaussians' width in log-energy. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose 0.8 and SHREC'07
+        chose 0.8 with log values; 0.8 alone beats the old 0.4 on both (TOSCA mAP / FT 0.965 /
+        0.926 -> 0.991 / 0.975, SHREC'07 0.478 / 0.440 -> 0.543 / 0.490). Aubry et al.'s 7 times the
+        spacing of 100 energies over the spectrum's log range, about 0.4 here, is the named setting
+        ``"hand_set"``.
     quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
     log : bool, default False
         Summarize ``log WKS(x, e)`` instead.
@@ -60,12 +63,13 @@ class WKS(PointSignature):
     #: the tuning grid (specdesc.evaluation.tuning)
     search_space = {"n_eigs": [15, 50, 100], "e_min+e_max": [(1.5, 7.0), (1.0, 5.5)], "sigma": [0.2, 0.4, 0.8],
                     "log": [False, True]}
+    named_settings = {"hand_set": {"sigma": 0.4}}  # the default before the tuning
 
     n_eigs: int = 100
     n_energies: int = 8
     e_min: float = 1.5
     e_max: float = 7.0
-    sigma: float = 0.4
+    sigma: float = 0.8
     quantiles: tuple = QUANTILES
     log: bool = False
 

@@ -246,12 +246,14 @@ def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") ->
 
 
 def profile(settings: Sequence[Setting], scores: Sequence[Mapping[str, float] | None], axis: str,
-            metric: str = "mAP") -> tuple[list, list]:
-    """Sensitivity along one axis: for each of its values, in the space's order, the best ``metric``
-    over the settings with that value (the other axes at their best). ``(values, best scores)``.
-    The values come in the order of the space (the default's own place in it), as :func:`grid` made them."""
-    rest = [format_value(dict(s.values)[axis]) for s in settings[1:]]
-    order = list(dict.fromkeys(rest + [format_value(dict(settings[0].values)[axis])] if settings else []))
+            metric: str = "mAP", order: Sequence | None = None) -> tuple[list, list]:
+    """Sensitivity along one axis: for each of its values, the best ``metric`` over the settings with
+    that value (the other axes at their best). ``(values, best scores)``, the values as reports show
+    them, in the order of ``order`` (the space's values of the axis; a value not in it comes after),
+    else in the order they first appear in ``settings``."""
+    seen = list(dict.fromkeys(format_value(dict(s.values)[axis]) for s in settings))
+    keys = [format_value(v) for v in (order or [])]
+    order = [k for k in keys if k in seen] + [k for k in seen if k not in keys]
     best: dict = {k: None for k in order}
     for s, sc in zip(settings, scores):
         k = format_value(dict(s.values)[axis])

@@ -71,7 +71,7 @@ def test_unchanged_when_the_mesh_is_scaled_by_3(name, small_blob):
 
 def test_sihks_is_the_fourier_magnitude_of_the_log_derivative(small_blob):
     """At one vertex, by hand: HKS at t = 2^tau, log, differences, |rfft|, the first n_freqs."""
-    d = DESCRIPTORS.get("sihks")(n_eigs=30)
+    d = DESCRIPTORS.get("sihks")(n_eigs=30, tau_min=-7.0, tau_max=1.0, n_freqs=6)
     s = compute_spectrum(small_blob, "cotangent", n_nonzero=30, vectors=True, cache=False)
     lam, phi2 = scale_free_eigenvalues(s, 30), scale_free_squares(s, 30)
     taus = np.linspace(-7, 1, 33)

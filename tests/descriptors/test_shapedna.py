@@ -18,7 +18,7 @@ def test_barycentric_shapedna_equals_lapy_on_tosca(tosca_dir):
     m = specdesc.read_mesh(tosca_dir / "centaur0.off")
     k = 34
     ev, _ = lapy.Solver(lapy.TriaMesh(np.asarray(m.verts), np.asarray(m.triangles)), lump=True).eigs(k=k)
-    x = describe(m, "shapedna", n_eigs=k - 1, operator_params={"mass": "barycentric"}, cache=False)
+    x = describe(m, "shapedna", n_eigs=k - 1, normalize="none", operator_params={"mass": "barycentric"}, cache=False)
     np.testing.assert_allclose(x, ev[1:], rtol=1e-6)
 
 

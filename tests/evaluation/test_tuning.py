@@ -57,7 +57,7 @@ def test_a_setting_sets_operator_parameters_and_its_distance_shares_features():
     med = next(s for s in settings if dict(s.values)["operator_params.t_rule"] == "median")
     d = med.build()
     assert d.n_eigs == 20 and d.request().operator_params["t_rule"] == "median"
-    s, _ = grid("shapedna", {"n_eigs": [33], "normalize": ["none"], DISTANCE: ["euclidean", "wesd"]})
+    s, _ = grid("shapedna", {"n_eigs": [33], "normalize": ["reweight"], DISTANCE: ["euclidean", "wesd"]})
     assert [x.distance for x in s] == ["euclidean", "wesd"] and s[0].features == s[1].features
     # a spectral distance is refused where the values are not eigenvalues
     s, refused = grid("lesi", {"n_eigs": [33], DISTANCE: ["euclidean", "wesd"]})
@@ -80,7 +80,9 @@ def test_profile_is_the_best_score_at_each_value_in_the_space_order():
     # hand-made scores: mAP = n_eigs / 100 + (0.5 if log)
     scores = [{"mAP": s.kwargs()["n_eigs"] / 100 + 0.5 * s.kwargs()["log"]} for s in settings]
     assert profile(settings, scores, "n_eigs") == (["15", "50", "100"], [0.65, 1.0, 1.5])
-    assert profile(settings, scores, "log") == (["False", "True"], [1.0, 1.5])
+    assert profile(settings, scores, "log", order=[False, True]) == (["False", "True"], [1.0, 1.5])
+    assert profile(settings, scores, "n_eigs", order=[100, 50]) == (["100", "50", "15"], [1.5, 1.0, 0.65])
+    assert profile(settings, scores, "log")[0] == ["False", "True"]  # in order of appearance, the default first
 
 
 def test_the_hks_log_option_is_the_log_of_the_signature():
@@ -120,7 +122,7 @@ def test_nested_cv_chooses_the_informative_setting_inside_the_training_folds():
 
 
 def test_setting_labels_read_like_the_grid():
-    s = Setting("hks", (("n_eigs", 15), ("t_min+t_max", (0.003, 0.3)), ("log", True)))
-    assert s.label == "n_eigs=15, t_min+t_max=(0.003, 0.3), log=True"
-    assert s.kwargs() == {"n_eigs": 15, "t_min": 0.003, "t_max": 0.3, "log": True}
-    assert s.changed() == "n_eigs=15, t_min+t_max=(0.003, 0.3), log=True"
+    s = Setting("hks", (("n_eigs", 50), ("t_min+t_max", (0.003, 0.3)), ("log", True)))
+    assert s.label == "n_eigs=50, t_min+t_max=(0.003, 0.3), log=True"
+    assert s.kwargs() == {"n_eigs": 50, "t_min": 0.003, "t_max": 0.3, "log": True}
+    assert s.changed() == "n_eigs=50, t_min+t_max=(0.003, 0.3), log=True"

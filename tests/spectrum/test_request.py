@@ -61,7 +61,7 @@ def test_prefetch_never_makes_a_shape_fail_that_the_request_alone_can_serve(solv
     big = SpectrumRequest.make("cotangent", n_nonzero=66, n_vectors=15)
     (spec,) = solve_requests(m, [own], cache=False, prefetch=[big])
     assert spec.n_nonzero == 33
-    alone = describe(m, "shapedna", cache=False)
+    alone = describe(m, "shapedna", normalize="none", cache=False)
     np.testing.assert_array_equal(spec.nonzero(33), alone)
 
 

@@ -70,9 +70,9 @@ def test_defaults_change_where_both_directions_agree_on_a_setting_or_on_axes_tha
         want = {a: moved.get(a.replace("+", "_"), v) for a, v in settings[0].values}
         return next(i for i, s in enumerate(settings) if all(str(v) == str(want[a]) for a, v in s.values))
 
-    fifteen, tosca_pick = at(n_eigs=15), at(n_eigs=15, t_min_t_max=(0.003, 0.3), log=True)
-    shrec_pick = at(n_eigs=15, log=False, t_min_t_max=(0.01, 1.0))
-    assert shrec_pick == fifteen and tosca_pick != fifteen
+    fifty, tosca_pick = at(n_eigs=50), at(n_eigs=50, t_min_t_max=(0.003, 0.3), log=True)
+    shrec_pick = at(n_eigs=50, log=False, t_min_t_max=(0.01, 1.0))
+    assert shrec_pick == fifty and tosca_pick != fifty and fifty != 0
 
     def scores(high: dict):
         return [{"mAP": high.get(i, 0.5), "FT": 0.4, "n_failed": 0} for i in range(len(settings))]
@@ -87,14 +87,14 @@ def test_defaults_change_where_both_directions_agree_on_a_setting_or_on_axes_tha
     v = verdict({"A": tosca_pick, "B": tosca_pick}, scores({tosca_pick: 0.9}), scores({tosca_pick: 0.8}))
     assert v["setting"] == labels[tosca_pick] and v["verdict"].startswith("change")
     # different choices that moved some axes alike, which alone beat the default on both
-    both = at(n_eigs=15, log=True)
+    both = at(n_eigs=50, log=True)
     v = verdict({"A": tosca_pick, "B": both}, scores({tosca_pick: 0.9, both: 0.7}), scores({both: 0.8}))
-    assert v["setting"] == labels[both]  # they agree on n_eigs=15 and log=True: both move, t stays
-    v = verdict({"A": tosca_pick, "B": fifteen}, scores({tosca_pick: 0.9, fifteen: 0.6}), scores({fifteen: 0.8}))
-    assert v["setting"] == labels[fifteen] and "n_eigs=15" in v["verdict"]
+    assert v["setting"] == labels[both]  # they agree on n_eigs=50 and log=True: both move, t stays
+    v = verdict({"A": tosca_pick, "B": fifty}, scores({tosca_pick: 0.9, fifty: 0.6}), scores({fifty: 0.8}))
+    assert v["setting"] == labels[fifty] and "n_eigs=50" in v["verdict"]
     # ... but not when the agreed axes alone lose to the default on one dataset
-    v = verdict({"A": tosca_pick, "B": fifteen}, scores({tosca_pick: 0.9, fifteen: 0.4}), scores({fifteen: 0.8}))
+    v = verdict({"A": tosca_pick, "B": fifty}, scores({tosca_pick: 0.9, fifty: 0.4}), scores({fifty: 0.8}))
     assert v["setting"] is None and "does not beat the default" in v["verdict"]
     # no axis in common: keep
-    v = verdict({"A": at(log=True), "B": at(n_eigs=50)}, scores({}), scores({}))
+    v = verdict({"A": at(log=True), "B": at(n_eigs=100)}, scores({}), scores({}))
     assert v["setting"] is None and v["verdict"] == "keep (the directions differ)"
