@@ -23,7 +23,7 @@ else:
     mesh = ds.load(ds.records()[0])
 print(mesh)
 
-shapedna = specdesc.describe(mesh, "shapedna", n_eigs=100)
+shapedna = specdesc.describe(mesh, "shapedna", n_eigs=100, normalize="none")  # the raw spectrum
 lesi = specdesc.describe(mesh, "lesi")
 print("Shape-DNA, first five:", np.round(shapedna[:5], 4))
 print("LESI (log-normalized), first five:", np.round(lesi[:5], 4))

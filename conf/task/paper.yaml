@@ -28,7 +28,7 @@ figure2:                            # one shape and its copy scaled by factor: a
   factor: 0.7
   rows:
     - {descriptor: lesi, params: {normalize: false}, title: LESI (graph Laplacian)}
-    - {descriptor: shapedna, params: {}, title: Shape-DNA (cotangent)}
+    - {descriptor: shapedna, params: {normalize: none}, title: Shape-DNA (cotangent)}
   note: >-
     LESI's heat-kernel width scales with the mesh, so its spectrum does not change; Shape-DNA's is multiplied
     by 1/factor^2, which the log normalization removes.

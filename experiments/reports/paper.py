@@ -239,7 +239,8 @@ def _robustness(cfg, task, names, descs, datasets, feats, rep: Report, results) 
         return
     base = datasets[rob_name]
     rob_names = list(task.robustness.descriptors)
-    rob_descs = {n: descs.get(n) or build_descriptor(n) for n in rob_names}
+    pinned = plain(task.get("settings")) or {}
+    rob_descs = {n: descs.get(n) or build_descriptor(n, setting=pinned.get(n)) for n in rob_names}
     clean = feats[rob_name] if set(rob_names) <= set(names) else None
     table_rows = []
     perturbations = list(task.robustness.perturbations)
