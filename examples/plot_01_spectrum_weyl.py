@@ -21,6 +21,7 @@ if os.environ.get("SPECDESC_DATA"):  # a TOSCA wolf (4,344 vertices) when the ar
 else:
     ds = build_dataset("synthetic", n_classes=2, per_class=1)
     mesh = ds.load(ds.records()[0])
+name = os.path.splitext(os.path.basename(mesh.name))[0]  # wolf0, not the path it was read from
 print(mesh)
 
 shapedna = specdesc.describe(mesh, "shapedna", n_eigs=100, normalize="none")  # the raw spectrum
@@ -35,6 +36,6 @@ ax.plot(i, shapedna, "o", ms=3, label="cotangent eigenvalues")
 ax.plot(i, 4 * np.pi * i / area, "-", label=r"Weyl: $4\pi i / A$")
 ax.set_xlabel("i")
 ax.set_ylabel(r"$\lambda_i$")
-ax.set_title(f"{mesh.name}: {mesh.n_verts} vertices, area {area:.2f}")
+ax.set_title(f"{name}: {mesh.n_verts:,} vertices, area {area:.4g}")
 ax.legend()
 plt.show()

@@ -24,6 +24,7 @@ if os.environ.get("SPECDESC_DATA"):  # a TOSCA wolf (4,344 vertices) when the ar
 else:
     ds = build_dataset("synthetic", n_classes=3, per_class=1)
     mesh = ds.load(ds.records()[2])
+name = os.path.splitext(os.path.basename(mesh.name))[0]  # wolf0, not the path it was read from
 
 panels = {}
 for op in ("cotangent", "graph", "robust"):
@@ -33,4 +34,4 @@ for op in ("cotangent", "graph", "robust"):
         panels[f"{op}, phi {i + 1}, lambda={sp.nonzero(4)[i]:.3g}"] = (mesh, phi[:, i])
     print(op, np.round(sp.nonzero(4), 4))
 
-fig = plotting.surfaces(panels, ncols=4, cmap="RdBu_r", title=f"{mesh.name}: first nonzero eigenfunctions")
+fig = plotting.surfaces(panels, ncols=4, cmap="RdBu_r", title=f"{name}: first nonzero eigenfunctions")
