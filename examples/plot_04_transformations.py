@@ -28,7 +28,7 @@ for name in names:
         try:
             out = perturb(mesh, name, strength=s, seed=0)
         except SpecdescError as exc:
-            print(f"{name} at strength {s} refuses {mesh.name}: {exc.fault}")
+            print(f"{name} at strength {s} refuses {os.path.basename(mesh.name)}: {exc.fault}")
             continue
         panels[f"{name} {s}: {out.n_verts:,} vertices"] = (out, None)
     plotting.surfaces(panels, ncols=4, share_rows=True, title=f"{name}: {PERTURBATIONS.meta(name).get('strengths', '')}"[:110])

@@ -4,10 +4,11 @@ A descriptor plugin in one file
 
 A descriptor is a class with annotated parameters, the operator it reads and ``compute``. Once
 registered it is checked by :func:`specdesc.testing.check_descriptor` and runs everywhere a built-in
-does: here on the synthetic set, scored beside Shape-DNA. (Saved as a module, ``python run.py
+does: here on the synthetic set, scored beside Shape-DNA, with both distance matrices drawn. (Saved as a module, ``python run.py
 plugins=[my_module] descriptor=spectral_gaps`` runs it from the command line.)
 """
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 from specdesc import Descriptor, register_descriptor
@@ -38,6 +39,14 @@ class SpectralGaps(Descriptor):
 check_descriptor(SpectralGaps, operators=["cotangent"], pointcloud=False)
 ds = build_dataset("synthetic")
 feats = compute_features(ds, ["spectral_gaps", "shapedna"], progress=False)
-for name, fs in feats.items():
-    m, _ = retrieve(fs)
+fig, axes = plt.subplots(1, 2, figsize=(8, 3.8), layout="constrained")
+for ax, (name, fs) in zip(axes, feats.items()):
+    m, D = retrieve(fs)
     print(f"{name}: mAP {m['mAP']:.3f}, FT {m['FT']:.3f}")
+    order = np.argsort(fs.labels, kind="stable")  # shapes by class: a good descriptor shows dark diagonal blocks
+    ax.imshow(D[np.ix_(order, order)], cmap="viridis")
+    ax.set_title(f"{name}: mAP {m['mAP']:.3f}")
+    ax.set_xlabel("shape")
+    ax.set_ylabel("shape")
+fig.suptitle("Retrieval distances on the synthetic set (6 classes of 10)")
+plt.show()
