@@ -3,8 +3,9 @@ Describe a shape, and its spectrum against Weyl's law
 =====================================================
 
 A shape's Laplace-Beltrami eigenvalues grow like Weyl's law, ``lambda_i ~ 4 pi i / area``. Here one
-shape (a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape) is described by Shape-DNA and LESI, and its cotangent spectrum (the first
-100 nonzero eigenvalues) is drawn beside Weyl's line.
+shape (a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape) is described
+by Shape-DNA and LESI, and its cotangent spectrum (the first 100 nonzero eigenvalues) is drawn beside
+Weyl's line.
 """
 
 import os

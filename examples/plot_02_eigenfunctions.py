@@ -5,9 +5,9 @@ Eigenfunctions of three operators on one shape
 The operator is a free axis of specdesc: every descriptor reads the spectrum of any registered
 Laplacian. Here the first four nonzero eigenfunctions of the cotangent Laplace-Beltrami operator, of
 LESI's heat-kernel graph Laplacian (``graph``) and of Sharp and Crane's robust Laplacian are drawn on
-one shape: a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape. The cotangent and robust ones agree (both discretize the Laplace-Beltrami operator, up to
-sign); the graph's follow the mesh's edge lengths and degrees, so they differ where the sampling is
-uneven.
+one shape: a TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else a synthetic shape. The
+cotangent and robust ones agree (both discretize the Laplace-Beltrami operator, up to sign); the graph's
+follow the mesh's edge lengths and degrees, so they differ where the sampling is uneven.
 """
 
 import os

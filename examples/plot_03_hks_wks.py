@@ -5,8 +5,8 @@ HKS and WKS on the surface
 The heat kernel signature ``HKS(x, t)`` says how much heat stays at ``x`` after time ``t``: at short
 times it follows the local curvature, at long times the shape's large parts. The wave kernel signature
 ``WKS(x, e)`` is a band-pass in log-energy instead. :func:`specdesc.signature` gives the per-point
-values the global descriptors summarize (their mass-weighted quantiles over the surface), here on a TOSCA wolf when
-``SPECDESC_DATA`` points at the archives, else on a synthetic shape.
+values the global descriptors summarize (their mass-weighted quantiles over the surface), here on a
+TOSCA wolf when ``SPECDESC_DATA`` points at the archives, else on a synthetic shape.
 """
 
 import os

@@ -4,8 +4,8 @@ A descriptor plugin in one file
 
 A descriptor is a class with annotated parameters, the operator it reads and ``compute``. Once
 registered it is checked by :func:`specdesc.testing.check_descriptor` and runs everywhere a built-in
-does: here on the synthetic set, scored beside Shape-DNA, with both distance matrices drawn. (Saved as a module, ``python run.py
-plugins=[my_module] descriptor=spectral_gaps`` runs it from the command line.)
+does: here on the synthetic set, scored beside Shape-DNA, with both distance matrices drawn. (Saved as a
+module, ``python run.py plugins=[my_module] descriptor=spectral_gaps`` runs it from the command line.)
 """
 
 import matplotlib.pyplot as plt

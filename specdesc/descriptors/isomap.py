@@ -46,7 +46,6 @@ class _Sampler:
 
     def __init__(self, G: sp.csr_matrix, x: np.ndarray):
         self.G = G
-        self.x = x
         self.nearest = np.full(G.shape[0], np.inf)
         self.chosen: list[int] = []
         self.rows: list[np.ndarray] = []

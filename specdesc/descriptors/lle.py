@@ -23,14 +23,14 @@ class LLE(Descriptor):
     operator : str, default "lle"
     operator_params : dict, optional
         ``{"reg": ...}``, default 1.0 here (the operator's own is scikit-learn's 1e-3);
-        ``{"n_neighbors": ...}`` on point clouds. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose reg 1
-        unnormalized and SHREC'07 reg 1 normalized; reg 1 alone beats 1e-3 on both (TOSCA mAP /
-        FT 0.379 / 0.339 -> 0.956 / 0.925, SHREC'07 0.187 / 0.186 -> 0.482 / 0.443). A strong
-        regularization pulls the weights towards the 1-ring's plain average, and the operator
-        towards the squared umbrella Laplacian of the connectivity alone: TOSCA's poses of a class
-        share one triangulation, which such an operator tells apart perfectly, so part of TOSCA's
-        gain is that; SHREC'07's meshes are triangulated each anew, and gain too. The old 1e-3 is
-        the named setting ``"hand_set"``.
+        ``{"n_neighbors": ...}`` on point clouds. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA
+        chose reg 1 unnormalized and SHREC'07 reg 1 normalized; reg 1 alone beats 1e-3 on both (TOSCA
+        mAP / FT 0.379 / 0.339 -> 0.956 / 0.925, SHREC'07 0.187 / 0.186 -> 0.482 / 0.443). A strong
+        regularization pulls the weights towards the 1-ring's plain average, and the operator towards
+        the squared umbrella Laplacian of the connectivity alone: TOSCA's poses of a class share one
+        triangulation, which such an operator tells apart perfectly, so part of TOSCA's gain is that;
+        SHREC'07's meshes are triangulated each anew, and gain too. The old 1e-3 is the named setting
+        ``"hand_set"``.
 
     References
     ----------

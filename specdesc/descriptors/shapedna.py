@@ -53,15 +53,15 @@ class ShapeDNA(Descriptor):
     n_eigs : int, default 33
         Nonzero eigenvalues kept.
     normalize : {"none", "first", "area", "volume", "reweight"}, default "reweight"
-        See :func:`normalize_evals`. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose reweight with 100
-        eigenvalues and WESD, SHREC'07 reweight with 50 and WESD; reweight and WESD alone beat the
-        old "none" and Euclidean on both (TOSCA mAP / FT 0.933 / 0.880 -> 1.000 / 0.998, SHREC'07
-        0.333 / 0.310 -> 0.510 / 0.460), and reweight with the Euclidean distance too (TOSCA 1.000
-        / 0.999, SHREC'07 0.440 / 0.407). ``l_i / i`` flattens Weyl's linear growth, so that every
-        eigenvalue weighs alike in a distance; it keeps the scale, as the paper's raw spectrum does.
-        The retrieval distance is the run's (``task.distance``; ``experiment=descriptors`` adds a
-        WESD row). ``"paper"``, Bashiri et al.'s raw spectrum, is ``normalize="none"``
-        (``experiment=paper`` and the robustness benchmark use it).
+        See :func:`normalize_evals`. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose reweight
+        with 100 eigenvalues and WESD, SHREC'07 reweight with 50 and WESD; reweight and WESD alone beat
+        the old "none" and Euclidean on both (TOSCA mAP / FT 0.933 / 0.880 -> 1.000 / 0.998, SHREC'07
+        0.333 / 0.310 -> 0.510 / 0.460), and reweight with the Euclidean distance too (TOSCA 1.000 /
+        0.999, SHREC'07 0.440 / 0.407). ``l_i / i`` flattens Weyl's linear growth, so that every
+        eigenvalue weighs alike in a distance; it keeps the scale, as the paper's raw spectrum does. The
+        retrieval distance is the run's (``task.distance``; ``experiment=descriptors`` adds a WESD row).
+        ``"paper"``, Bashiri et al.'s raw spectrum, is ``normalize="none"`` (``experiment=paper`` and
+        the robustness benchmark use it).
     operator : str, default "cotangent"
     operator_params : dict, optional
 

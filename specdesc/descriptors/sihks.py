@@ -37,11 +37,11 @@ class SIHKS(PointSignature):
     n_eigs : int, default 100
     alpha : float, default 2.0
     tau_min, tau_max : float, default -10.0, 0.0
-        ``t`` from ``2^-10 = 0.001`` to 1 (times of a unit-area shape). Chosen by ``experiment=tuning`` (2026-12-20), with
-        ``n_freqs``: TOSCA and SHREC'07 both chose (-10, 0) and 3 magnitudes (with 50 and 15
-        eigenpairs); those two alone beat the old (-7, 1) and 6 on both (TOSCA mAP / FT 0.728 /
-        0.609 -> 0.792 / 0.691, SHREC'07 0.325 / 0.287 -> 0.389 / 0.348). The old ones are the
-        named setting ``"hand_set"``.
+        ``t`` from ``2^-10 = 0.001`` to 1 (times of a unit-area shape). Chosen by ``experiment=tuning``
+        (2026-12-20), with ``n_freqs``: TOSCA and SHREC'07 both chose (-10, 0) and 3 magnitudes (with 50
+        and 15 eigenpairs); those two alone beat the old (-7, 1) and 6 on both (TOSCA mAP / FT 0.728 /
+        0.609 -> 0.792 / 0.691, SHREC'07 0.325 / 0.287 -> 0.389 / 0.348). The old ones are the named
+        setting ``"hand_set"``.
     n_tau : int, default 33
         Samples of ``tau`` (steps of 5/16 with the defaults).
     n_freqs : int, default 3

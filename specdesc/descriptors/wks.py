@@ -41,10 +41,10 @@ class WKS(PointSignature):
     e_min, e_max : float, default 1.5, 7.0
         Natural logarithms of area-normalized eigenvalues.
     sigma : float, default 0.8
-        The Gaussians' width in log-energy. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose 0.8 and SHREC'07
-        chose 0.8 with log values; 0.8 alone beats the old 0.4 on both (TOSCA mAP / FT 0.965 /
-        0.926 -> 0.991 / 0.975, SHREC'07 0.478 / 0.440 -> 0.543 / 0.490). Aubry et al.'s 7 times the
-        spacing of 100 energies over the spectrum's log range, about 0.4 here, is the named setting
+        The Gaussians' width in log-energy. Chosen by ``experiment=tuning`` (2026-12-20): TOSCA chose
+        0.8 and SHREC'07 chose 0.8 with log values; 0.8 alone beats the old 0.4 on both (TOSCA mAP / FT
+        0.965 / 0.926 -> 0.991 / 0.975, SHREC'07 0.478 / 0.440 -> 0.543 / 0.490). Aubry et al.'s 7 times
+        the spacing of 100 energies over the spectrum's log range, about 0.4 here, is the named setting
         ``"hand_set"``.
     quantiles : tuple of float, default (0.1, 0.25, 0.5, 0.75, 0.9)
     log : bool, default False
