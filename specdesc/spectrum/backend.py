@@ -11,12 +11,11 @@ Method
   (:func:`dense_wins`).
 * Larger ones use shift-invert with the shift ``sigma = -1e-8 * mean(diag A / diag B)``, just below
   zero relative to the matrices' own scale, over a sparse Cholesky factorization of
-  ``A - sigma B``: scikit-sparse's CHOLMOD where it is installed (supernodal, on the system's BLAS),
-  else cholespy's (the wheel LaPy uses too), SuperLU as the last resort. sksparse_minimal's
-  supernodal CHOLMOD is used only when asked for (``factorization="supernodal"``, or
-  ``SPECDESC_FACTORIZATION=supernodal``): it and cholespy register one compiled type under one name,
-  so loading it breaks cholespy, and LaPy's CHOLMOD path with it, for the rest of the process
-  (:func:`factorize`).
+  ``A - sigma B``: CHOLMOD's supernodal factorization with block solves
+  (:mod:`specdesc.spectrum.cholmod`, the library cvxopt's wheel ships), else scikit-sparse's CHOLMOD
+  where it is installed, else cholespy's (the wheel LaPy uses too), SuperLU as the last resort; any of
+  them by ``factorization=`` or ``SPECDESC_FACTORIZATION`` (:func:`factorize`). All of these share a
+  process with LaPy; sksparse_minimal's CHOLMOD, only on request, does not.
 * ``method="block"`` (the default when ``B`` is diagonal, i.e. a lumped mass): the symmetric
   operator ``S = B^1/2 (A - sigma B)^-1 B^1/2`` goes to the block Lanczos of
   :mod:`specdesc.spectrum.lanczos` (blocks of 8 columns, multi-right-hand-side solves,
@@ -132,9 +131,10 @@ class SolverOptions:
     check : bool, default False
         Verify by Sylvester's law of inertia that no eigenvalue below the returned ones was
         missed; retry with a doubled margin (``max_retries`` times) on a mismatch.
-    factorization : {"auto", "cholmod", "cholespy", "supernodal", "superlu"}
-        ``auto``: ``$SPECDESC_FACTORIZATION`` when set, else scikit-sparse's CHOLMOD, cholespy,
-        SuperLU, the first that works (see :func:`~specdesc.spectrum.factorize.factorize`).
+    factorization : {"auto", "supernodal", "cholmod", "cholespy", "sksparse_minimal", "superlu"}
+        ``auto``: ``$SPECDESC_FACTORIZATION`` when set, else the first that works of supernodal
+        (CHOLMOD's, through cvxopt's library), scikit-sparse's CHOLMOD, cholespy and SuperLU (see
+        :func:`~specdesc.spectrum.factorize.factorize`).
     method : {"auto", "block", "arpack"}
         Sparse eigensolver. ``auto`` takes the block Lanczos when ``B`` is diagonal, else ARPACK.
     tol : float, default 0

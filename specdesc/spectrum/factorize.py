@@ -2,7 +2,7 @@
 
 :func:`factorize` returns a solver ``x = M^{-1} b`` and the name of the factorization that made it:
 scikit-sparse's CHOLMOD where it is installed, else cholespy's (the wheel LaPy uses), else SuperLU;
-sksparse_minimal's supernodal CHOLMOD only when asked for, since it and cholespy cannot share a process.
+sksparse_minimal's CHOLMOD only when asked for, since it and cholespy cannot share a process.
 """
 
 from __future__ import annotations
@@ -19,25 +19,33 @@ from ..errors import SpecdescError
 
 log = logging.getLogger(__name__)
 
-#: the factorizations :func:`factorize` knows; ``auto`` picks the first of cholmod, cholespy, superlu that works
-FACTORIZATIONS = ("auto", "cholmod", "cholespy", "supernodal", "superlu")
+#: the factorizations :func:`factorize` knows; ``auto`` picks the first of :data:`AUTO` that works
+FACTORIZATIONS = ("auto", "supernodal", "cholmod", "cholespy", "sksparse_minimal", "superlu")
+#: what ``auto`` tries, in order
+AUTO = ("supernodal", "cholmod", "cholespy", "superlu")
+#: reasons already logged (once per process)
+_WARNED: set[str] = set()
 
 
 def factorize(M: sp.csc_matrix, method: str = "auto"):
     """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
 
-    ``auto`` tries scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built
-    against the system's SuiteSparse; supernodal on the system's BLAS), then cholespy, then SuperLU.
-    A Cholesky factor is accepted only when a test solve has a small residual. Returns
-    ``(solve, name)``.
+    ``auto`` tries, in order: ``supernodal``, CHOLMOD's supernodal factorization and block solves
+    through :mod:`specdesc.spectrum.cholmod` (cvxopt's CHOLMOD library, a dependency); ``cholmod``,
+    scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built against the system's
+    SuiteSparse); ``cholespy`` (simplicial CHOLMOD, the wheel LaPy uses); SuperLU. A Cholesky factor
+    is accepted only when a test solve has a small residual. Returns ``(solve, name)``.
 
-    ``supernodal`` (sksparse_minimal's CHOLMOD, ``pip install specdesc[supernodal]``) only when asked
-    for: sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
+    ``sksparse_minimal`` (``pip install 'specdesc[sksparse_minimal]'``) only when asked for:
+    sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
     second fails, and specdesc must not break cholespy for another library in the same process
-    (LaPy's ``use_cholmod=True``). Measured (benchmarks/README.md): the default cholespy costs
-    1.18x the supernodal solve time end to end at 41k and 164k vertices.
+    (LaPy's ``use_cholmod=True``). ``supernodal`` registers nothing and coexists with both.
+
+    Measured (benchmarks/README.md, the shifted cotangent problem of the 41k / 164k spheres, one
+    thread): ``supernodal`` factors in 0.15 / 0.95 s against cholespy's 0.62 / 3.6 s, and solves a
+    block of 8 in 22 / 105 ms against cholespy's 19 / 82 ms.
     """
-    order = {"auto": ["cholmod", "cholespy", "superlu"]}.get(method, [method])
+    order = list(AUTO) if method == "auto" else [method]
     errors = []
     for name in order:
         if name == "cholmod" and not available("sksparse.cholmod"):
@@ -46,11 +54,17 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
                                     "apt-get install libsuitesparse-dev; pip install 'scikit-sparse<0.5')")
             continue
         if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
-            continue  # the supernodal CHOLMOD was asked for earlier: cholespy can no longer load here
+            continue  # sksparse_minimal was asked for earlier: cholespy can no longer load here
         try:
             solve = _FACTORIZERS[name](M)
-        except SpecdescError:
-            raise
+        except SpecdescError as exc:
+            if method != "auto":
+                raise
+            errors.append(f"{name}: {exc}")
+            if name == "supernodal" and str(exc) not in _WARNED:
+                _WARNED.add(str(exc))
+                log.warning("factorization 'supernodal' unavailable, trying the next one: %s", exc)
+            continue
         except Exception as exc:
             errors.append(f"{name}: {type(exc).__name__}: {exc}")
             continue
@@ -63,7 +77,8 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
 
 #: why cholespy and sksparse_minimal exclude each other (see :func:`factorize`)
 _CONFLICT = ("cholespy and sksparse_minimal cannot both be loaded in one process (both register a compiled type "
-             "named CholeskySolver); {other} is loaded already: use factorization='{used}', or a fresh process")
+             "named CholeskySolver); {other} is loaded already: use factorization='{used}' (or 'supernodal', "
+             "which coexists with both), or a fresh process")
 
 
 def _cholespy(M):
@@ -73,7 +88,7 @@ def _cholespy(M):
         from cholespy import CholeskySolverD, MatrixType
     except ImportError as exc:
         if "sksparse_minimal" in sys.modules:
-            raise SpecdescError(_CONFLICT.format(other="sksparse_minimal", used="supernodal")) from exc
+            raise SpecdescError(_CONFLICT.format(other="sksparse_minimal", used="sksparse_minimal")) from exc
         raise
 
     n = M.shape[0]
@@ -91,10 +106,17 @@ def _cholespy(M):
     return solve
 
 
-_WARNED_SUPERNODAL = []
-
-
 def _supernodal(M):
+    """CHOLMOD's supernodal factorization and its block solves (:mod:`specdesc.spectrum.cholmod`)."""
+    from .cholmod import SupernodalCholesky
+
+    return SupernodalCholesky(M).solve
+
+
+_WARNED_SKSPARSE_MINIMAL = []
+
+
+def _sksparse_minimal(M):
     """CHOLMOD's supernodal factorization (sksparse_minimal's bundled CHOLMOD with its default
     orderings, AMD or METIS), turned into a simplicial LL' factor for the solves. Only on request:
     loading it breaks cholespy in this process (see :func:`factorize`).
@@ -110,11 +132,11 @@ def _supernodal(M):
     try:
         from sksparse_minimal._cholespy_core import CholeskySolver
     except ImportError:
-        raise SpecdescError("factorization 'supernodal' needs sksparse_minimal: pip install 'specdesc[supernodal]' "
+        raise SpecdescError("factorization 'sksparse_minimal' needs it: pip install 'specdesc[sksparse_minimal]' "
                             "(it cannot share a process with cholespy, which LaPy uses)") from None
-    if not _WARNED_SUPERNODAL:
-        _WARNED_SUPERNODAL.append(True)
-        log.warning("factorization 'supernodal' loaded sksparse_minimal: cholespy, and LaPy's use_cholmod=True, "
+    if not _WARNED_SKSPARSE_MINIMAL:
+        _WARNED_SKSPARSE_MINIMAL.append(True)
+        log.warning("factorization 'sksparse_minimal' loaded it: cholespy, and LaPy's use_cholmod=True, "
                     "cannot be imported in this process any more")
 
     M = M.tocsc()
@@ -144,7 +166,8 @@ def _superlu(M):
     return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
 
 
-_FACTORIZERS = {"cholespy": _cholespy, "supernodal": _supernodal, "cholmod": _cholmod, "superlu": _superlu}
+_FACTORIZERS = {"supernodal": _supernodal, "cholespy": _cholespy, "sksparse_minimal": _sksparse_minimal,
+                "cholmod": _cholmod, "superlu": _superlu}
 
 
 def _residual_ok(M, solve) -> bool:

@@ -100,7 +100,7 @@ def test_dense_path_eigenpairs_are_b_orthonormal_for_diagonal_and_full_mass(mass
     assert np.abs(A @ v - (B @ v) * w).max() < 1e-9 * np.abs(A @ v).max()
 
 
-@pytest.mark.parametrize("factorization", ["cholespy", "superlu"])
+@pytest.mark.parametrize("factorization", ["supernodal", "cholespy", "superlu"])
 def test_factorizations_agree(factorization):
     A, B = get_operator("cotangent")(blob(4, seed=6))
     ref, _ = eigensolve(A, B, 20, factorization="superlu")
@@ -110,14 +110,15 @@ def test_factorizations_agree(factorization):
     np.testing.assert_allclose(w, ref, rtol=1e-10, atol=1e-12)
 
 
-def test_auto_never_loads_the_supernodal_cholmod():
-    """sksparse_minimal breaks cholespy (and LaPy's CHOLMOD path) in a process: auto must not import it."""
+def test_auto_is_the_supernodal_cholmod_and_never_loads_sksparse_minimal():
+    """auto takes CHOLMOD's supernodal factorization (cvxopt's library, a dependency); sksparse_minimal
+    breaks cholespy (and LaPy's CHOLMOD path) in a process: auto must not import it."""
     import sys
 
     A, B = get_operator("graph")(blob(4, seed=6))
     info = SolveInfo()
     eigensolve(A, B, 20, info=info)
-    assert info.factorization in ("cholmod", "cholespy")  # scikit-sparse's CHOLMOD where it is installed
+    assert info.factorization == "supernodal"
     assert "sksparse_minimal" not in sys.modules
 
 
@@ -130,6 +131,8 @@ def test_an_indefinite_matrix_ends_with_superlu():
     M = sp.csc_matrix(A - 5.0 * B)  # eigenvalues on both sides of 5
     solve, used = factorize(M)
     assert used in ("cholmod", "superlu")  # scikit-sparse's LDL' where it is installed, else SuperLU
+    with pytest.raises(SpecdescError, match="not positive definite"):
+        factorize(M, "supernodal")
     b = np.random.default_rng(0).standard_normal(M.shape[0])
     np.testing.assert_allclose(M @ solve(b), b, atol=1e-8 * np.abs(b).max())
 
@@ -165,18 +168,18 @@ def _fresh(first: str, then: str) -> tuple[dict, dict]:
     return a, b
 
 
-def test_the_supernodal_cholmod_on_request_agrees_and_then_refuses_cholespy():
+def test_sksparse_minimal_on_request_agrees_and_then_refuses_cholespy():
     """In a fresh interpreter (loading it breaks cholespy for the rest of the process): the same eigenpairs
     as SuperLU, and asking for cholespy then is a clear error, not a broken module."""
     import importlib.util
 
     if importlib.util.find_spec("sksparse_minimal") is None:  # not imported here: it would break cholespy
-        pytest.skip("sksparse_minimal is not installed (pip install 'specdesc[supernodal]')")
-    first, second = _fresh("supernodal", "cholespy")
-    assert first["used"] == "supernodal" and first["res"] < 1e-6
+        pytest.skip("sksparse_minimal is not installed (pip install 'specdesc[sksparse_minimal]')")
+    first, second = _fresh("sksparse_minimal", "cholespy")
+    assert first["used"] == "sksparse_minimal" and first["res"] < 1e-6
     np.testing.assert_allclose(first["w"], first["ref"], rtol=1e-10, atol=1e-12)
     assert "cannot both be loaded in one process" in second["error"]
-    first, second = _fresh("cholespy", "supernodal")
+    first, second = _fresh("cholespy", "sksparse_minimal")
     assert first["used"] == "cholespy" and "factorization='cholespy'" in second["error"]
 
 
@@ -194,6 +197,8 @@ for step in sys.argv[1].split(","):
         out["specdesc"] = specdesc.compute_spectrum(m, "cotangent", k=5, cache=False, mass="barycentric").evals.tolist()
     else:
         out["lapy"] = np.sort(Solver(TriaMesh(v, f), lump=True, use_cholmod=True).eigs(k=5)[0]).tolist()
+from specdesc.spectrum.compute import solve_counts
+out["counts"] = solve_counts()
 print(json.dumps(out))
 """
 
@@ -214,6 +219,7 @@ def test_lapy_cholmod_solves_beside_specdesc_in_one_process(order):
     assert out.returncode == 0 and "already registered" not in out.stderr, out.stderr[-2000:]
     got = json.loads(out.stdout.strip().splitlines()[-1])
     np.testing.assert_allclose(got["specdesc"][1:], got["lapy"][1:], rtol=1e-9)
+    assert got["counts"].get("factorization:supernodal") == 1  # the default, beside LaPy's cholespy
 
 
 def test_repeatable():
