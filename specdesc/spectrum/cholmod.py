@@ -68,7 +68,8 @@ class _Common(C.Structure):
                 ("metis_dswitch", _D), ("metis_nswitch", _SZ), ("nrow", _SZ), ("mark", C.c_int64),
                 ("iworksize", _SZ), ("xworksize", _SZ), ("Flag", _P), ("Head", _P), ("Xwork", _P), ("Iwork", _P),
                 ("itype", _I), ("dtype", _I), ("no_workspace_reallocate", _I), ("status", _I), ("fl", _D),
-                ("lnz", _D), ("anz", _D), ("_padding", C.c_char * 65536)]
+                ("lnz", _D), ("anz", _D), ("modfl", _D), ("malloc_count", _SZ), ("memory_usage", _SZ),
+                ("memory_inuse", _SZ), ("_padding", C.c_char * 65536)]
 
 
 class _Sparse(C.Structure):
