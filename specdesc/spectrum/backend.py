@@ -51,7 +51,7 @@ from scipy.sparse.linalg import LinearOperator, eigsh
 from ..errors import SpecdescError
 from .factorize import FACTORIZATIONS, factorize
 from .inertia import count_below, inertia_consistent  # noqa: F401  (count_below: part of the backend's API)
-from .lanczos import LanczosInfo, block_lanczos
+from .lanczos import LanczosInfo, LanczosSettings, block_lanczos
 
 log = logging.getLogger(__name__)
 
@@ -170,6 +170,49 @@ def _checked(kw: dict) -> dict:
     return kw
 
 
+@dataclass(frozen=True)
+class Problem:
+    """One generalized eigenproblem ``A x = lambda B x`` as the solvers see it.
+
+    Attributes
+    ----------
+    A, B : (n, n) scipy.sparse.csc_matrix, float64
+    k : int
+        Eigenvalues wanted, the zero modes included.
+    n_vec : int
+        Leading eigenvectors wanted (0 to ``k``).
+    n_zero : int
+        Exact zero eigenvalues (connected components), at most ``k``.
+    """
+
+    A: sp.csc_matrix
+    B: sp.csc_matrix
+    k: int
+    n_vec: int
+    n_zero: int
+
+    @property
+    def n(self) -> int:
+        return self.A.shape[0]
+
+    @classmethod
+    def of(cls, A, B, k: int, vectors: bool | int = False, n_zero: int | None = None) -> "Problem":
+        """The problem, checked: square matrices of one size, ``1 <= k <= n``; ``vectors`` True/False
+        (all or none) or an int (that many leading ones); ``n_zero`` by default the connected
+        components of ``A``'s sparsity graph."""
+        A = sp.csc_matrix(A, dtype=np.float64)
+        B = sp.csc_matrix(B, dtype=np.float64)
+        n = A.shape[0]
+        if A.shape != (n, n) or B.shape != (n, n):
+            raise SpecdescError(f"A and B must be square and of one size, got {A.shape} and {B.shape}")
+        if not 1 <= k <= n:
+            raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; at most {n} exist")
+        n_vec = (k if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), k))
+        if n_zero is None:
+            n_zero = connected_components(A, directed=False)[0]
+        return cls(A, B, int(k), n_vec, min(int(n_zero), k))
+
+
 def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None = None,
                options: SolverOptions | dict | None = None, info: SolveInfo | None = None, **overrides):
     """The ``k`` smallest eigenpairs of ``A x = lambda B x``.
@@ -199,58 +242,47 @@ def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None 
     evecs : (n, k) float64 or None
     """
     opts = SolverOptions.of(options, **overrides)
-    sigma, margin, check, factorization = opts.sigma, opts.margin, opts.check, opts.factorization
-    method, tol, threads, max_retries = opts.method, opts.tol, opts.threads, opts.max_retries
     info = info if info is not None else SolveInfo()
-    # True/False: all or none; an int: that many leading eigenvectors
-    n_vec = (k if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), k))
-    vectors = n_vec
-    A = sp.csc_matrix(A, dtype=np.float64)
-    B = sp.csc_matrix(B, dtype=np.float64)
-    n = A.shape[0]
-    if A.shape != (n, n) or B.shape != (n, n):
-        raise SpecdescError(f"A and B must be square and of one size, got {A.shape} and {B.shape}")
-    if not 1 <= k <= n:
-        raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; at most {n} exist")
+    prob = Problem.of(A, B, k, vectors, n_zero)
+    factorization = opts.factorization
     if factorization == "auto":
         factorization = os.environ.get(FACTORIZATION_ENV) or "auto"
     if factorization not in FACTORIZATIONS:
         raise SpecdescError(f"unknown factorization {factorization!r}; choose one of {', '.join(FACTORIZATIONS)}"
                             + (f" (from ${FACTORIZATION_ENV})" if os.environ.get(FACTORIZATION_ENV) else ""))
-    if method not in METHODS:
-        raise SpecdescError(f"unknown eigensolver method {method!r}; choose one of {', '.join(METHODS)}")
-    if n_zero is None:
-        n_zero = connected_components(A, directed=False)[0]
-    n_zero = min(int(n_zero), k)
+    if opts.method not in METHODS:
+        raise SpecdescError(f"unknown eigensolver method {opts.method!r}; choose one of {', '.join(METHODS)}")
+    n, k = prob.n, prob.k
 
-    with _thread_limit(threads):
+    with _thread_limit(opts.threads):
         if dense_wins(n, k):
-            evals, evecs = _dense(A, B, k, vectors)
-            evecs = None if evecs is None else evecs[:, :n_vec]
+            evals, evecs = _dense(prob)
             info.method = "dense"
         elif k > n - 2:
             raise SpecdescError(f"asked for {k} eigenvalues of a problem of size {n}; the sparse solver gives at most {n - 2}")
         else:
-            method = _resolve_method(B, method)
-            margin = default_margin(k, method) if margin is None else int(margin)
-            for attempt in range(max_retries + 1):
+            method = _resolve_method(prob.B, opts.method)
+            sigma = float(default_sigma(prob.A, prob.B) if opts.sigma is None else opts.sigma)
+            margin = default_margin(k, method) if opts.margin is None else int(opts.margin)
+            opts = replace(opts, factorization=factorization, method=method, sigma=sigma)
+            for attempt in range(opts.max_retries + 1):
                 m = min(k + margin, n - 1)
                 info.margin, info.retries = m - k, attempt
                 block = BLOCK * 2**attempt
-                evals, evecs = _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol, info)
-                if not check or m == k:
+                evals, evecs = _shift_invert(prob, opts, m, block, info)
+                if not opts.check or m == k:
                     break
-                ok = inertia_consistent(A, B, evals, k, info)
-                if ok:
+                if inertia_consistent(prob.A, prob.B, evals, k, info):
                     break
                 log.warning("inertia check: eigenvalues missing below the computed ones; retrying with margin %d%s",
                             2 * margin, f" and blocks of {2 * block}" if method == "block" else "")
                 margin *= 2
             else:
                 raise SpecdescError(
-                    f"the eigensolver kept missing eigenvalues after {max_retries} retries (margin {margin})"
+                    f"the eigensolver kept missing eigenvalues after {opts.max_retries} retries (margin {margin})"
                 )
-            evals, evecs = evals[:k], (evecs[:, :n_vec] if vectors else None)
+            evals, evecs = evals[:k], (evecs[:, : prob.n_vec] if prob.n_vec else None)
+    n_zero = prob.n_zero
     evals = np.array(evals, dtype=np.float64)
     evals[:n_zero] = 0.0
     neg = evals[n_zero:] < 0
@@ -288,7 +320,8 @@ def dense_eigenvalues(M: np.ndarray, k: int, *, largest: bool = False) -> np.nda
         return sla.eigh(M, eigvals_only=True, subset_by_index=[0, k - 1])
 
 
-def _dense(A, B, k, vectors):
+def _dense(prob: Problem):
+    A, B, k, n_vec = prob.A, prob.B, prob.k, prob.n_vec
     a = A.toarray()
     d = B.diagonal()
     if B.count_nonzero() == np.count_nonzero(d) and (d > 0).all():
@@ -298,14 +331,14 @@ def _dense(A, B, k, vectors):
         s = 1.0 / np.sqrt(d)
         a *= s[:, None]
         a *= s[None, :]
-        if vectors:
+        if n_vec:
             w, u = sla.eigh(a, subset_by_index=[0, k - 1])
-            return w, u * s[:, None]
+            return w, (u * s[:, None])[:, :n_vec]
         return sla.eigh(a, eigvals_only=True, subset_by_index=[0, k - 1]), None
     b = B.toarray()
-    if vectors:
+    if n_vec:
         w, v = sla.eigh(a, b, subset_by_index=[0, k - 1])
-        return w, v
+        return w, v[:, :n_vec]
     return sla.eigh(a, b, eigvals_only=True, subset_by_index=[0, k - 1]), None
 
 
@@ -330,30 +363,33 @@ def default_sigma(A, B) -> float:
     return -SIGMA_REL * (scale if scale > 0 else 1.0)
 
 
-def _shift_invert(A, B, k, m, vectors, sigma, factorization, method, block, tol, info):
-    n = A.shape[0]
-    info.sigma = sigma = float(default_sigma(A, B) if sigma is None else sigma)
-    if method == "block":
+def _shift_invert(prob: Problem, opts: SolverOptions, m: int, block: int, info: SolveInfo):
+    """``m`` eigenpairs by shift-invert about ``opts.sigma`` (resolved, as are ``opts.method`` and
+    ``opts.factorization``), in blocks of ``block`` for the block Lanczos."""
+    A, B = prob.A, prob.B
+    info.sigma = sigma = opts.sigma
+    if opts.method == "block":
         # factor the symmetrically scaled D^-1/2 (A - sigma B) D^-1/2 (D = B): its inverse is the
         # operator S itself, so a solve needs no scaling
-        dinv = sp.diags(1.0 / np.sqrt(B.diagonal()))
-        solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), factorization)
-        out = _block(A, B, m, vectors, sigma, solve, block, tol, info)
+        dv = 1.0 / np.sqrt(B.diagonal())
+        dinv = sp.diags(dv)
+        solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), opts.factorization)
+        out = _block(prob, opts, m, block, solve, info)
         if out is not None:
             return out
         # ARPACK takes over, with its own (wider) margin, through the same factor
-        m = min(max(m, k + default_margin(k, "arpack")), n - 1)
-        info.margin = m - k
+        m = min(max(m, prob.k + default_margin(prob.k, "arpack")), prob.n - 1)
+        info.margin = m - prob.k
         info.fallback = True
         log.info("block Lanczos did not converge after %d solves; falling back to ARPACK", info.n_solves)
-        s_solve, dv = solve, dinv.diagonal()
+        s_solve = solve
 
         def solve(x):
             scale = dv if np.ndim(x) == 1 else dv[:, None]
             return scale * s_solve(scale * x)
     else:
-        solve, info.factorization = factorize((A - sigma * B).tocsc(), factorization)
-    return _arpack(A, B, m, vectors, sigma, solve, tol, info)
+        solve, info.factorization = factorize((A - sigma * B).tocsc(), opts.factorization)
+    return _arpack(prob, opts, m, solve, info)
 
 
 def _null_components(A, max_components: int = 64) -> np.ndarray | None:
@@ -373,12 +409,12 @@ def _null_components(A, max_components: int = 64) -> np.ndarray | None:
     return Z
 
 
-def _block(A, B, m, vectors, sigma, solve, block, tol, info):
+def _block(prob: Problem, opts: SolverOptions, m: int, block: int, solve, info: SolveInfo):
     """Block Lanczos on S = B^1/2 (A - sigma B)^-1 B^1/2, the null space locked when it is known.
 
     ``solve`` applies S: it is the factor of ``B^-1/2 (A - sigma B) B^-1/2``.
     """
-    n = A.shape[0]
+    A, B, n, vectors, tol = prob.A, prob.B, prob.n, prob.n_vec, opts.tol
     d = np.sqrt(B.diagonal())
     Z = _null_components(A)
     c = 0 if Z is None else Z.shape[1]
@@ -401,11 +437,11 @@ def _block(A, B, m, vectors, sigma, solve, block, tol, info):
     tols = np.full(m - c, tol or BLOCK_TOL)
     tols[:n_ritz] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
-    theta, X = block_lanczos(op, n, m - c, block=block, locked=locked, tol=tols,
-                             reorth=BLOCK_REORTH, vectors=n_ritz, info=run)
+    settings = LanczosSettings(block=block, tol=tols, reorth=BLOCK_REORTH)
+    theta, X = block_lanczos(op, n, m - c, settings, locked=locked, vectors=n_ritz, info=run)
     if not run.converged:
         return None
-    lam = sigma + 1.0 / theta
+    lam = opts.sigma + 1.0 / theta
     order = np.argsort(lam, kind="stable")
     w = np.concatenate([np.zeros(c), lam[order]])
     if not vectors:
@@ -416,8 +452,8 @@ def _block(A, B, m, vectors, sigma, solve, block, tol, info):
     return w, (parts[0] if len(parts) == 1 else np.hstack(parts))
 
 
-def _arpack(A, B, m, vectors, sigma, solve, tol, info):
-    n = A.shape[0]
+def _arpack(prob: Problem, opts: SolverOptions, m: int, solve, info: SolveInfo):
+    A, B, n, vectors = prob.A, prob.B, prob.n, prob.n_vec
 
     def matvec(x):
         info.n_solves += 1
@@ -425,7 +461,7 @@ def _arpack(A, B, m, vectors, sigma, solve, tol, info):
 
     op = LinearOperator((n, n), matvec=matvec, matmat=solve, dtype=np.float64)
     try:
-        res = eigsh(A, k=m, M=B, sigma=sigma, which="LM", OPinv=op, v0=_start_vector(n), tol=tol,
+        res = eigsh(A, k=m, M=B, sigma=opts.sigma, which="LM", OPinv=op, v0=_start_vector(n), tol=opts.tol,
                     return_eigenvectors=bool(vectors))
     except Exception as exc:  # ARPACK non-convergence and friends
         raise SpecdescError(f"the eigensolver failed: {type(exc).__name__}: {exc}") from None

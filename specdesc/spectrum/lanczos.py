@@ -35,7 +35,7 @@ TOSCA meshes and icospheres (measured: cat0, michael0, wolf0, 10k-41k spheres).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from scipy.linalg import blas
@@ -158,21 +158,58 @@ def _check_gap(last: tuple[int, float] | None, step: int, worst: float) -> int:
     return int(min(MAX_CHECK_GAP, max(1, to_go // 2)))
 
 
+@dataclass(frozen=True)
+class LanczosSettings:
+    """How :func:`block_lanczos` iterates: one value, made once.
+
+    Attributes
+    ----------
+    block : int, default 8
+        Block size ``b``: columns added to the basis per step.
+    tol : float or (m,) array, default 1e-8
+        Ritz pair ``i`` is converged when its residual norm is at most ``tol[i] * theta[i]``.
+        Eigenvalue errors are of the order of the squared residual over the gap, far below
+        ``tol``; eigenvector errors of the order of the residual over the gap.
+    max_basis : int, optional
+        Basis size that triggers a thick restart; default ``max(3 m, m + 6 b)``.
+    max_columns : int, optional
+        Give up (``info.converged = False``) after this many operator columns; default
+        ``max(40 m, 2000)``.
+    reorth : float, default sqrt(2)
+        Second Gram-Schmidt pass for a block when the first pass shrank one of its columns by
+        more than this factor. ``sqrt(2)`` is the classical criterion (Daniel, Gragg, Kaufman and
+        Stewart); a larger factor trades orthogonality (about ``eps * reorth``) for speed.
+    seed : int
+        Seed of the random first block.
+    """
+
+    block: int = 8
+    tol: float | np.ndarray = 1e-8
+    max_basis: int | None = None
+    max_columns: int | None = None
+    reorth: float = 2.0**0.5
+    seed: int = 20260101
+
+    def with_(self, **overrides) -> "LanczosSettings":
+        """These settings with some fields replaced; an unknown name is an error listing the fields."""
+        known = {f.name for f in fields(self)}
+        bad = sorted(set(overrides) - known)
+        if bad:
+            raise TypeError(f"unknown Lanczos setting {', '.join(bad)}; the settings: {', '.join(sorted(known))}")
+        return replace(self, **overrides) if overrides else self
+
+
 def block_lanczos(
     op,
     n: int,
     m: int,
+    settings: LanczosSettings | None = None,
     *,
-    block: int = 8,
-    tol: float | np.ndarray = 1e-8,
     locked: np.ndarray | None = None,
-    max_basis: int | None = None,
-    max_columns: int | None = None,
-    reorth: float = 2.0**0.5,
-    seed: int = 20260101,
     vectors: bool | int = True,
-    info: LanczosInfo | None = None,
     start: np.ndarray | None = None,
+    info: LanczosInfo | None = None,
+    **overrides,
 ):
     """The ``m`` largest eigenpairs of a symmetric positive semidefinite operator.
 
@@ -182,35 +219,29 @@ def block_lanczos(
         ``op(X)`` returns ``S @ X`` for an ``(n, b)`` array ``X``.
     n, m : int
         Problem size; number of eigenpairs wanted (besides the locked ones).
-    block : int
-        Block size ``b``: columns added to the basis per step.
-    tol : float or (m,) array
-        Ritz pair ``i`` is converged when its residual norm is at most ``tol[i] * theta[i]``.
-        Eigenvalue errors are of the order of the squared residual over the gap, far below
-        ``tol``; eigenvector errors of the order of the residual over the gap.
+    settings : LanczosSettings, optional
+        Block size, tolerance, restart size, budget, reorthogonalization, seed.
     locked : (n, c) orthonormal array, optional
         Exact invariant vectors to keep the basis orthogonal to; they are not returned.
-    max_basis : int, optional
-        Basis size that triggers a thick restart; default ``max(3 m, m + 6 b)``.
-    reorth : float
-        Second Gram-Schmidt pass for a block when the first pass shrank one of its columns by
-        more than this factor. ``sqrt(2)`` is the classical criterion (Daniel, Gragg, Kaufman and
-        Stewart); a larger factor trades orthogonality (about ``eps * reorth``) for speed.
-    max_columns : int, optional
-        Give up (``info.converged = False``) after this many operator columns; default
-        ``max(40 m, 2000)``.
     vectors : bool or int, default True
         Which Ritz vectors to form (an ``n x basis x count`` product): all ``m`` (True), none (False;
         ``X`` is None), or an int: that many leading ones, those of the largest Ritz values.
     start : (n, b) array, optional
         The first block instead of a random one (a warm start: vectors near the wanted invariant
         subspace, such as a nearby problem's eigenvectors); its width is the block size.
+    info : LanczosInfo, optional
+        Filled in with what the run did.
+    **overrides
+        Fields of :class:`LanczosSettings` over ``settings`` (``block=4``, ``tol=1e-10``).
 
     Returns
     -------
     theta : (m,) descending Ritz values
     X : (n, m) orthonormal Ritz vectors (Fortran-ordered; (n, vectors) for an int), or None
     """
+    cfg = (settings or LanczosSettings()).with_(**overrides)
+    block, tol, max_basis, max_columns, reorth = cfg.block, cfg.tol, cfg.max_basis, cfg.max_columns, cfg.reorth
+    seed = cfg.seed
     info = info if info is not None else LanczosInfo()
     n_vec = m if isinstance(vectors, (bool, np.bool_)) and vectors else max(0, min(int(vectors), m))  # False: 0
     rng = np.random.default_rng(seed)

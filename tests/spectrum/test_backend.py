@@ -245,8 +245,8 @@ def test_check_detects_a_missing_eigenvalue(monkeypatch):
     real = backend._shift_invert
     calls = []
 
-    def lossy(A, B, k, m, vectors, sigma, factorization, method, block, tol, info):
-        w, v = real(A, B, k, m, vectors, sigma, factorization, method, block, tol, info)
+    def lossy(prob, opts, m, block, info):
+        w, v = real(prob, opts, m, block, info)
         calls.append(m)
         if len(calls) == 1:  # first attempt loses eigenvalue #5
             return np.delete(w, 5), None
