@@ -199,7 +199,13 @@ class Mesh:
 
     def components(self) -> tuple[int, np.ndarray]:
         """(n_components, label per vertex) of the edge graph; an isolated vertex is its own component."""
-        n, labels = connected_components(self.adjacency(), directed=False)
+        if "edges" in self.__dict__:  # already made: its graph is the smaller one
+            g = self.adjacency()
+        else:  # each polygon's vertices linked to its first (the same components), without sorting edges
+            d, o = self._face_data, self._face_offsets
+            first = np.repeat(d[o[:-1]], np.diff(o))
+            g = sp.coo_matrix((np.ones(d.size, dtype=np.int8), (first, d)), shape=(self.n_verts,) * 2).tocsr()
+        n, labels = connected_components(g, directed=False)
         return int(n), labels
 
     def referenced(self) -> np.ndarray:
@@ -237,7 +243,11 @@ class Mesh:
         t = self.triangles
         if len(t) == 0:
             return False
-        return bool((edge_use(t, self.n_verts)[2] == 2).all())
+        # how many triangles use each side, summed by the sparse format (a counting sort, not a sort)
+        e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+        n = self.n_verts
+        uses = sp.coo_matrix((np.ones(len(e), dtype=np.int32), (e[:, 0], e[:, 1])), shape=(n, n)).tocsr()
+        return bool((uses.data == 2).all())
 
     def volume(self) -> float:
         """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed."""
