@@ -114,17 +114,74 @@ def test_remesh_count_near_prediction_and_surface_close(mesh, strength):
 def test_remesh_keeps_the_surface_where_isotropic_remeshing_lost_it(tosca_dir):
     """Issue 22: the isotropic remeshing lost thin parts: horse0 at strength 2 lost 5.5% of its area and
     moved its first 33 nonzero cotangent eigenvalues by a median 11.1% (5.0% area-normalized), where an
-    independent remeshing to 5,000 vertices moved them 0.7%. Measured now: -0.0% and 0.3%."""
+    independent remeshing to 5,000 vertices moved them 0.7%. Measured with the quadric collapse alone: -0.0%
+    and 0.3%; with the tangential relaxation after it (issue 32, a resampling): -0.7% and 1.1%, two-sided
+    Hausdorff 0.37 L."""
     import specdesc
 
     m = specdesc.read_mesh(tosca_dir / "horse0.off")
     out = remesh(m, strength=2)
     a = specdesc.compute_spectrum(m, "cotangent", n_nonzero=33, cache=False)
     b = specdesc.compute_spectrum(out, "cotangent", n_nonzero=33, cache=False)
-    assert abs(b.area / a.area - 1) < 0.005
-    assert np.median(np.abs(b.nonzero(33) / a.nonzero(33) - 1)) < 0.01
+    assert abs(b.area / a.area - 1) < 0.015
+    assert np.median(np.abs(b.nonzero(33) / a.nonzero(33) - 1)) < 0.02
     L = 0.014 * np.sqrt(m.area)
     assert max(hausdorff_to(out, m), hausdorff_to(m, out)) < 0.6 * L
+
+
+@pytest.mark.parametrize("mesh, strength", [(icosphere(5), 1), (icosphere(4), 4), (blob(4, seed=3), 5)])
+def test_remesh_is_a_resampling_few_input_vertices_survive(mesh, strength):
+    """Issue 32: the collapse alone kept many of the input's own vertices (a coarser triangulation of the
+    input, not a resampling); the relaxation moves them along the surface. Measured on TOSCA: at most 6%
+    (strength 1) after it, 43% median before; here the collapse alone keeps more than the relaxed result."""
+    from specdesc.perturbations.downsample import _collapse
+    from specdesc.perturbations.remesh import QUALITY, SURVIVING_BOUND, TABLE, surviving_fraction
+
+    L = TABLE[strength - 1] * np.sqrt(mesh.area)
+    out = remesh(mesh, strength=strength)
+    kept = surviving_fraction(out, mesh, 1e-6 * L)
+    assert kept <= SURVIVING_BOUND
+    collapsed = _collapse(mesh, out.n_faces, quality=QUALITY, keep_normals=True)
+    assert surviving_fraction(collapsed, mesh, 1e-6 * L) > kept
+
+
+def test_relaxation_moves_vertices_along_the_surface_and_keeps_the_connectivity():
+    from specdesc.perturbations.downsample import _collapse
+    from specdesc.perturbations.remesh import relax_onto
+
+    sphere = icosphere(5)
+    coarse = _collapse(sphere, 2000, quality=1.0, keep_normals=True)
+    out = relax_onto(coarse, sphere)
+    assert np.array_equal(out.faces, coarse.faces) and out.n_verts == coarse.n_verts
+    moved = np.linalg.norm(out.verts - coarse.verts, axis=1)
+    L = float(np.mean(np.linalg.norm(coarse.verts[coarse.edges[:, 0]] - coarse.verts[coarse.edges[:, 1]], axis=1)))
+    assert np.median(moved) > 0.01 * L  # the vertices move ...
+    r0, r1 = np.linalg.norm(coarse.verts, axis=1), np.linalg.norm(out.verts, axis=1)
+    assert np.abs(r1 - r0).max() < 0.01 * L  # ... along the surface, each at the height it had
+    e = out.edges
+    spread = lambda m: np.std(np.linalg.norm(m.verts[e[:, 0]] - m.verts[e[:, 1]], axis=1)) / L
+    assert spread(out) < spread(coarse)  # and the edges become more even
+
+
+def test_relaxation_glides_boundary_vertices_along_the_boundary():
+    from specdesc.perturbations.downsample import _collapse
+    from specdesc.perturbations.remesh import relax_onto
+
+    sphere = icosphere(5)
+    cap = sphere.select_faces(sphere.verts[sphere.triangles].mean(axis=1)[:, 2] > 0.0)
+    cap = cap.submesh_vertices(cap.referenced())[0]
+    coarse = _collapse(cap, 1500, quality=1.0, keep_normals=True)
+    out = relax_onto(coarse, cap)
+    from specdesc.mesh.core import edge_use
+
+    sides, inv, counts = edge_use(coarse.triangles, coarse.n_verts)
+    rim = np.unique(sides[counts[inv] == 1])
+    assert len(rim) > 20
+    in_sides, in_inv, in_counts = edge_use(cap.triangles, cap.n_verts)
+    in_rim = cap.verts[np.unique(in_sides[in_counts[in_inv] == 1])]
+    top = lambda v: np.abs(v[:, 2] - in_rim[:, 2].mean()).max()
+    assert top(out.verts[rim]) <= top(in_rim) + 1e-12  # still on the input's rim (a polyline near z = 0)
+    assert np.linalg.norm(out.verts[rim] - coarse.verts[rim], axis=1).max() > 0  # and moved along it
 
 
 def test_midpoint_subdivision_keeps_the_surface():
