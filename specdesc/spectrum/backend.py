@@ -87,7 +87,8 @@ BLOCK_REORTH = 10.0
 
 @dataclass
 class SolveInfo:
-    """How one solve went: method, factorization, shift, solves, margin, checks.
+    """How one solve went: method, factorization (and its fill-reducing ordering, where it says),
+    shift, solves, margin, checks.
 
     ``n_solves`` counts right-hand sides solved with the factor; ``block`` is how many were
     solved per call (1 for ARPACK), so ``n_solves / block`` factor calls were made. ``fallback``
@@ -96,6 +97,7 @@ class SolveInfo:
 
     method: str = ""
     factorization: str = ""
+    ordering: str = ""
     sigma: float = 0.0
     n_solves: int = 0
     block: int = 1
@@ -183,6 +185,8 @@ class Problem:
         Leading eigenvectors wanted (0 to ``k``).
     n_zero : int
         Exact zero eigenvalues (connected components), at most ``k``.
+    coords : (n, d) float array or None
+        A position per unknown (the shape's vertices or points), for the factorization's ordering.
     """
 
     A: sp.csc_matrix
@@ -190,16 +194,17 @@ class Problem:
     k: int
     n_vec: int
     n_zero: int
+    coords: np.ndarray | None = None
 
     @property
     def n(self) -> int:
         return self.A.shape[0]
 
     @classmethod
-    def of(cls, A, B, k: int, vectors: bool | int = False, n_zero: int | None = None) -> "Problem":
+    def of(cls, A, B, k: int, vectors: bool | int = False, n_zero: int | None = None, coords=None) -> "Problem":
         """The problem, checked: square matrices of one size, ``1 <= k <= n``; ``vectors`` True/False
         (all or none) or an int (that many leading ones); ``n_zero`` by default the connected
-        components of ``A``'s sparsity graph."""
+        components of ``A``'s sparsity graph; ``coords`` one row per unknown or None."""
         A = sp.csc_matrix(A, dtype=np.float64)
         B = sp.csc_matrix(B, dtype=np.float64)
         n = A.shape[0]
@@ -210,10 +215,14 @@ class Problem:
         n_vec = (k if vectors else 0) if isinstance(vectors, (bool, np.bool_)) else max(0, min(int(vectors), k))
         if n_zero is None:
             n_zero = connected_components(A, directed=False)[0]
-        return cls(A, B, int(k), n_vec, min(int(n_zero), k))
+        if coords is not None:
+            coords = np.asarray(coords, dtype=np.float64)
+            if coords.ndim != 2 or coords.shape[0] != n:
+                raise SpecdescError(f"coords must have one row per unknown ({n}), got shape {coords.shape}")
+        return cls(A, B, int(k), n_vec, min(int(n_zero), k), coords)
 
 
-def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None = None,
+def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None = None, coords=None,
                options: SolverOptions | dict | None = None, info: SolveInfo | None = None, **overrides):
     """The ``k`` smallest eigenpairs of ``A x = lambda B x``.
 
@@ -229,6 +238,9 @@ def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None 
     n_zero : int, optional
         Number of exact zero eigenvalues (connected components). Default: the connected
         components of A's sparsity graph.
+    coords : (n, d) array, optional
+        A position per unknown (a mesh's vertices): the factorization may order by them
+        (:mod:`specdesc.spectrum.ordering`). Never changes the result beyond round-off.
     options : SolverOptions or dict, optional
         How to solve (shift, margin, inertia check, factorization, method, tolerance, threads).
     info : SolveInfo, optional
@@ -243,7 +255,7 @@ def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None 
     """
     opts = SolverOptions.of(options, **overrides)
     info = info if info is not None else SolveInfo()
-    prob = Problem.of(A, B, k, vectors, n_zero)
+    prob = Problem.of(A, B, k, vectors, n_zero, coords)
     factorization = opts.factorization
     if factorization == "auto":
         factorization = os.environ.get(FACTORIZATION_ENV) or "auto"
@@ -373,7 +385,8 @@ def _shift_invert(prob: Problem, opts: SolverOptions, m: int, block: int, info: 
         # operator S itself, so a solve needs no scaling
         dv = 1.0 / np.sqrt(B.diagonal())
         dinv = sp.diags(dv)
-        solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), opts.factorization)
+        solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), opts.factorization,
+                                              coords=prob.coords, info=info)
         out = _block(prob, opts, m, block, solve, info)
         if out is not None:
             return out
@@ -388,7 +401,8 @@ def _shift_invert(prob: Problem, opts: SolverOptions, m: int, block: int, info: 
             scale = dv if np.ndim(x) == 1 else dv[:, None]
             return scale * s_solve(scale * x)
     else:
-        solve, info.factorization = factorize((A - sigma * B).tocsc(), opts.factorization)
+        solve, info.factorization = factorize((A - sigma * B).tocsc(), opts.factorization, coords=prob.coords,
+                                              info=info)
     return _arpack(prob, opts, m, solve, info)
 
 

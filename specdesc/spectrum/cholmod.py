@@ -46,6 +46,13 @@ _SOLVE_A = 0
 _NOT_POSDEF = 1
 #: the CHOLMOD main versions whose structures are declared below
 VERSIONS = (3, 4, 5)
+#: with coordinates, a problem of at least this many unknowns whose AMD factorization costs at least
+#: ND_RATIO flops per factor entry is also ordered by nested dissection, and the cheaper ordering is
+#: kept. AMD's flops per entry: 300 on the 41k sphere, 410 on the 164k one (a surface that is
+#: two-dimensional everywhere, where dissection wins); 40-45 on TOSCA's cat0 and michael0 (limbs,
+#: where AMD's factor is 2.5x smaller than the dissection's)
+ND_MIN = 5000
+ND_RATIO = 100.0
 
 
 class _Method(C.Structure):
@@ -203,6 +210,10 @@ class SupernodalCholesky:
     M : (n, n) sparse matrix
     perm : (n,) int array, optional
         A fill-reducing ordering to use instead of AMD's.
+    coords : (n, d) float array, optional
+        A position per unknown: on a large problem whose AMD ordering is dear (:data:`ND_MIN`,
+        :data:`ND_RATIO`), a nested dissection from them (:mod:`specdesc.spectrum.ordering`) is
+        analysed too and the ordering with fewer flops factored.
 
     Attributes
     ----------
@@ -213,7 +224,9 @@ class SupernodalCholesky:
         CHOLMOD's flop count of the factorization (of the "pure" factor, without amalgamation).
     supernodes : int
     ordering : str
-        ``amd`` or ``given``.
+        ``amd``, ``nested-dissection`` or ``given``.
+    orderings : dict
+        CHOLMOD's flop count of each ordering analysed.
 
     Raises
     ------
@@ -221,7 +234,7 @@ class SupernodalCholesky:
         The library is unusable, or ``M`` is not positive definite (the column where it failed).
     """
 
-    def __init__(self, M, perm=None):
+    def __init__(self, M, perm=None, coords=None):
         lib, _ = library()
         self._lib = lib
         self._lock = threading.Lock()
@@ -234,7 +247,6 @@ class SupernodalCholesky:
         c.print = 0
         c.supernodal = _SUPERNODAL
         c.nmethods = 1
-        c.method[0].ordering = _AMD if perm is None else _GIVEN
         L = sp.tril(sp.csc_matrix(M), format="csc")
         L.sort_indices()
         n = L.shape[0]
@@ -245,16 +257,23 @@ class SupernodalCholesky:
         data = np.ascontiguousarray(L.data, dtype=np.float64)
         A = _Sparse(n, n, L.nnz, indptr.ctypes.data, indices.ctypes.data, None, data.ctypes.data, None,
                     -1, _LONG, _REAL, _DOUBLE, 1, 1)
-        if perm is None:
-            self._factor = lib.cholmod_l_analyze(C.byref(A), C.byref(c))
+        #: flops of each ordering analysed (CHOLMOD's count); the cheapest is factored
+        self.orderings: dict[str, float] = {}
+        if perm is not None:
+            self._factor, self.ordering = self._analyze(A, perm, n), "given"
         else:
-            perm = np.ascontiguousarray(perm, dtype=np.int64)
-            if perm.shape != (n,):
-                raise SpecdescError(f"an ordering of {n} unknowns has {n} entries, got {perm.shape}")
-            self._factor = lib.cholmod_l_analyze_p(C.byref(A), perm.ctypes.data, None, 0, C.byref(c))
-        if not self._factor:
-            raise SpecdescError(f"CHOLMOD's analysis failed (status {c.status})")
-        self.flops = float(c.fl)
+            self._factor, self.ordering = self._analyze(A, None, n), "amd"
+            if coords is not None and n >= ND_MIN and c.fl >= ND_RATIO * max(c.lnz, 1.0):
+                from .ordering import kd_nested_dissection
+
+                other = self._analyze(A, kd_nested_dissection(L, coords), n)
+                if self.orderings["given"] < self.orderings["amd"]:
+                    lib.cholmod_l_free_factor(C.byref(self._factor), C.byref(c))
+                    self._factor, self.ordering = other, "nested-dissection"
+                else:
+                    lib.cholmod_l_free_factor(C.byref(other), C.byref(c))
+                self.orderings["nested-dissection"] = self.orderings.pop("given")
+        self.flops = float(self.orderings[self.ordering])
         ok = lib.cholmod_l_factorize(C.byref(A), self._factor, C.byref(c))
         f = self._factor.contents
         if c.status == _NOT_POSDEF or f.minor < n:
@@ -264,7 +283,23 @@ class SupernodalCholesky:
         self.n = n
         self.nnz = int(f.xsize)
         self.supernodes = int(f.nsuper)
-        self.ordering = {_AMD: "amd", _GIVEN: "given"}.get(f.ordering, str(f.ordering))
+
+    def _analyze(self, A, perm, n):
+        """CHOLMOD's symbolic analysis with AMD (``perm`` None) or the given ordering."""
+        c = self._common
+        if perm is None:
+            c.method[0].ordering = _AMD
+            factor = self._lib.cholmod_l_analyze(C.byref(A), C.byref(c))
+        else:
+            perm = np.ascontiguousarray(perm, dtype=np.int64)
+            if perm.shape != (n,):
+                raise SpecdescError(f"an ordering of {n} unknowns has {n} entries, got {perm.shape}")
+            c.method[0].ordering = _GIVEN
+            factor = self._lib.cholmod_l_analyze_p(C.byref(A), perm.ctypes.data, None, 0, C.byref(c))
+        if not factor:
+            raise SpecdescError(f"CHOLMOD's analysis failed (status {c.status})")
+        self.orderings["amd" if perm is None else "given"] = float(c.fl)
+        return factor
 
     def solve(self, b) -> np.ndarray:
         """``M^{-1} b`` for ``b`` of shape ``(n,)`` or ``(n, m)``: one call for all columns. A 2-D result

@@ -44,8 +44,9 @@ _COUNTS: dict[str, int] = {}
 
 def solve_counts() -> dict[str, int]:
     """How this process's spectra were made so far: ``cache`` (read from the cache), ``dense``,
-    ``block`` (block Lanczos), ``arpack``, ``fallback`` (block Lanczos gave up, ARPACK finished) and
-    ``factorization:<name>`` counts. The batch pipeline adds its workers' counts to its own process's,
+    ``block`` (block Lanczos), ``arpack``, ``fallback`` (block Lanczos gave up, ARPACK finished),
+    ``factorization:<name>`` and ``ordering:<name>`` (the supernodal factorization's: ``amd`` or
+    ``nested-dissection``) counts. The batch pipeline adds its workers' counts to its own process's,
     and ``features``: descriptor outputs it read from the feature cache instead."""
     return dict(_COUNTS)
 
@@ -265,7 +266,10 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     solver = dict(solver)
     info = solver.pop("info", None) or SolveInfo()
     try:
-        evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, check=check, info=info, **solver)
+        coords = cleaned.points if cloud else cleaned.verts
+        coords = coords if len(coords) == A.shape[0] else None  # the unknowns are the shape's points
+        evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, coords=coords, check=check, info=info,
+                                  **solver)
     except (np.linalg.LinAlgError, ArpackError) as exc:  # the package's error, naming the mesh
         raise SpecdescError(f"the eigensolver failed on the {op.name} operator ({type(exc).__name__}: {exc}) "
                             f"with {cleaned.n_verts} {'points' if cloud else 'vertices'} in {c} components",
@@ -273,6 +277,8 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
     _count(info.method or "unknown")
     if info.factorization:
         _count(f"factorization:{info.factorization}")
+    if info.ordering:
+        _count(f"ordering:{info.ordering}")
     if info.fallback:
         _count("fallback")
         log.warning("%s: the block Lanczos did not converge on the %s operator (%d eigenvalues); ARPACK finished "

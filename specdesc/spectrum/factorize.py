@@ -27,7 +27,7 @@ AUTO = ("supernodal", "cholmod", "cholespy", "superlu")
 _WARNED: set[str] = set()
 
 
-def factorize(M: sp.csc_matrix, method: str = "auto"):
+def factorize(M: sp.csc_matrix, method: str = "auto", *, coords=None, info=None):
     """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
 
     ``auto`` tries, in order: ``supernodal``, CHOLMOD's supernodal factorization and block solves
@@ -35,6 +35,10 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
     scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built against the system's
     SuiteSparse); ``cholespy`` (simplicial CHOLMOD, the wheel LaPy uses); SuperLU. A Cholesky factor
     is accepted only when a test solve has a small residual. Returns ``(solve, name)``.
+
+    ``coords`` (a position per unknown, optional) lets ``supernodal`` try a nested dissection beside
+    AMD on a large problem (:mod:`specdesc.spectrum.ordering`); ``info`` (a
+    :class:`~specdesc.spectrum.backend.SolveInfo`), when given, gets the ordering used.
 
     ``sksparse_minimal`` (``pip install 'specdesc[sksparse_minimal]'``) only when asked for:
     sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
@@ -56,7 +60,7 @@ def factorize(M: sp.csc_matrix, method: str = "auto"):
         if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
             continue  # sksparse_minimal was asked for earlier: cholespy can no longer load here
         try:
-            solve = _FACTORIZERS[name](M)
+            solve = _supernodal(M, coords, info) if name == "supernodal" else _FACTORIZERS[name](M)
         except SpecdescError as exc:
             if method != "auto":
                 raise
@@ -106,11 +110,14 @@ def _cholespy(M):
     return solve
 
 
-def _supernodal(M):
+def _supernodal(M, coords=None, info=None):
     """CHOLMOD's supernodal factorization and its block solves (:mod:`specdesc.spectrum.cholmod`)."""
     from .cholmod import SupernodalCholesky
 
-    return SupernodalCholesky(M).solve
+    fac = SupernodalCholesky(M, coords=coords)
+    if info is not None:
+        info.ordering = fac.ordering
+    return fac.solve
 
 
 _WARNED_SKSPARSE_MINIMAL = []
