@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 from pathlib import Path
@@ -32,6 +33,14 @@ extensions = [
 templates_path = ["_templates"]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 myst_heading_anchors = 3
+
+# Every measured figure the pages quote comes from one record, benchmarks/figures.json (its value, date and
+# command): |name| in reStructuredText and {{ name }} in Markdown, so that no two pages can disagree.
+FIGURES = {k: v for k, v in json.loads((ROOT / "benchmarks" / "figures.json").read_text()).items()
+           if not k.startswith("_")}
+rst_epilog = "\n".join(f".. |{k}| replace:: {v['value']}" for k, v in FIGURES.items())
+myst_enable_extensions = ["substitution"]
+myst_substitutions = {k: v["value"] for k, v in FIGURES.items()}
 exclude_patterns = ["_build", "generated/gallery/*.ipynb", "**.md5", "**.py", "**.zip"]
 html_theme = "pydata_sphinx_theme"
 html_title = f"specdesc {version}"
