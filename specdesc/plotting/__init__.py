@@ -133,22 +133,16 @@ def confusion(cm, classes, *, title: str = "", normalize: bool = True):
     return fig
 
 
-def save(fig, path: str | Path, dpi: int = 120, close: bool = True) -> Path:
-    """Save ``fig`` to ``path`` and close it (``close=False``: it was closed already).
+def save(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Save ``fig`` to ``path`` and close it.
 
     A figure laid out by its own engine (constrained or tight) is saved as it is laid out; the others are
     cropped to what they draw (``bbox_inches="tight"``, which costs a second drawing of the figure)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, bbox_inches=None if fig.get_layout_engine() is not None else "tight")
-    if close:
-        _plt().close(fig)
-    return path
-
-
-def close(fig) -> None:
-    """Take ``fig`` out of pyplot's list of open figures (it can still be saved)."""
     _plt().close(fig)
+    return path
 
 
 def _grid(n: int, ncols: int | None = None, size=(3.6, 3.3)):
