@@ -44,9 +44,9 @@ class FloorClock:
 
         self._backend, self._factorize = backend, backend.factorize
 
-        def factorize(M, method="auto"):
+        def factorize(M, method="auto", **kw):
             t = time.perf_counter()
-            solve, name = self._factorize(M, method)
+            solve, name = self._factorize(M, method, **kw)
             self.factor_s += time.perf_counter() - t
             self.n_factor += 1
 

@@ -11,11 +11,9 @@ signature's defaults (:func:`register_nodes`): ``descriptor=NAME``, ``dataset=NA
 
 from __future__ import annotations
 
-import importlib
 import logging
 import os
 import re
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -46,17 +44,11 @@ def plugin_modules(argv: list[str]) -> list[str]:
 
 def load_plugins(argv: list[str]) -> list[str]:
     """Import the plugin modules of ``argv`` (see :func:`plugin_modules`), the working directory first
-    on the search path; an import that fails is an error naming the module."""
-    names = plugin_modules(argv)
-    if names and os.getcwd() not in sys.path:
-        sys.path.insert(0, os.getcwd())
-    for name in names:
-        try:
-            importlib.import_module(name)
-        except Exception as exc:
-            raise SpecdescError(f"plugin module {name!r} could not be imported ({type(exc).__name__}: {exc}); it "
-                                f"must be importable from the working directory or PYTHONPATH") from exc
-    return names
+    on the search path, through :func:`specdesc.load_plugins` (which has every worker process of a
+    dataset run import them too); an import that fails is an error naming the module."""
+    from specdesc import load_plugins as load
+
+    return load(plugin_modules(argv))
 
 
 def _plain(value: Any) -> Any:

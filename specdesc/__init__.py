@@ -11,6 +11,7 @@ Quick start::
     specdesc.DESCRIPTORS.names()                                     # registered descriptors
 """
 
+from ._plugins import load_plugins
 from .api import describe, describe_many, signature
 from .descriptors import DESCRIPTORS, Descriptor, build_descriptor, register_descriptor
 from .errors import SpecdescError
@@ -24,6 +25,6 @@ __version__ = "0.1.0"
 __all__ = [
     "CleanReport", "DESCRIPTORS", "Descriptor", "Mesh", "OPERATORS", "PointCloud", "SpecdescError", "Spectrum",
     "SpectrumCache", "SpectrumRequest", "build_descriptor", "clean_mesh", "clean_points", "compute_spectrum",
-    "describe", "describe_many", "eigensolve", "largest_component", "read_mesh", "read_shape", "register_descriptor",
+    "describe", "describe_many", "eigensolve", "largest_component", "load_plugins", "read_mesh", "read_shape", "register_descriptor",
     "register_operator", "sample_points", "signature", "write_mesh", "write_shape",
 ]

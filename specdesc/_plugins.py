@@ -13,3 +13,51 @@ def import_submodules(package: str, path) -> list[str]:
     for name in names:
         importlib.import_module(f"{package}.{name}")
     return names
+
+
+#: plugin modules imported by :func:`load_plugins` in this process, each with the folder put first on the
+#: search path for it: every worker process of a dataset run imports the same ones (:func:`ensure_plugins`)
+_LOADED: dict[str, str] = {}
+
+
+def load_plugins(names, *, search: str | None = None) -> list[str]:
+    """Import plugin modules by name, ``search`` (default: the working directory) first on the search
+    path, and remember them: :func:`specdesc.compute_features` imports the same modules in each of its
+    worker processes before any work there, so that an operator, a transformation or a dataset they
+    register is known in every process that computes. An import that fails is an error naming the
+    module. Returns the names imported."""
+    import os
+    import sys
+
+    from .errors import SpecdescError
+
+    names = [str(n).strip() for n in ([names] if isinstance(names, str) else names) if str(n).strip()]
+    folder = os.path.abspath(search or os.getcwd())
+    if names and folder not in sys.path:
+        sys.path.insert(0, folder)
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except Exception as exc:
+            raise SpecdescError(f"plugin module {name!r} could not be imported ({type(exc).__name__}: {exc}); it "
+                                f"must be importable from {folder} or PYTHONPATH") from exc
+        _LOADED.setdefault(name, folder)
+    return names
+
+
+def loaded_plugins() -> dict[str, str]:
+    """The plugin modules :func:`load_plugins` imported in this process (name -> search folder)."""
+    return dict(_LOADED)
+
+
+def ensure_plugins(plugins: dict[str, str] | None) -> None:
+    """In a worker process: import the parent's plugin modules (:func:`loaded_plugins`) not imported yet."""
+    import sys
+
+    for name, folder in (plugins or {}).items():
+        if name in _LOADED:
+            continue
+        if folder and folder not in sys.path:
+            sys.path.insert(0, folder)
+        importlib.import_module(name)
+        _LOADED[name] = folder

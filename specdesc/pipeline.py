@@ -20,6 +20,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from ._optional import require
+from ._plugins import ensure_plugins, loaded_plugins
 from .descriptors.base import Descriptor, descriptor_labels
 from .errors import SpecdescError
 from .operators import get_operator
@@ -76,10 +77,13 @@ class _Recorder(logging.Handler):
         self.records.append((record.name, record.levelno, record.getMessage()))
 
 
-def _describe_in_worker(dataset, record, items, **kw) -> tuple[str, dict[str, Any], list]:
+def _describe_in_worker(dataset, record, items, plugins=None, **kw) -> tuple[str, dict[str, Any], list]:
     """:func:`describe_shape` in a worker process, returning what specdesc logged there (INFO and
     above: cleaning reports, solver fallbacks, failures) so that the parent's log holds it, and how
-    its solves went (:func:`~specdesc.spectrum.compute.solve_counts`), for the parent's counts."""
+    its solves went (:func:`~specdesc.spectrum.compute.solve_counts`), for the parent's counts. The
+    parent's plugin modules (``plugins``, :func:`specdesc.load_plugins`) are imported first: an operator
+    or a transformation is named by a string, which imports nothing when it is unpickled."""
+    ensure_plugins(plugins)
     logger = logging.getLogger("specdesc")
     rec, level, propagate = _Recorder(), logger.level, logger.propagate
     logger.addHandler(rec)
@@ -219,19 +223,21 @@ def compute_features(
     what = ", ".join(l for l, _ in items) if len(items) <= 8 else f"{len(items)} descriptors"
     bar = _progress(len(todo), show and len(todo) > 0, f"{dataset.name or 'dataset'}: {what}")
     kw = {"cache": spectra, "check": check, "prefetch": pre, "features": features}
+    plugins = loaded_plugins()
     jobs = [(r, its, keys) for r, its, keys in todo.values()]
     with _logging_beside(bar):
         if backend == "serial" or n_jobs == 1 or len(jobs) <= 1:
             done = (describe_shape(dataset, r, its, keys=keys, **kw) + ([], None) for r, its, keys in jobs)
         elif backend == "dask":
-            done = _dask_map(dataset, jobs, n_jobs=n_jobs, address=address, **kw)
+            done = _dask_map(dataset, jobs, n_jobs=n_jobs, address=address, plugins=plugins, **kw)
         else:
             from joblib import Parallel, delayed, parallel_config
 
             with parallel_config(backend="loky", initializer=quiet_worker):  # Ctrl-C is the parent's to handle
                 par = Parallel(n_jobs=n_jobs, return_as="generator_unordered")
             with _sigint_ignored():  # workers spawned now inherit it, so none is interrupted while it starts
-                done = par(delayed(_describe_in_worker)(dataset, r, its, keys=keys, **kw) for r, its, keys in jobs)
+                done = par(delayed(_describe_in_worker)(dataset, r, its, plugins, keys=keys, **kw)
+                           for r, its, keys in jobs)
         for name, out, logged, counts in done:
             for logger, level, msg in logged:  # what the worker logged, into this process's log
                 logging.getLogger(logger).log(level, "%s", msg)
@@ -303,7 +309,7 @@ def check_unique_names(dataset, records) -> None:
         seen[r.name] = r
 
 
-def _dask_map(dataset, jobs, *, n_jobs, address, **kw):
+def _dask_map(dataset, jobs, *, n_jobs, address, plugins=None, **kw):
     """(name, result) of every record, computed on a Dask cluster, in completion order."""
     dist = require("distributed", "dask[distributed]", "compute backend 'dask'")
     Client, LocalCluster, as_completed = dist.Client, dist.LocalCluster, dist.as_completed
@@ -323,7 +329,8 @@ def _dask_map(dataset, jobs, *, n_jobs, address, **kw):
         client = Client(cluster)
     try:
         ds = client.scatter(dataset, broadcast=True)
-        futures = [client.submit(_describe_in_worker, ds, r, its, keys=keys, pure=False, **kw) for r, its, keys in jobs]
+        futures = [client.submit(_describe_in_worker, ds, r, its, plugins, keys=keys, pure=False, **kw)
+                   for r, its, keys in jobs]
         for fut in as_completed(futures):
             yield fut.result()
     finally:

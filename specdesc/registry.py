@@ -132,6 +132,12 @@ class Registry:
             known = sorted(self._items)
             close = difflib.get_close_matches(str(name), known, n=1)
             hint = f" Did you mean {close[0]!r}?" if close else ""
+            from ._plugins import loaded_plugins
+
+            loaded = loaded_plugins()
+            if loaded:
+                hint += (f" (plugin modules imported in this process: {', '.join(loaded)}; none of them "
+                         f"registers the {self.kind} {name!r})")
             raise SpecdescError(f"unknown {self.kind} {name!r}; known: {', '.join(known)}.{hint}") from None
 
     def names(self) -> list[str]:

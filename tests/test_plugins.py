@@ -161,3 +161,63 @@ def test_the_docs_show_a_plugin_of_each_family_and_each_runs(tmp_path):
     r = subprocess.run([sys.executable, "-c", check], cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-3000:]
     assert r.stdout.split() == ["(3,)", "(16,)"]
+
+
+def _docs_plugins(tmp_path: Path) -> Path:
+    import re
+
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    section = (ROOT / "docs" / "extending.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    for code in blocks:
+        m = re.match(r"# (\w+)\.py\n", code)
+        if m:
+            (tmp_path / f"{m.group(1)}.py").write_text(code)
+    return tmp_path
+
+
+@pytest.mark.parametrize("how", ["override", "environment"])
+def test_the_extending_pages_commands_run_with_worker_processes(tmp_path, how):
+    """Issue 33: plugins were imported in the parent only, so an operator or a transformation named by a
+    string was unknown in every joblib worker ("every one of the 60 shapes of synthetic failed for shapedna
+    ... unknown operator 'umbrella'"). The extending page's commands with two worker processes, the plugin
+    named by ``plugins=[...]`` or by ``SPECDESC_PLUGINS``."""
+    import os
+
+    folder = _docs_plugins(tmp_path / "plugins")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    runs = {"operator": (["umbrella"], ["descriptor=shapedna", "descriptor.operator=umbrella",
+                                       "dataset.params.n_classes=2", "dataset.params.per_class=3"]),
+            "transformation": (["stretch", "toy_blobs"], ["dataset=toy_blobs", "dataset.params.per_class=3",
+                                                          "task=robustness", "perturbation=stretch"])}
+    for what, (modules, overrides) in runs.items():
+        out = tmp_path / what
+        args = [sys.executable, str(ROOT / "run.py"), *overrides, "compute.n_jobs=2", "compute.backend=joblib",
+                "task.figures=false", f"paths.output={out}", f"paths.cache={out / 'cache'}"]
+        if how == "override":
+            args.insert(2, f"plugins=[{','.join(modules)}]")
+            run_env = env
+        else:
+            run_env = {**env, "SPECDESC_PLUGINS": ",".join(modules)}
+        r = subprocess.run(args, cwd=folder, capture_output=True, text=True, timeout=600, env=run_env)
+        assert r.returncode == 0, r.stderr[-3000:]
+        (m,) = out.rglob("metrics.json")
+        metrics = json.loads(m.read_text())
+        if what == "operator":
+            assert metrics["operator"] == "umbrella" and metrics["n_shapes"] == 6 and not metrics.get("failures")
+        else:
+            assert set(metrics["settings"]) == {"clean", *(f"stretch {s}" for s in range(1, 6))}
+            assert metrics["settings"]["stretch 5"]["against_clean"]["displacement"] > 0
+
+
+def test_an_unknown_name_says_which_plugin_modules_were_imported(tmp_path, monkeypatch):
+    import specdesc
+    from specdesc import OPERATORS, SpecdescError
+    from specdesc._plugins import _LOADED
+
+    (tmp_path / "nothing_here.py").write_text("X = 1\n")
+    monkeypatch.setattr("specdesc._plugins._LOADED", dict(_LOADED))
+    specdesc.load_plugins(["nothing_here"], search=str(tmp_path))
+    with pytest.raises(SpecdescError, match=r"plugin modules imported in this process: .*nothing_here.*none of them "
+                                            r"registers the operator 'umbrela'"):
+        OPERATORS.get("umbrela")
