@@ -26,10 +26,11 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_michael.py
 
-# Everything specdesc cached: spectra, transformed meshes and point clouds, unpacked benchmark archives.
+# Everything specdesc cached: spectra, features, transformed meshes and point clouds, unpacked benchmark
+# archives; CACHE=DIR for a tree a run was given by paths.cache=DIR (default: $SPECDESC_CACHE, ~/.cache/specdesc).
 clean-cache: $(STAMP)
-	@root=$$($(BIN)/python -c "from specdesc.store import cache_root; print(cache_root())"); \
-	  for d in spectra meshes data; do \
+	@root=$${CACHE:-$$($(BIN)/python -c "from specdesc.store import cache_root; print(cache_root())")}; \
+	  for d in spectra features meshes data; do \
 	    if [ -d "$$root/$$d" ]; then echo "removing $$root/$$d ($$(du -sh "$$root/$$d" | cut -f1))"; rm -rf "$$root/$$d"; fi; \
 	  done
 

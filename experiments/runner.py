@@ -26,8 +26,22 @@ TASKS = {"retrieval": retrieval.run, "classification": classification.run, "robu
          "tune": tuning.run}
 
 
+def apply_paths(cfg: DictConfig) -> None:
+    """``paths.cache`` and ``paths.data``, when set, become this process's ``SPECDESC_CACHE`` and
+    ``SPECDESC_DATA``: one knob each moves everything specdesc stores (spectra, features, kept meshes
+    and the unpacked archives) and where it finds the benchmark archives, in this process and in every
+    worker it starts (they inherit the environment)."""
+    import os
+
+    for key, env in (("cache", "SPECDESC_CACHE"), ("data", "SPECDESC_DATA")):
+        value = OmegaConf.select(cfg, f"paths.{key}")
+        if value:
+            os.environ[env] = str(Path(str(value)).expanduser().resolve())
+
+
 def run(cfg: DictConfig, outdir: str | Path | None = None) -> dict:
     """Run the task ``cfg.task.name`` and return its metrics; outputs go to ``outdir``."""
+    apply_paths(cfg)
     name = cfg.task.name
     if name not in TASKS:
         raise SpecdescError(f"unknown task {name!r}; known: {', '.join(sorted(TASKS))}")

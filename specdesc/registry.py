@@ -49,10 +49,12 @@ class Registry:
         Argument names that are inputs passed by the caller, not parameters (``("mesh",)``).
     """
 
-    def __init__(self, kind: str, entry_point_group: str | None = None, *, inputs: tuple[str, ...] = ()):
+    def __init__(self, kind: str, entry_point_group: str | None = None, *, inputs: tuple[str, ...] = (),
+                 check: Callable[[str, Any], None] | None = None):
         self.kind = kind
         self.entry_point_group = entry_point_group
         self.inputs = tuple(inputs)
+        self._check = check  # raises SpecdescError for an object this registry cannot hold
         self._items: dict[str, Any] = {}
         self._meta: dict[str, dict[str, Any]] = {}
         self._plugins_loaded = entry_point_group is None
@@ -79,6 +81,8 @@ class Registry:
             raise SpecdescError(f"{self.kind} names must be non-empty lowercase strings, got {name!r}")
         if name in self._items and self._items[name] is not obj:
             raise SpecdescError(f"a {self.kind} named {name!r} is already registered ({self._items[name]!r})")
+        if self._check is not None:
+            self._check(name, obj)
         self._items[name] = obj
         if meta:
             self._meta.setdefault(name, {}).update(meta)

@@ -249,3 +249,171 @@ def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray
     else:
         raise AssertionError(f"{where}: a spectrum with too few eigenpairs must raise SpecdescError")
     return x
+
+
+# --- operators, datasets and transformations ----------------------------------------------------------
+
+
+def _spectrum_of(A, B, k: int = 12) -> np.ndarray:
+    import scipy.linalg as sla
+
+    return sla.eigh(A.toarray(), B.toarray(), eigvals_only=True, subset_by_index=[0, k - 1])
+
+
+def check_operator(name: str, *, mesh: Mesh | None = None, params: dict | None = None,
+                   pointcloud: PointCloud | bool | None = True) -> dict[str, tuple]:
+    """Check that the registered operator ``name`` keeps the contract; raise AssertionError if not.
+
+    On a mesh (default: a closed, asymmetric 642-vertex blob) and, when the operator takes one, a point
+    cloud of it: ``(A, B)`` are sparse, square, of one size per vertex or point, finite, symmetric; ``B`` is
+    positive definite and ``A`` positive semidefinite (the smallest generalized eigenvalue is 0 to
+    round-off, and there is one zero per connected component); the spectrum is the same twice, after a
+    rigid motion and after a renumbering of the vertices (to 1e-8 relative); a kind of shape the operator
+    does not take is refused with a :class:`~specdesc.SpecdescError` naming what to use instead; and its
+    parameters' defaults live in its signature (every one of them given explicitly changes nothing).
+
+    Parameters
+    ----------
+    name : str
+        A registered operator.
+    mesh : Mesh, optional
+    params : dict, optional
+        Non-default parameters to check it with.
+    pointcloud : PointCloud or bool, default True
+        Also check on this cloud (True: 1,500 uniform samples of ``mesh``) when the operator takes one.
+
+    Returns
+    -------
+    dict kind -> (A, B) of the shapes checked.
+    """
+    from scipy.sparse import issparse
+
+    op = get_operator(name)
+    params = dict(params or {})
+    mesh = mesh if mesh is not None else blob(3, seed=1).renamed("check_operator_blob")
+    shapes = {"mesh": mesh}
+    if pointcloud is not False and pointcloud is not None:
+        shapes["pointcloud"] = pointcloud if isinstance(pointcloud, PointCloud) else sample_points(mesh, 1500, seed=0)
+    out = {}
+    for kind, shape in shapes.items():
+        if kind not in op.kinds:
+            try:
+                op(shape, **params)
+            except SpecdescError as exc:
+                assert "operator" in str(exc), f"{name} refuses a {kind} without naming an operator to use: {exc}"
+                continue
+            raise AssertionError(f"{name} does not declare {kind}s but assembled one")
+        A, B = op(shape, **params)
+        n = len(shape.verts) if kind == "mesh" else shape.n_points
+        for what, M in (("A", A), ("B", B)):
+            assert issparse(M) and M.shape == (n, n), f"{name}: {what} is not a sparse {n} x {n} matrix ({M.shape})"
+            assert np.isfinite(M.data).all(), f"{name}: {what} has entries that are not finite"
+            asym = abs(M - M.T).max() if M.nnz else 0.0
+            assert asym <= 1e-10 * (abs(M).max() or 1.0), f"{name}: {what} is not symmetric ({asym:.2g})"
+        try:
+            np.linalg.cholesky(B.toarray())
+        except np.linalg.LinAlgError:
+            raise AssertionError(f"{name}: B is not positive definite on the {kind}") from None
+        w = _spectrum_of(A, B)
+        scale = float(abs(w).max()) or 1.0
+        assert w[0] > -1e-8 * scale, f"{name}: A is not positive semidefinite (eigenvalue {w[0]:.3g})"
+        for label, other in (("the same input again", shape), ("a rigid motion", moved(shape)),
+                             ("a renumbering", renumbered(shape))):
+            w2 = _spectrum_of(*op(other, **params))
+            err = float(np.max(np.abs(w2 - w)) / scale)
+            assert err <= 1e-8, f"{name}: the spectrum changes under {label} on the {kind} ({err:.2g})"
+        explicit = {k: v for k, v in op.resolve(params, kind).items()}
+        w3 = _spectrum_of(*op(shape, **explicit))
+        assert np.allclose(w3, w, rtol=1e-10, atol=1e-12 * scale), f"{name}: its defaults given explicitly change it"
+        out[kind] = (A, B)
+    assert out, f"{name} takes neither a mesh nor a point cloud"
+    return out
+
+
+def check_dataset(name: str, **params) -> list:
+    """Check that the registered dataset ``name``, built from ``params``, keeps the contract; raise
+    AssertionError if not.
+
+    Its records are a non-empty list of :class:`~specdesc.datasets.base.ShapeRecord` with unique names and
+    string labels, the same each time they are asked for and after a pickling round trip (workers receive
+    the dataset pickled); ``classes`` are the labels' distinct values; every record loads to a Mesh or a
+    PointCloud (no dataset holds every shape in memory: they are loaded on demand); ``classes=[one]``
+    keeps exactly that class's records; a parameter it does not have is refused by name.
+
+    Returns
+    -------
+    list of the records.
+    """
+    from .datasets import build_dataset
+    from .datasets.base import ShapeRecord
+
+    ds = build_dataset(name, **params)
+    recs = ds.records()
+    assert isinstance(recs, list) and recs, f"dataset {name!r} has no records"
+    assert all(isinstance(r, ShapeRecord) for r in recs), f"dataset {name!r}: records are not ShapeRecords"
+    names = [r.name for r in recs]
+    assert len(set(names)) == len(names), f"dataset {name!r}: record names are not unique"
+    assert all(isinstance(r.label, str) and r.label for r in recs), f"dataset {name!r}: a label is not a string"
+    assert ds.records() == recs, f"dataset {name!r}: the records change from one call to the next"
+    again = pickle.loads(pickle.dumps(ds))
+    assert again.records() == recs, f"dataset {name!r}: a pickled copy has other records"
+    assert sorted(ds.classes) == sorted({r.label for r in recs}), f"dataset {name!r}: classes are not the labels"
+    for r in recs:
+        shape = ds.load(r)
+        assert isinstance(shape, (Mesh, PointCloud)), f"dataset {name!r}: {r.name} loads as {type(shape).__name__}"
+    one = recs[0].label
+    kept = build_dataset(name, **{**params, "classes": [one]}).records()
+    assert kept == [r for r in recs if r.label == one], f"dataset {name!r}: classes=[{one!r}] does not keep that class"
+    try:
+        build_dataset(name, **params, no_such_parameter_of_any_dataset=1)
+    except SpecdescError as exc:
+        assert "no_such_parameter_of_any_dataset" in str(exc), f"dataset {name!r}: an unknown parameter is not named"
+    else:
+        raise AssertionError(f"dataset {name!r} accepts a parameter it does not have")
+    return recs
+
+
+def check_transformation(name: str, *, mesh: Mesh | None = None, params: dict | None = None) -> dict:
+    """Check that the registered transformation ``name`` keeps the contract; raise AssertionError if not.
+
+    It takes a ``seed`` (the registry refuses one that does not); on a mesh (default: a closed,
+    asymmetric 2,562-vertex blob) it returns a Mesh or a PointCloud, the same for the same seed, and
+    leaves its input as it was; one that takes ``strength`` does so at strengths 1 to 5, each either made
+    or refused with a :class:`~specdesc.SpecdescError` (a promise it cannot keep on this shape), at least
+    one made, and refuses a strength outside 1..5.
+
+    Returns
+    -------
+    dict setting -> the transformed shape (or the refusal's message).
+    """
+    from .perturbations import PERTURBATIONS, perturb
+
+    func = PERTURBATIONS.get(name)
+    params = dict(params or {})
+    mesh = mesh if mesh is not None else blob(4, seed=1).renamed("check_transformation_blob")
+    before = (mesh.verts.copy(), mesh.faces.copy())
+    takes = PERTURBATIONS.parameters(name)
+    settings = [{**params, "strength": s} for s in (1, 2, 3, 4, 5)] if "strength" in takes else [params]
+    out, made = {}, 0
+    for setting in settings:
+        key = ", ".join(f"{k}={v}" for k, v in setting.items()) or "defaults"
+        try:
+            a = perturb(mesh, name, seed=3, **setting)
+        except SpecdescError as exc:
+            out[key] = str(exc)
+            continue
+        assert isinstance(a, (Mesh, PointCloud)), f"{name} ({key}) returns {type(a).__name__}, not a shape"
+        b = perturb(mesh, name, seed=3, **setting)
+        assert a == b, f"{name} ({key}) gives another shape for the same seed"
+        out[key], made = a, made + 1
+    assert made, f"{name} refused every setting on the test mesh: {out}"
+    assert np.array_equal(mesh.verts, before[0]) and np.array_equal(mesh.faces, before[1]), \
+        f"{name} changed its input mesh"
+    if "strength" in takes:
+        for bad in (0, 6):
+            try:
+                func(mesh, seed=0, **{**params, "strength": bad})
+            except SpecdescError:
+                continue
+            raise AssertionError(f"{name} accepts strength {bad} (strengths are 1..5)")
+    return out

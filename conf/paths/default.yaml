@@ -1,4 +1,5 @@
-# Where data, caches and outputs live. Environment variables win when set.
-data: ${oc.env:SPECDESC_DATA,null}     # folder with the benchmark archives (tosca_hires.tar.xz, ...)
-cache: ${oc.env:SPECDESC_CACHE,null}   # spectra, features and meshes; null: ~/.cache/specdesc (the unpacked archives follow SPECDESC_CACHE only)
+# Where data, caches and outputs live. Each defaults to its environment variable; an override wins over it,
+# and a run makes it the environment of its own process and of every worker (one knob each).
+data: ${oc.env:SPECDESC_DATA,null}     # folder with the benchmark archives (tosca_hires.tar.xz, ...); null: none
+cache: ${oc.env:SPECDESC_CACHE,null}   # everything specdesc stores: spectra, features, kept meshes, unpacked archives; null: ~/.cache/specdesc
 output: outputs                        # run and multirun directories go below this

@@ -13,6 +13,7 @@ seed and the shape's name, so that every shape of a dataset gets its own, repeat
 from __future__ import annotations
 
 import hashlib
+import inspect
 from typing import Any, Literal
 
 import numpy as np
@@ -27,7 +28,22 @@ STRENGTHS = (1, 2, 3, 4, 5)
 Strength = Literal[1, 2, 3, 4, 5]
 
 #: ``func(mesh, *, seed, **params) -> Mesh | PointCloud``; the mesh and the seed are inputs, not parameters
-PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"))
+def _takes_a_seed(name: str, func) -> None:
+    """A transformation is always called with ``seed=``: one that takes none is refused when it registers,
+    not with a bare TypeError when a benchmark first uses it."""
+    try:
+        params = inspect.signature(func).parameters
+    except (TypeError, ValueError):
+        return
+    if "seed" not in params and not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        where = f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', func)}"
+        raise SpecdescError(f"transformation {name!r} ({where}) takes no seed: every transformation is called as "
+                            f"func(mesh, seed=..., **params); add a keyword `seed: int = 0` (unused if it is "
+                            f"deterministic)")
+
+
+PERTURBATIONS = Registry("perturbation", entry_point_group="specdesc.perturbations", inputs=("mesh", "seed"),
+                         check=_takes_a_seed)
 
 
 def register_perturbation(name: str, *, label: str | None = None, strengths: str | None = None, describe=None,
