@@ -7,8 +7,16 @@ from __future__ import annotations
 import sys
 
 
+#: what ``specdesc --help`` says of ``run`` before the library's own help
+RUN_HELP = """specdesc run OVERRIDES...   an experiment (the Hydra application): specdesc run experiment=paper_quick,
+                            specdesc run descriptor=lesi dataset=tosca; specdesc run --help for its options
+"""
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(RUN_HELP)
     if argv[:1] == ["run"]:
         from .app import main as run
 

@@ -6,6 +6,7 @@ import argparse
 import ast
 import csv
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -33,7 +34,24 @@ def _first_sentence(doc: str | None) -> str:
     return " ".join((doc or "").strip().split("\n\n")[0].split())
 
 
+#: the families ``specdesc list`` prints, in order
+FAMILIES = ("descriptors", "operators", "datasets", "transformations")
+
+
 def cmd_list(args) -> int:
+    families = args.family or list(FAMILIES)
+    bad = [f for f in families if f not in FAMILIES]
+    if bad:
+        raise SpecdescError(f"unknown family {bad[0]!r}; choose from {', '.join(FAMILIES)}")
+    for i, family in enumerate(families):
+        if i:
+            print()
+        globals()[f"_list_{family}"]()
+    return 0
+
+
+def _list_descriptors() -> None:
+    print("descriptors (descriptor=NAME; parameters descriptor.params.NAME=VALUE):")
     for name in DESCRIPTORS.names():
         cls = DESCRIPTORS.get(name)
         params = ", ".join(f"{k}={v!r}" for k, v in cls.defaults().items())
@@ -47,7 +65,10 @@ def cmd_list(args) -> int:
             print(f"{'':20s} tuning grid: " + "; ".join(f"{a}: {', '.join(map(str, v))}" for a, v in cls.search_space.items()))
         for sname, sp in cls.named_settings.items():
             print(f"{'':20s} setting {sname!r}: " + ", ".join(f"{k}={v!r}" for k, v in sp.items()))
-    print("\noperators (descriptor parameter operator=NAME, operator_params={...}):")
+
+
+def _list_operators() -> None:
+    print("operators (descriptor parameter operator=NAME, operator_params={...}):")
     for name in OPERATORS.names():
         op = OPERATORS.get(name)
         for kind in op.kinds:
@@ -57,7 +78,33 @@ def cmd_list(args) -> int:
             print(f"{'':20s}   {doc}")
         for kind, alt in op.instead.items():
             print(f"{'':20s} on a {'point cloud' if kind == 'pointcloud' else kind}: refused (use {alt})")
-    return 0
+
+
+def _list_datasets() -> None:
+    from .datasets import DATASETS
+
+    print("datasets (dataset=NAME; parameters dataset.params.NAME=VALUE):")
+    for name in DATASETS.names():
+        meta = DATASETS.meta(name)
+        params = ", ".join(f"{k}={v!r}" for k, v in DATASETS.parameters(name).items())
+        print(f"{name:20s} {params}")
+        what = getattr(DATASETS.get(name), "description", "") or meta["summary"]
+        if what:
+            print(f"{'':20s} {what}")
+
+
+def _list_transformations() -> None:
+    from .perturbations import PERTURBATIONS
+
+    print("transformations (perturbation=NAME with task=robustness; task.transformations=[...] in the benchmark):")
+    for name in PERTURBATIONS.names():
+        meta = PERTURBATIONS.meta(name)
+        params = ", ".join(f"{k}={v!r}" for k, v in PERTURBATIONS.parameters(name).items())
+        print(f"{name:20s} {params}")
+        if meta.get("strengths"):
+            print(f"{'':20s} strengths 1-5: {meta['strengths']}")
+        elif meta["summary"]:
+            print(f"{'':20s} {meta['summary']}")
 
 
 def _describe_file(path: str, d, cache: bool):
@@ -89,6 +136,8 @@ def cmd_describe(args) -> int:
         raise SpecdescError(f"--out takes a .csv, .npy or .npz file, got {out.name!r}")
     if out is not None and not out.parent.is_dir():
         raise SpecdescError(f"--out: the folder {out.parent} does not exist")
+    if out is not None:
+        _check_writable(out)
     if args.jobs == 0 or args.jobs < -1:
         raise SpecdescError(f"--jobs takes a number of processes (1, 2, ...; -1 for one per core), got {args.jobs}")
     cache = not args.no_cache
@@ -112,6 +161,19 @@ def cmd_describe(args) -> int:
         _write_rows(out, rows)
         print(f"specdesc: {len(rows)} of {len(args.paths)} files described ({d.name}) -> {out}", file=sys.stderr)
     return 2 if failed else 0
+
+
+def _check_writable(out: Path) -> None:
+    """Open ``out`` for writing once before any work (and leave no file behind): a folder that cannot be
+    written is found before every file is described, not after."""
+    existed = out.exists()
+    try:
+        with open(out, "ab"):
+            pass
+    except OSError as exc:
+        raise SpecdescError(f"--out: cannot write {out} ({exc.strerror or exc})") from None
+    if not existed:
+        out.unlink()
 
 
 #: what ``describe --out`` writes
@@ -176,7 +238,9 @@ def cmd_cache(args) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="specdesc", description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("list", help="list every registered descriptor with its parameters").set_defaults(func=cmd_list)
+    p = sub.add_parser("list", help="list the registered descriptors, operators, datasets and transformations")
+    p.add_argument("family", nargs="*", metavar="FAMILY", help=f"only these: {', '.join(FAMILIES)} (default: all four)")
+    p.set_defaults(func=cmd_list)
     p = sub.add_parser("describe", help="print one descriptor of each mesh file")
     p.add_argument("paths", nargs="+", metavar="FILE", help="mesh or point-cloud files (OFF, PLY, OBJ, STL, XYZ, PTS, TXT)")
     p.add_argument("-d", "--descriptor", default="lesi", help="a registered descriptor (default: lesi)")
@@ -210,6 +274,10 @@ def main(argv=None) -> int:
     except SpecdescError as exc:
         print(f"specdesc: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # `specdesc list | head`: the reader has what it wanted
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that Python's flush at exit does not fail again
+        return 0
 
 
 if __name__ == "__main__":

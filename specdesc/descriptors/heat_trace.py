@@ -14,10 +14,10 @@ NORMALIZATIONS = ("none", "empty", "complete")
 
 @register_descriptor("heat_trace")
 class HeatTrace(Descriptor):
-    """``Z(t) = sum_i exp(-t l_i)`` over the first ``n_eigs`` nonzero eigenvalues, at fixed times.
+    """``Z(t) = sum_i exp(-t A l_i)`` over the first ``n_eigs`` nonzero eigenvalues ``l_i``, at fixed times.
 
-    The eigenvalues are area-normalized (``A l_i``) on an operator whose mass measures area, so
-    that ``Z`` is invariant to uniform scaling (NetLSD's heat trace signature does the same for
+    ``A`` is the surface area on an operator whose mass measures area (1 on the graph operator): the
+    eigenvalues are area-normalized, so that ``Z`` is invariant to uniform scaling (NetLSD's heat trace signature does the same for
     graphs with the normalized Laplacian, whose eigenvalues are dimensionless, as the ``graph``
     operator's are). The times are ``n_times`` log-spaced values in ``[t_min, t_max]``, the same
     for every shape. With ``n_eigs = 100`` the area-normalized eigenvalues reach about
