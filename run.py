@@ -7,6 +7,11 @@ the library (``specdesc``) knows nothing of Hydra.
 import sys
 
 if __name__ == "__main__":
-    from experiments.app import main
+    try:  # Ctrl-C while the application is still being imported ends in one line too
+        from experiments.app import main
 
-    sys.exit(main(sys.argv[1:], prog="run.py"))
+        code = main(sys.argv[1:], prog="run.py")
+    except KeyboardInterrupt:
+        print("specdesc: interrupted", file=sys.stderr)
+        code = 130
+    sys.exit(code)

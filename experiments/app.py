@@ -19,6 +19,29 @@ def _job(cfg):
     return hydra_job(cfg)
 
 
+def _check_output(argv: list[str]) -> None:
+    """The output folder (``paths.output=...``, default ``outputs``) is made and written to before Hydra
+    starts: Hydra's own failure there is three chained tracebacks."""
+    import re
+    import tempfile
+    from pathlib import Path
+
+    from specdesc import SpecdescError
+
+    if any(a in ("--help", "-h", "--cfg", "-c", "--info", "-i") or a.startswith(("--help", "hydra.run.dir", "hydra.sweep.dir"))
+           for a in argv):
+        return
+    given = [m.group(1) for a in argv if (m := re.fullmatch(r"\+{0,2}paths\.output=(.+)", a))]
+    folder = Path(given[-1].strip("'\"") if given else "outputs").expanduser()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise SpecdescError(f"the output folder {folder} cannot be written ({exc.strerror or exc}); set "
+                            f"paths.output=DIR to one that can") from None
+
+
 def main(argv: list[str] | None = None, prog: str = "specdesc run") -> int:
     """Run the Hydra application with ``argv`` (overrides and Hydra's own flags: ``-m``, ``--help``, ...)."""
     import hydra
@@ -31,6 +54,7 @@ def main(argv: list[str] | None = None, prog: str = "specdesc run") -> int:
     try:  # plugins=[module, ...] are imported before composition, so that what they register is selectable
         load_plugins(argv)
         register_nodes()
+        _check_output(argv)
     except SpecdescError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

@@ -18,9 +18,13 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or argv[0] in ("-h", "--help"):
         print(RUN_HELP)
     if argv[:1] == ["run"]:
-        from .app import main as run
+        try:
+            from .app import main as run
 
-        return run(argv[1:])
+            return run(argv[1:])
+        except KeyboardInterrupt:  # while Hydra is still being imported
+            print("specdesc: interrupted", file=sys.stderr)
+            return 130
     from specdesc.__main__ import main as library
 
     return library(argv)

@@ -292,26 +292,69 @@ def test_robustness_runs_write_their_features(tmp_path):
     assert names[0] == "features.npz" and len(names) == 4, names  # clean + three noise levels
 
 
-def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
-    """Issue 22: Ctrl-C printed a joblib traceback (and one per worker). SIGINT to the whole process group,
-    as a terminal sends it, at several moments: while the workers start, and while they compute."""
+def _interrupt_when(tmp_path, sign) -> tuple[int, str]:
+    """Start a parallel run, wait (without a fixed sleep) until ``sign(run_dir, stderr_so_far)`` says it
+    got there, send SIGINT to its process group as a terminal does; returns (exit code, stderr), or None
+    when the run ended before the sign."""
     import os
     import signal
+    import threading
     import time
 
-    for delay in (2.5, 6.0):
-        p = subprocess.Popen([sys.executable, "run.py", "compute.cache=false", "compute.n_jobs=2",
-                              "dataset.params.per_class=60",  # long enough to be interrupted at 6 s
-                              f"paths.output={tmp_path}"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True, start_new_session=True)
-        time.sleep(delay)
+    p = subprocess.Popen([sys.executable, "run.py", "compute.cache=false", "compute.n_jobs=2",
+                          "dataset.params.per_class=60", f"paths.output={tmp_path}"], cwd=ROOT,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    err: list[str] = []
+    reader = threading.Thread(target=lambda: err.extend(iter(lambda: p.stderr.read(1), "")), daemon=True)
+    reader.start()
+    while not sign(tmp_path, "".join(err), p.pid):
         if p.poll() is not None:
-            pytest.skip("the run ended before it could be interrupted")
-        os.killpg(p.pid, signal.SIGINT)
-        _, err = p.communicate(timeout=120)
-        if p.returncode == 0 and "interrupted" not in err:
-            continue  # it ended between the poll and the signal: nothing was interrupted
-        assert p.returncode == 130 and "Traceback" not in err and "specdesc: interrupted" in err, err[-2000:]
+            return None
+        time.sleep(0.05)  # polling for the sign, not waiting for a time
+    os.killpg(p.pid, signal.SIGINT)
+    p.wait(timeout=120)
+    reader.join(timeout=10)
+    return p.returncode, "".join(err)
+
+
+def test_ctrl_c_stops_a_parallel_run_in_one_line(tmp_path):
+    """Issue 22: Ctrl-C printed a joblib traceback (and one per worker). Issue 33: in the first seconds (while
+    importing) it gave a raw KeyboardInterrupt traceback, and a test that slept a fixed 6 s failed on a
+    loaded machine. SIGINT to the whole process group at three signs: the application is importing, the run has
+    written its config (the workers start), the progress bar moves (the workers compute); the first read off
+    the process's memory (it has loaded numpy: its imports are under way)."""
+    def rss_mb(pid: int) -> float:
+        try:
+            with open(f"/proc/{pid}/status") as fh:
+                return next(int(line.split()[1]) for line in fh if line.startswith("VmRSS")) / 1024
+        except (OSError, StopIteration):
+            return 0.0
+
+    signs = {  # importing: numpy and more loaded (run.py's imports are under way), no config written yet
+        "importing": lambda d, err, pid: rss_mb(pid) > 60 and not any(d.rglob("config.yaml")),
+        "config written": lambda d, err, pid: any(d.rglob("config.yaml")),
+        "computing": lambda d, err, pid: "shape/s" in err or "s/shape" in err,
+    }
+    if not Path("/proc/self/status").exists():
+        signs.pop("importing")
+    for what, sign in signs.items():
+        out = _interrupt_when(tmp_path / what.replace(" ", "_"), sign)
+        if out is None:
+            continue  # it ended before the sign: nothing to interrupt
+        code, err = out
+        if code == 0 and "interrupted" not in err:
+            continue  # it ended between the sign and the signal
+        assert code == 130 and "Traceback" not in err and "specdesc: interrupted" in err, (what, err[-2000:])
+
+
+def test_an_output_folder_that_cannot_be_written_is_one_line(tmp_path):
+    """Issue 33, finding 3: three chained tracebacks and Hydra's HYDRA_FULL_ERROR hint."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    r = subprocess.run([sys.executable, "run.py", f"paths.output={blocker / 'out'}"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 1 and "Traceback" not in r.stderr and "HYDRA_FULL_ERROR" not in r.stderr
+    assert "cannot be written" in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
 def test_a_named_setting_is_chosen_on_the_command_line():
