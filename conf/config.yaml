@@ -1,7 +1,7 @@
 # python run.py [descriptor=NAME] [descriptor.operator=cotangent|graph|robust] [dataset=NAME]
 #               [representation=mesh|pointcloud]
 #               [task=retrieval|classification|robustness [perturbation=noise|scale|downsample]]
-#               [compute=...] [experiment=paper|paper_quick|pointclouds|pointclouds_quick]
+#               [compute=...] [experiment=paper|descriptors|pointclouds|robustness_benchmark|tuning, each also _quick]
 defaults:
   - _self_                   # first, so that presets (experiment=...) can set hydra's run folder
   - descriptor: lesi
@@ -10,7 +10,7 @@ defaults:
   - task: retrieval          # task=robustness brings the perturbation group (default noise)
   - compute: default
   - paths: default
-  - experiment: null          # presets: experiment=paper, experiment=paper_quick
+  - experiment: null          # presets: paper, descriptors, pointclouds, robustness_benchmark, tuning (and each _quick)
 
 plugins: []                  # modules imported first (plugins=[my_descriptors]): their descriptors, operators,
                              # datasets and transformations are selectable without a yaml

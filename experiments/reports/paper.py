@@ -217,9 +217,9 @@ def _figure2(cfg, task, datasets, rep: Report, results) -> None:
             stats[f"{row['descriptor']}_max_rel_change"] = float(np.max(np.abs(b - a) / a))
             stats[f"{row['descriptor']}_mean_ratio"] = float(np.mean(b / a))
         results["figure2"] = stats
-        what = "; ".join(f"{row['title']}: the scaled copy's eigenvalues over the original's {stats[row['descriptor'] + '_mean_ratio']:.3f} "
-                         f"on average (at most {stats[row['descriptor'] + '_max_rel_change']:.1e} from 1 would be "
-                         f"invariant)" for row in plain(f2.rows))
+        what = "; ".join(f"{row['title']}: the scaled copy's values over the original's {stats[row['descriptor'] + '_mean_ratio']:.3f} "
+                         f"on average, and {stats[row['descriptor'] + '_max_rel_change']:.1e} at most away from 1 "
+                         f"(a scale-invariant row has ratios of 1, so both read 1 and 0)" for row in plain(f2.rows))
         rep.figure(plotting.scale_spectra(rows2, factor=factor,
                                           title=f"{rec.name} ({f2.dataset}) and its copy scaled by {factor:g}"),
                    "fig2_scale.png",

@@ -93,6 +93,13 @@ class FolderDataset(Dataset):
         if lab.is_file():
             for _, f, c in read_labels_csv(lab):
                 self._records.append(ShapeRecord(f, c, str(self.root / f)))
+            listed = {Path(r.name).as_posix() for r in self._records}
+            unlisted = sorted(p.relative_to(self.root).as_posix() for p in self.root.rglob("*")
+                              if p.is_file() and p.suffix.lower() in exts and not hidden(p.relative_to(self.root))
+                              and p.relative_to(self.root).as_posix() not in listed)
+            if unlisted:
+                log.warning("%s: %d shape files are not in %s and are not read: %s", self.root, len(unlisted), labels,
+                            ", ".join(unlisted[:10]) + (", ..." if len(unlisted) > 10 else ""))
         else:
             every = [p for p in self.root.rglob("*") if p.is_file() and not hidden(p.relative_to(self.root))]
             files = sorted(p for p in every if p.suffix.lower() in exts)

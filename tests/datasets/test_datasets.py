@@ -170,3 +170,19 @@ def test_shrec07_mcgill_stand_in(shrec_dir):
     assert build_dataset("shrec07_mcgill", root=str(shrec_dir), classes=["hand"]).classes == ["hand"]
     with pytest.raises(SpecdescError, match="no class 'cup'"):  # a SHREC'07 class McGill lacks
         build_dataset("shrec07_mcgill", root=str(shrec_dir), classes=["cup"])
+
+
+def test_a_shape_file_labels_csv_does_not_list_is_named(tmp_path, caplog):
+    """Issue 33, finding 11: a mesh in a labels.csv folder that labels.csv does not list was skipped
+    without a word."""
+    from specdesc import write_mesh
+    from specdesc.datasets import build_dataset
+    from specdesc.mesh.shapes import icosphere
+
+    for name in ("a.off", "b.off", "forgotten.off"):
+        write_mesh(icosphere(1), tmp_path / name)
+    (tmp_path / "labels.csv").write_text("file,class\na.off,x\nb.off,y\n")
+    with caplog.at_level("WARNING"):
+        ds = build_dataset("folder", root=str(tmp_path))
+    assert len(ds) == 2
+    assert "1 shape files are not in labels.csv and are not read: forgotten.off" in caplog.text
