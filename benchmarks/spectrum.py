@@ -12,8 +12,8 @@ same generalized problem:
 
 * ``specdesc``: ``specdesc.compute_spectrum(mesh, op, k=k, cache=False)`` (operator assembly + solve; the
   block Lanczos, which is the default for lumped mass; its default factorization);
-* ``specdesc+supernodal``, ``specdesc+cholespy``, ``specdesc+cholmod``: the same with that factorization
-  (``--runs`` picks them; ``cholmod`` needs scikit-sparse, ``supernodal`` sksparse_minimal);
+* ``specdesc+simplicial``, ``specdesc+supernodal``, ``specdesc+cholespy``, ``specdesc+cholmod``: the same
+  with that factorization (``--runs`` picks them; ``cholmod`` needs scikit-sparse);
 * ``specdesc-arpack``: the same with ``method="arpack"``, the solver specdesc used before;
 * ``lapy+cholmod`` / ``lapy``: ``Solver(TriaMesh(v, f), lump=True[, use_cholmod=True]).eigs(k)``
   (assembly + solve; cotangent only). LaPy 1.7, what ``pip install lapy`` gives, runs its CHOLMOD
@@ -21,9 +21,10 @@ same generalized problem:
   ``eigs`` always returns all ``k`` eigenvectors, so its time includes them in every mode;
 * ``eigsh(sigma=-0.01)``: the graph problem solved the way LaPy solves its own (scipy's eigsh,
   SuperLU, LaPy's fixed shift), since LaPy has no graph Laplacian;
-* ``floor``: one Cholesky factorization of ``A - sigma B`` plus the triangular solves specdesc's
-  Lanczos run made, in the same blocks (as many right-hand sides, as many per call): what that
-  run must pay whatever its orthogonalization costs.
+* ``floor``: one Cholesky factorization of ``A - sigma B`` (the factorization and ordering specdesc's
+  ``auto`` chooses, from the mesh's coordinates) plus the triangular solves specdesc's Lanczos run made,
+  in the same blocks (as many right-hand sides, as many per call): what that run must pay whatever its
+  orthogonalization costs.
 
 The cotangent problem uses barycentric lumped mass, LaPy's ``lump=True``, so that all rows solve the
 same problem. Every measurement runs in its own child process (single-threaded BLAS), so that its
@@ -132,7 +133,7 @@ def child(spec: dict) -> dict:
         A, B = get_operator(op)(mesh, **params)
         t = time.perf_counter()  # the floor excludes assembly
         sigma = default_sigma(A, B)
-        solve, _ = factorize((A - sigma * B).tocsc())
+        solve, _ = factorize((A - sigma * B).tocsc(), coords=mesh.verts)  # the factorization specdesc chooses
         factor_s = time.perf_counter() - t  # shift + factorization; the rest of the floor is the solves
         width = int(spec["block"])
         x = np.random.default_rng(0).random((A.shape[0], width) if width > 1 else A.shape[0])
@@ -195,7 +196,8 @@ def main(argv=None) -> int:
     print(header)
     for mesh in meshes:
         for op in args.ops.split(","):
-            runs = ["specdesc", "specdesc+supernodal", "specdesc+cholespy", "specdesc+cholmod", "specdesc-arpack"]
+            runs = ["specdesc", "specdesc+simplicial", "specdesc+supernodal", "specdesc+cholespy", "specdesc+cholmod",
+                    "specdesc-arpack"]
             if not args.runs:  # the factorization rows on request only
                 runs = [r for r in runs if "+" not in r]
             if op == "cotangent":

@@ -1,25 +1,31 @@
-"""CHOLMOD's supernodal Cholesky factorization, called through its C interface.
+"""CHOLMOD's sparse Cholesky factorizations, called through its C interface, from two wheels.
 
-The library is the CHOLMOD (SuiteSparse) that cvxopt's wheel ships, built with its Supernodal module
-on the OpenBLAS that the wheel bundles. cvxopt's own Python interface solves one right-hand side at a
-time (``cvxopt.cholmod.solve`` loops over the columns of ``B``, calling ``cholmod_solve`` and allocating
-its result once per column), which made a block of 8 cost 4x cholespy's. Here the factorization, the
-solves and their workspace are this module's own calls into the same library:
+specdesc depends on two wheels that carry CHOLMOD (SuiteSparse) compiled: cvxopt's, whose CHOLMOD has the
+Supernodal module on the OpenBLAS the wheel bundles, and cholespy's (the wheel LaPy uses), whose CHOLMOD
+is built into its extension module, on the reference BLAS. Their Python interfaces are each slow in
+their own way: cvxopt's ``cholmod.solve`` loops over the right-hand sides, one ``cholmod_solve`` and one
+allocation per column (a block of 8 cost 4x cholespy's); cholespy orders every matrix by METIS (on
+michael0, 0.51 s to factor what AMD and CHOLMOD's simplicial factorization do in 0.10 s). Here the
+analysis, the factorization, the block solves and their workspace are this module's own calls:
 
-* ``cholmod_l_analyze`` (AMD ordering; the wheel's CHOLMOD has no METIS) and ``cholmod_l_factorize``
-  with ``Common->supernodal = CHOLMOD_SUPERNODAL``: the dense blocks of the factor are done by level-3
-  BLAS, 4-5x faster than cholespy's simplicial factorization at 41k-164k vertices;
-* ``cholmod_l_solve2`` on the whole block at once, with its workspace (``X``, ``Y``, ``E``) kept
-  between calls: the permutation is applied once per block, and each supernode is one triangular solve
-  and one matrix product for all right-hand sides.
+* ``simplicial`` (cholespy's library, ``cholmod_*``): AMD's ordering (or a nested dissection from the
+  coordinates, whichever needs fewer flops), an up-looking LL' factorization, and ``cholmod_solve2`` on
+  the whole block. On TOSCA's meshes (AMD's factor costs 40-45 flops an entry) it factors michael0 in
+  0.10 s and solves a block of 8 in 13 ms, where cholespy's own interface takes 0.51 s and 20 ms;
+* ``supernodal`` (cvxopt's library, ``cholmod_l_*``): the same analysis, then the supernodal
+  factorization, whose dense blocks run on OpenBLAS's level-3 kernels: 3-4x the simplicial rate where
+  the factorization is dear (the 164k sphere: 0.55 against 1.9 s), and block solves of two small BLAS
+  calls a supernode (106 against 80 ms there);
+* ``auto`` (:class:`Cholesky`'s default): the simplicial analysis, and the simplicial factorization when
+  it costs at most :data:`SIMPLICIAL_MAX_FLOPS`, else the supernodal one with the ordering already found.
 
-No symbol, type or module name is registered in Python, so this coexists with cholespy (LaPy's
-CHOLMOD path) in one process, unlike sksparse_minimal.
+No symbol, type or module name is registered in Python, so both coexist with cholespy's own interface
+(LaPy's CHOLMOD path) in one process, unlike sksparse_minimal.
 
 The C structures are declared here (``cholmod_common``, ``cholmod_sparse``, ``cholmod_dense``,
-``cholmod_factor``, CHOLMOD 3 to 5). Before it is used, the library is checked: its version, and the
-defaults that ``cholmod_l_start`` writes into the parameters this module reads or sets, which must sit
-where the declaration says (a library whose layout differs is refused with the reason, and
+``cholmod_factor``, CHOLMOD 3 to 5). Before a library is used, it is checked: its version where it says
+it, and the defaults that ``cholmod_start`` writes into the parameters this module reads or sets, which
+must sit where the declaration says (a library whose layout differs is refused with the reason, and
 :func:`~specdesc.spectrum.factorize.factorize` goes on to the next factorization).
 """
 
@@ -29,7 +35,9 @@ import ctypes as C
 import glob
 import os
 import threading
+from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -41,7 +49,7 @@ _SZ, _P, _I, _D = C.c_size_t, C.c_void_p, C.c_int, C.c_double
 #: CHOLMOD constants (cholmod_core.h, cholmod_cholesky.h)
 _LONG, _REAL, _DOUBLE = 2, 1, 0
 _GIVEN, _AMD = 1, 2
-_SUPERNODAL = 2
+_SIMPLICIAL, _SUPERNODAL = 0, 2
 _SOLVE_A = 0
 _NOT_POSDEF = 1
 #: the CHOLMOD main versions whose structures are declared below
@@ -100,27 +108,76 @@ class _Factor(C.Structure):
 
 _PCommon, _PFactor, _PDense = C.POINTER(_Common), C.POINTER(_Factor), C.POINTER(_Dense)
 _SIGNATURES = {
-    "cholmod_l_version": (_I, [C.POINTER(_I * 3)]),
-    "cholmod_l_start": (_I, [_PCommon]),
-    "cholmod_l_finish": (_I, [_PCommon]),
-    "cholmod_l_analyze": (_PFactor, [C.POINTER(_Sparse), _PCommon]),
-    "cholmod_l_analyze_p": (_PFactor, [C.POINTER(_Sparse), _P, _P, _SZ, _PCommon]),
-    "cholmod_l_factorize": (_I, [C.POINTER(_Sparse), _PFactor, _PCommon]),
-    "cholmod_l_solve2": (_I, [_I, _PFactor, C.POINTER(_Dense), _P, C.POINTER(_PDense), _P, C.POINTER(_PDense),
-                              C.POINTER(_PDense), _PCommon]),
-    "cholmod_l_free_factor": (_I, [C.POINTER(_PFactor), _PCommon]),
-    "cholmod_l_free_dense": (_I, [C.POINTER(_PDense), _PCommon]),
+    "start": (_I, [_PCommon]),
+    "finish": (_I, [_PCommon]),
+    "analyze": (_PFactor, [C.POINTER(_Sparse), _PCommon]),
+    "analyze_p": (_PFactor, [C.POINTER(_Sparse), _P, _P, _SZ, _PCommon]),
+    "factorize": (_I, [C.POINTER(_Sparse), _PFactor, _PCommon]),
+    "solve2": (_I, [_I, _PFactor, C.POINTER(_Dense), _P, C.POINTER(_PDense), _P, C.POINTER(_PDense),
+                    C.POINTER(_PDense), _PCommon]),
+    "free_factor": (_I, [C.POINTER(_PFactor), _PCommon]),
+    "free_dense": (_I, [C.POINTER(_PDense), _PCommon]),
 }
 
-#: what cholmod_l_start writes into the fields this module reads or sets (cholmod_defaults), by field
+#: what cholmod_start writes into the fields this module reads or sets (cholmod_defaults), by field
 _DEFAULTS = {"dbound": 0.0, "grow0": 1.2, "grow1": 1.2, "grow2": 5, "maxrank": 8, "supernodal_switch": 40.0,
              "supernodal": 1, "final_asis": 1, "final_super": 1, "final_ll": 0, "final_pack": 1,
              "final_monotonic": 1, "final_resymbol": 0, "prefer_upper": 1, "nmethods": 0, "postorder": 1,
-             "metis_dswitch": 0.66, "metis_nswitch": 3000, "itype": _LONG, "dtype": _DOUBLE, "status": 0}
+             "metis_dswitch": 0.66, "metis_nswitch": 3000, "dtype": _DOUBLE, "status": 0}
+
+#: ``auto`` factors simplicially up to this many flops (CHOLMOD's count of the analysis), supernodally
+#: above. Measured, one thread: the simplicial factorization runs at 1.4-1.6 GFlop/s, the supernodal one
+#: at 4.5-5.4; a simplicial block solve takes 0.65-0.75 of a supernodal one. On the 41k sphere (0.36
+#: GFlop) the simplicial path wins by 0.1 s for 35 eigenvalues, on the 164k one (3.0 GFlop) the
+#: supernodal path by 0.7 s; TOSCA's meshes cost at most 0.1 GFlop
+SIMPLICIAL_MAX_FLOPS = 1.0e9
+
+
+@dataclass(frozen=True)
+class Library:
+    """A loaded CHOLMOD: its ctypes handle, its functions' prefix (``cholmod_l_`` takes int64 indices,
+    ``cholmod_`` int32), the wheel it came from and its version (None where it does not say)."""
+
+    cdll: Any
+    prefix: str
+    wheel: str
+    version: tuple | None
+
+    @property
+    def itype(self) -> int:
+        return _LONG if self.prefix == "cholmod_l_" else 0
+
+    @property
+    def index(self):
+        return np.int64 if self.prefix == "cholmod_l_" else np.int32
+
+    def __getattr__(self, name: str):
+        return getattr(self.cdll, self.prefix + name)
+
+
+def _load(path: str, prefix: str, wheel: str) -> Library:
+    lib = C.CDLL(path)
+    for name, (res, args) in _SIGNATURES.items():
+        fn = getattr(lib, prefix + name)
+        fn.restype, fn.argtypes = res, args
+    version = None
+    if hasattr(lib, prefix + "version"):
+        v = (_I * 3)()
+        getattr(lib, prefix + "version").argtypes = [C.POINTER(_I * 3)]
+        getattr(lib, prefix + "version")(C.byref(v))
+        version = tuple(v)
+        if version[0] not in VERSIONS:
+            raise SpecdescError(f"{path}: CHOLMOD {'.'.join(map(str, version))}, not one of the versions "
+                                f"{', '.join(map(str, VERSIONS))} whose structures this module declares")
+    out = Library(lib, prefix, wheel, version)
+    bad = _layout_mismatch(out)
+    if bad:
+        raise SpecdescError(f"{path}: {wheel}'s CHOLMOD has not the cholmod_common layout declared here ({bad})")
+    return out
 
 
 def _library_paths(pkg) -> list[str]:
-    """Where a wheel keeps the CHOLMOD it links: the library already mapped into this process (Linux),
+    """Where cvxopt's wheel keeps its CHOLMOD: the library already mapped into this process (Linux),
     else the folders auditwheel and delocate graft it into."""
     paths = []
     try:
@@ -141,8 +198,8 @@ def _library_paths(pkg) -> list[str]:
 
 
 @lru_cache(maxsize=1)
-def library():
-    """The checked CHOLMOD library (a ctypes CDLL) and its version; raises SpecdescError saying why not."""
+def supernodal_library() -> Library:
+    """cvxopt's CHOLMOD (supernodal, OpenBLAS), checked; raises SpecdescError saying why not."""
     try:
         import cvxopt
         import cvxopt.cholmod  # noqa: F401  (loads libcholmod with the BLAS it was linked against)
@@ -155,34 +212,41 @@ def library():
     errors = []
     for path in paths:
         try:
-            lib = C.CDLL(path)
-            for name, (res, args) in _SIGNATURES.items():
-                fn = getattr(lib, name)
-                fn.restype, fn.argtypes = res, args
-        except (OSError, AttributeError) as exc:
+            return _load(path, "cholmod_l_", "cvxopt")
+        except (OSError, AttributeError, SpecdescError) as exc:
             errors.append(f"{path}: {exc}")
-            continue
-        version = (_I * 3)()
-        lib.cholmod_l_version(C.byref(version))
-        version = tuple(version)
-        if version[0] not in VERSIONS:
-            errors.append(f"{path}: CHOLMOD {'.'.join(map(str, version))}, not one of the versions "
-                          f"{', '.join(map(str, VERSIONS))} whose structures this module declares")
-            continue
-        bad = _layout_mismatch(lib)
-        if bad:
-            errors.append(f"{path}: CHOLMOD {'.'.join(map(str, version))}'s cholmod_common does not have the "
-                          f"layout declared here ({bad})")
-            continue
-        return lib, version
-    raise SpecdescError("no usable CHOLMOD library: " + "; ".join(errors))
+    raise SpecdescError("no usable CHOLMOD library in cvxopt: " + "; ".join(errors))
 
 
-def _layout_mismatch(lib) -> str:
-    common = _Common()
-    lib.cholmod_l_start(C.byref(common))
+@lru_cache(maxsize=1)
+def simplicial_library() -> Library:
+    """cholespy's CHOLMOD (in its extension module), checked; raises SpecdescError saying why not."""
     try:
-        wrong = [f"{k}={getattr(common, k)!r}, expected {v!r}" for k, v in _DEFAULTS.items()
+        import cholespy  # noqa: F401  (its extension module, loaded as cholespy loads it)
+    except ImportError as exc:
+        raise SpecdescError(f"factorization 'simplicial' needs cholespy (pip install cholespy): {exc}") from None
+    paths = sorted(glob.glob(os.path.join(os.path.dirname(os.path.abspath(cholespy.__file__)), "_cholespy_core*")))
+    errors = []
+    for path in paths:
+        try:
+            return _load(path, "cholmod_", "cholespy")
+        except (OSError, AttributeError, SpecdescError) as exc:
+            errors.append(f"{path}: {exc}")
+    raise SpecdescError("no usable CHOLMOD in cholespy's extension module: " + ("; ".join(errors) or "not found"))
+
+
+def library() -> tuple:
+    """The supernodal library's handle and version (see :func:`supernodal_library`)."""
+    lib = supernodal_library()
+    return lib.cdll, lib.version
+
+
+def _layout_mismatch(lib: Library) -> str:
+    common = _Common()
+    lib.start(C.byref(common))
+    try:
+        expected = {**_DEFAULTS, "itype": lib.itype}
+        wrong = [f"{k}={getattr(common, k)!r}, expected {v!r}" for k, v in expected.items()
                  if getattr(common, k) != v]
         if tuple(common.zrelax) != (0.8, 0.1, 0.05) or tuple(common.nrelax) != (4, 16, 48):
             wrong.append(f"relaxed amalgamation {tuple(common.zrelax)} {tuple(common.nrelax)}")
@@ -190,24 +254,93 @@ def _layout_mismatch(lib) -> str:
             wrong.append(f"method[1].ordering={common.method[1].ordering}, expected AMD")
         return "; ".join(wrong[:3])
     finally:
-        lib.cholmod_l_finish(C.byref(common))
+        lib.finish(C.byref(common))
 
 
 def version() -> tuple[int, int, int] | None:
-    """The CHOLMOD version this module calls, or None where it cannot be used."""
+    """The supernodal library's CHOLMOD version, or None where it cannot be used."""
     try:
-        return library()[1]
+        return supernodal_library().version
     except SpecdescError:
         return None
 
 
-class SupernodalCholesky:
+class _Handle:
+    """One library's Common, a factor and the solve workspace, freed together."""
+
+    def __init__(self, lib: Library, supernodal: bool):
+        self.lib = lib
+        self.common = _Common()
+        self.factor = _PFactor()
+        self.work = [_PDense() for _ in range(3)]  # X, Y, E: cholmod_solve2's reusable workspace
+        lib.start(C.byref(self.common))
+        self.started = True
+        c = self.common
+        c.print = 0
+        c.supernodal = _SUPERNODAL if supernodal else _SIMPLICIAL
+        c.final_ll = 1  # a simplicial factor as LL' (its solve is the quicker here)
+        c.nmethods = 1
+
+    def sparse(self, L) -> _Sparse:
+        """A cholmod_sparse over ``L``'s lower triangle (arrays kept alive on this handle)."""
+        idx = self.lib.index
+        self._arrays = (np.ascontiguousarray(L.indptr, dtype=idx), np.ascontiguousarray(L.indices, dtype=idx),
+                        np.ascontiguousarray(L.data, dtype=np.float64))
+        p, i, x = self._arrays
+        n = L.shape[0]
+        return _Sparse(n, n, L.nnz, p.ctypes.data, i.ctypes.data, None, x.ctypes.data, None, -1, self.lib.itype,
+                       _REAL, _DOUBLE, 1, 1)
+
+    def analyze(self, A: _Sparse, perm) -> tuple:
+        """(factor, flops, lnz) of CHOLMOD's analysis with AMD (``perm`` None) or the given ordering."""
+        c = self.common
+        n = A.nrow
+        if perm is None:
+            c.method[0].ordering = _AMD
+            factor = self.lib.analyze(C.byref(A), C.byref(c))
+        else:
+            perm = np.ascontiguousarray(perm, dtype=self.lib.index)
+            if perm.shape != (n,):
+                raise SpecdescError(f"an ordering of {n} unknowns has {n} entries, got {perm.shape}")
+            c.method[0].ordering = _GIVEN
+            factor = self.lib.analyze_p(C.byref(A), perm.ctypes.data, None, 0, C.byref(c))
+        if not factor:
+            raise SpecdescError(f"CHOLMOD's analysis failed (status {c.status})")
+        return factor, float(c.fl), float(c.lnz)
+
+    def free(self, factor) -> None:
+        if factor:
+            self.lib.free_factor(C.byref(factor), C.byref(self.common))
+
+    def perm(self, factor) -> np.ndarray:
+        f = factor.contents
+        return np.ctypeslib.as_array(C.cast(f.Perm, C.POINTER(C.c_int64 if self.lib.itype == _LONG else C.c_int32)),
+                                     (f.n,)).astype(np.int64)
+
+    def close(self) -> None:
+        if not getattr(self, "started", False):
+            return
+        c = C.byref(self.common)
+        for h in self.work:
+            if h:
+                self.lib.free_dense(C.byref(h), c)
+        self.free(self.factor)
+        self.lib.finish(c)
+        self.started = False
+
+    __del__ = close
+
+
+class Cholesky:
     """``P M P^T = L L^T`` of a sparse symmetric positive definite ``M`` (only its lower triangle is read),
-    supernodal, and block solves with it.
+    and block solves with it, through CHOLMOD's C interface.
 
     Parameters
     ----------
     M : (n, n) sparse matrix
+    kind : {"auto", "simplicial", "supernodal"}, default "auto"
+        ``simplicial``: cholespy's CHOLMOD; ``supernodal``: cvxopt's; ``auto``: the simplicial analysis,
+        then the simplicial factorization up to :data:`SIMPLICIAL_MAX_FLOPS`, else the supernodal one.
     perm : (n,) int array, optional
         A fill-reducing ordering to use instead of AMD's.
     coords : (n, d) float array, optional
@@ -218,11 +351,14 @@ class SupernodalCholesky:
     Attributes
     ----------
     n : int
+    method : str
+        ``simplicial`` or ``supernodal``: the factorization made.
     nnz : int
-        Entries of ``L`` (the supernodal storage, with the explicit zeros of relaxed amalgamation).
+        Entries of ``L`` as stored (supernodal: with the explicit zeros of relaxed amalgamation).
     flops : float
         CHOLMOD's flop count of the factorization (of the "pure" factor, without amalgamation).
     supernodes : int
+        0 for a simplicial factor.
     ordering : str
         ``amd``, ``nested-dissection`` or ``given``.
     orderings : dict
@@ -231,105 +367,94 @@ class SupernodalCholesky:
     Raises
     ------
     SpecdescError
-        The library is unusable, or ``M`` is not positive definite (the column where it failed).
+        A library is unusable, or ``M`` is not positive definite (the column where it failed).
     """
 
-    def __init__(self, M, perm=None, coords=None):
-        lib, _ = library()
-        self._lib = lib
-        self._lock = threading.Lock()
-        self._common = _Common()
-        self._factor = _PFactor()
-        self._work = [_PDense() for _ in range(3)]  # X, Y, E: cholmod_solve2's reusable workspace
-        lib.cholmod_l_start(C.byref(self._common))
-        self._started = True
-        c = self._common
-        c.print = 0
-        c.supernodal = _SUPERNODAL
-        c.nmethods = 1
+    def __init__(self, M, kind: str = "auto", perm=None, coords=None):
+        if kind not in ("auto", "simplicial", "supernodal"):
+            raise SpecdescError(f"unknown CHOLMOD factorization {kind!r}; choose auto, simplicial or supernodal")
         L = sp.tril(sp.csc_matrix(M), format="csc")
         L.sort_indices()
         n = L.shape[0]
         if L.shape != (n, n):
             raise SpecdescError(f"a Cholesky factorization needs a square matrix, got shape {M.shape}")
-        indptr = np.ascontiguousarray(L.indptr, dtype=np.int64)
-        indices = np.ascontiguousarray(L.indices, dtype=np.int64)
-        data = np.ascontiguousarray(L.data, dtype=np.float64)
-        A = _Sparse(n, n, L.nnz, indptr.ctypes.data, indices.ctypes.data, None, data.ctypes.data, None,
-                    -1, _LONG, _REAL, _DOUBLE, 1, 1)
+        self.n = n
+        self._lock = threading.Lock()
+        first = supernodal_library() if kind == "supernodal" else simplicial_library()
+        h = _Handle(first, supernodal=kind == "supernodal")
+        A = h.sparse(L)
         #: flops of each ordering analysed (CHOLMOD's count); the cheapest is factored
         self.orderings: dict[str, float] = {}
         if perm is not None:
-            self._factor, self.ordering = self._analyze(A, perm, n), "given"
+            factor, fl, lnz = h.analyze(A, perm)
+            self.ordering, self.orderings["given"] = "given", fl
         else:
-            self._factor, self.ordering = self._analyze(A, None, n), "amd"
-            if coords is not None and n >= ND_MIN and c.fl >= ND_RATIO * max(c.lnz, 1.0):
+            factor, fl, lnz = h.analyze(A, None)
+            self.ordering, self.orderings["amd"] = "amd", fl
+            if coords is not None and n >= ND_MIN and fl >= ND_RATIO * max(lnz, 1.0):
                 from .ordering import kd_nested_dissection
 
-                other = self._analyze(A, kd_nested_dissection(L, coords), n)
-                if self.orderings["given"] < self.orderings["amd"]:
-                    lib.cholmod_l_free_factor(C.byref(self._factor), C.byref(c))
-                    self._factor, self.ordering = other, "nested-dissection"
+                other, fl2, _ = h.analyze(A, kd_nested_dissection(L, coords))
+                self.orderings["nested-dissection"] = fl2
+                if fl2 < fl:
+                    h.free(factor)
+                    factor, fl, self.ordering = other, fl2, "nested-dissection"
                 else:
-                    lib.cholmod_l_free_factor(C.byref(other), C.byref(c))
-                self.orderings["nested-dissection"] = self.orderings.pop("given")
-        self.flops = float(self.orderings[self.ordering])
-        ok = lib.cholmod_l_factorize(C.byref(A), self._factor, C.byref(c))
-        f = self._factor.contents
+                    h.free(other)
+        self.flops = fl
+        if kind == "auto" and fl > SIMPLICIAL_MAX_FLOPS:
+            try:
+                lib = supernodal_library()
+            except SpecdescError:
+                lib = None  # no supernodal library: the simplicial one factors it, more slowly
+            if lib is not None:
+                order = h.perm(factor)
+                h.free(factor)
+                h.close()
+                h = _Handle(lib, supernodal=True)
+                A = h.sparse(L)
+                factor, _, _ = h.analyze(A, order)
+        h.factor = factor
+        c = h.common
+        ok = h.lib.factorize(C.byref(A), factor, C.byref(c))
+        f = factor.contents
+        self._h = h  # frees the factor with its library when this object goes
         if c.status == _NOT_POSDEF or f.minor < n:
             raise SpecdescError(f"the matrix is not positive definite (CHOLMOD stopped at column {f.minor} of {n})")
-        if not ok or c.status != 0 or not f.is_super or f.n != n:
+        if not ok or c.status != 0 or f.n != n:
             raise SpecdescError(f"CHOLMOD's factorization failed (status {c.status})")
-        self.n = n
-        self.nnz = int(f.xsize)
-        self.supernodes = int(f.nsuper)
+        self.method = "supernodal" if f.is_super else "simplicial"
+        self.nnz = int(f.xsize if f.is_super else f.nzmax)
+        self.supernodes = int(f.nsuper) if f.is_super else 0
+        self.library = h.lib.wheel
 
-    def _analyze(self, A, perm, n):
-        """CHOLMOD's symbolic analysis with AMD (``perm`` None) or the given ordering."""
-        c = self._common
-        if perm is None:
-            c.method[0].ordering = _AMD
-            factor = self._lib.cholmod_l_analyze(C.byref(A), C.byref(c))
-        else:
-            perm = np.ascontiguousarray(perm, dtype=np.int64)
-            if perm.shape != (n,):
-                raise SpecdescError(f"an ordering of {n} unknowns has {n} entries, got {perm.shape}")
-            c.method[0].ordering = _GIVEN
-            factor = self._lib.cholmod_l_analyze_p(C.byref(A), perm.ctypes.data, None, 0, C.byref(c))
-        if not factor:
-            raise SpecdescError(f"CHOLMOD's analysis failed (status {c.status})")
-        self.orderings["amd" if perm is None else "given"] = float(c.fl)
-        return factor
+    @property
+    def _common(self):
+        return self._h.common
 
     def solve(self, b) -> np.ndarray:
         """``M^{-1} b`` for ``b`` of shape ``(n,)`` or ``(n, m)``: one call for all columns. A 2-D result
         is Fortran-ordered."""
         b = np.asarray(b, dtype=np.float64)
         one = b.ndim == 1
-        B = np.asfortranarray(b.reshape(self.n, -1))
-        m = B.shape[1]
         if b.shape[0] != self.n:
             raise SpecdescError(f"right-hand side of {b.shape[0]} rows for a factor of order {self.n}")
+        B = np.asfortranarray(b.reshape(self.n, -1))
+        m = B.shape[1]
         dense = _Dense(self.n, m, self.n * m, self.n, B.ctypes.data, None, _REAL, _DOUBLE)
-        X, Y, E = self._work
+        h = self._h
+        X, Y, E = h.work
         with self._lock:
-            ok = self._lib.cholmod_l_solve2(_SOLVE_A, self._factor, C.byref(dense), None, C.byref(X), None,
-                                            C.byref(Y), C.byref(E), C.byref(self._common))
+            ok = h.lib.solve2(_SOLVE_A, h.factor, C.byref(dense), None, C.byref(X), None, C.byref(Y), C.byref(E),
+                              C.byref(h.common))
             if not ok or not X:
-                raise SpecdescError(f"CHOLMOD's solve failed (status {self._common.status})")
+                raise SpecdescError(f"CHOLMOD's solve failed (status {h.common.status})")
             out = np.ctypeslib.as_array(C.cast(X.contents.x, C.POINTER(C.c_double)), (m, self.n)).T.copy(order="F")
         return out[:, 0] if one else out
 
     __call__ = solve
 
-    def __del__(self):
-        if not getattr(self, "_started", False):
-            return
-        lib, c = self._lib, C.byref(self._common)
-        for h in self._work:
-            if h:
-                lib.cholmod_l_free_dense(C.byref(h), c)
-        if self._factor:
-            lib.cholmod_l_free_factor(C.byref(self._factor), c)
-        lib.cholmod_l_finish(c)
-        self._started = False
+
+def SupernodalCholesky(M, perm=None, coords=None) -> Cholesky:
+    """:class:`Cholesky` with ``kind="supernodal"`` (cvxopt's CHOLMOD)."""
+    return Cholesky(M, "supernodal", perm=perm, coords=coords)

@@ -20,9 +20,9 @@ from ..errors import SpecdescError
 log = logging.getLogger(__name__)
 
 #: the factorizations :func:`factorize` knows; ``auto`` picks the first of :data:`AUTO` that works
-FACTORIZATIONS = ("auto", "supernodal", "cholmod", "cholespy", "sksparse_minimal", "superlu")
-#: what ``auto`` tries, in order
-AUTO = ("supernodal", "cholmod", "cholespy", "superlu")
+FACTORIZATIONS = ("auto", "simplicial", "supernodal", "cholmod", "cholespy", "sksparse_minimal", "superlu")
+#: what ``auto`` tries, in order (``chosen``: simplicial or supernodal by the analysis's flop count)
+AUTO = ("chosen", "cholmod", "cholespy", "superlu")
 #: reasons already logged (once per process)
 _WARNED: set[str] = set()
 
@@ -30,24 +30,27 @@ _WARNED: set[str] = set()
 def factorize(M: sp.csc_matrix, method: str = "auto", *, coords=None, info=None):
     """A solver ``x = M^{-1} b`` (1-D or 2-D ``b``) for symmetric positive definite ``M``.
 
-    ``auto`` tries, in order: ``supernodal``, CHOLMOD's supernodal factorization and block solves
-    through :mod:`specdesc.spectrum.cholmod` (cvxopt's CHOLMOD library, a dependency); ``cholmod``,
-    scikit-sparse's CHOLMOD where it imports (``pip install scikit-sparse``, built against the system's
-    SuiteSparse); ``cholespy`` (simplicial CHOLMOD, the wheel LaPy uses); SuperLU. A Cholesky factor
-    is accepted only when a test solve has a small residual. Returns ``(solve, name)``.
+    ``auto`` tries, in order: CHOLMOD through its C interface (:mod:`specdesc.spectrum.cholmod`):
+    ``simplicial`` (cholespy's library) where the analysis counts at most
+    :data:`~specdesc.spectrum.cholmod.SIMPLICIAL_MAX_FLOPS`, else ``supernodal`` (cvxopt's library, on
+    OpenBLAS), each with block solves; ``cholmod``, scikit-sparse's CHOLMOD where it imports (``pip
+    install scikit-sparse``, built against the system's SuiteSparse); ``cholespy`` through its own
+    interface (what LaPy uses); SuperLU. A Cholesky factor is accepted only when a test solve has a small
+    residual. Returns ``(solve, name)``, the name of the factorization made.
 
-    ``coords`` (a position per unknown, optional) lets ``supernodal`` try a nested dissection beside
-    AMD on a large problem (:mod:`specdesc.spectrum.ordering`); ``info`` (a
+    ``coords`` (a position per unknown, optional) lets the CHOLMOD factorizations try a nested
+    dissection beside AMD on a large problem (:mod:`specdesc.spectrum.ordering`); ``info`` (a
     :class:`~specdesc.spectrum.backend.SolveInfo`), when given, gets the ordering used.
 
     ``sksparse_minimal`` (``pip install 'specdesc[sksparse_minimal]'``) only when asked for:
     sksparse_minimal and cholespy register a compiled type of one name, so whichever is imported
     second fails, and specdesc must not break cholespy for another library in the same process
-    (LaPy's ``use_cholmod=True``). ``supernodal`` registers nothing and coexists with both.
+    (LaPy's ``use_cholmod=True``). The CHOLMOD factorizations register nothing and coexist with both.
 
-    Measured (benchmarks/README.md, the shifted cotangent problem of the 41k / 164k spheres, one
-    thread): ``supernodal`` factors in 0.15 / 0.95 s against cholespy's 0.62 / 3.6 s, and solves a
-    block of 8 in 22 / 105 ms against cholespy's 19 / 82 ms.
+    Measured (benchmarks/README.md, one thread): on TOSCA's michael0 the simplicial path factors in 0.10 s
+    and solves a block of 8 in 13 ms, against cholespy's own 0.51 s and 20 ms and the supernodal path's
+    0.17 s and 31 ms; on the 164k sphere the supernodal path factors in 0.55 s against the simplicial
+    1.9 s (its block solves 106 against 80 ms).
     """
     order = list(AUTO) if method == "auto" else [method]
     errors = []
@@ -60,14 +63,17 @@ def factorize(M: sp.csc_matrix, method: str = "auto", *, coords=None, info=None)
         if name == "cholespy" and method == "auto" and "sksparse_minimal" in sys.modules:
             continue  # sksparse_minimal was asked for earlier: cholespy can no longer load here
         try:
-            solve = _supernodal(M, coords, info) if name == "supernodal" else _FACTORIZERS[name](M)
+            if name in ("chosen", "simplicial", "supernodal"):
+                solve, name = _ctypes_cholmod(M, "auto" if name == "chosen" else name, coords, info)
+            else:
+                solve = _FACTORIZERS[name](M)
         except SpecdescError as exc:
             if method != "auto":
                 raise
             errors.append(f"{name}: {exc}")
-            if name == "supernodal" and str(exc) not in _WARNED:
+            if name == "chosen" and str(exc) not in _WARNED:
                 _WARNED.add(str(exc))
-                log.warning("factorization 'supernodal' unavailable, trying the next one: %s", exc)
+                log.warning("CHOLMOD through its C interface unavailable, trying the next factorization: %s", exc)
             continue
         except Exception as exc:
             errors.append(f"{name}: {type(exc).__name__}: {exc}")
@@ -110,14 +116,15 @@ def _cholespy(M):
     return solve
 
 
-def _supernodal(M, coords=None, info=None):
-    """CHOLMOD's supernodal factorization and its block solves (:mod:`specdesc.spectrum.cholmod`)."""
-    from .cholmod import SupernodalCholesky
+def _ctypes_cholmod(M, kind: str, coords=None, info=None):
+    """CHOLMOD's simplicial or supernodal factorization and its block solves
+    (:mod:`specdesc.spectrum.cholmod`): ``(solve, the factorization made)``."""
+    from .cholmod import Cholesky
 
-    fac = SupernodalCholesky(M, coords=coords)
+    fac = Cholesky(M, kind, coords=coords)
     if info is not None:
         info.ordering = fac.ordering
-    return fac.solve
+    return fac.solve, fac.method
 
 
 _WARNED_SKSPARSE_MINIMAL = []
@@ -173,8 +180,8 @@ def _superlu(M):
     return lambda b: lu.solve(np.asarray(b, dtype=np.float64))
 
 
-_FACTORIZERS = {"supernodal": _supernodal, "cholespy": _cholespy, "sksparse_minimal": _sksparse_minimal,
-                "cholmod": _cholmod, "superlu": _superlu}
+_FACTORIZERS = {"cholespy": _cholespy, "sksparse_minimal": _sksparse_minimal, "cholmod": _cholmod,
+                "superlu": _superlu}
 
 
 def _residual_ok(M, solve) -> bool:

@@ -100,7 +100,7 @@ def test_dense_path_eigenpairs_are_b_orthonormal_for_diagonal_and_full_mass(mass
     assert np.abs(A @ v - (B @ v) * w).max() < 1e-9 * np.abs(A @ v).max()
 
 
-@pytest.mark.parametrize("factorization", ["supernodal", "cholespy", "superlu"])
+@pytest.mark.parametrize("factorization", ["simplicial", "supernodal", "cholespy", "superlu"])
 def test_factorizations_agree(factorization):
     A, B = get_operator("cotangent")(blob(4, seed=6))
     ref, _ = eigensolve(A, B, 20, factorization="superlu")
@@ -110,15 +110,23 @@ def test_factorizations_agree(factorization):
     np.testing.assert_allclose(w, ref, rtol=1e-10, atol=1e-12)
 
 
-def test_auto_is_the_supernodal_cholmod_and_never_loads_sksparse_minimal():
-    """auto takes CHOLMOD's supernodal factorization (cvxopt's library, a dependency); sksparse_minimal
+def test_auto_is_cholmod_through_its_c_interface_and_never_loads_sksparse_minimal(monkeypatch):
+    """auto takes CHOLMOD through its C interface: the simplicial factorization where it is cheap, the
+    supernodal one (cvxopt's library, on OpenBLAS) where the analysis counts more flops; sksparse_minimal
     breaks cholespy (and LaPy's CHOLMOD path) in a process: auto must not import it."""
     import sys
 
+    from specdesc.spectrum import cholmod
+
     A, B = get_operator("graph")(blob(4, seed=6))
     info = SolveInfo()
-    eigensolve(A, B, 20, info=info)
+    w, _ = eigensolve(A, B, 20, info=info)
+    assert info.factorization == "simplicial"
+    monkeypatch.setattr(cholmod, "SIMPLICIAL_MAX_FLOPS", 0.0)  # as if the factorization were dear
+    info = SolveInfo()
+    w2, _ = eigensolve(A, B, 20, info=info)
     assert info.factorization == "supernodal"
+    np.testing.assert_allclose(w2, w, rtol=1e-11, atol=1e-14)
     assert "sksparse_minimal" not in sys.modules
 
 
@@ -131,8 +139,9 @@ def test_an_indefinite_matrix_ends_with_superlu():
     M = sp.csc_matrix(A - 5.0 * B)  # eigenvalues on both sides of 5
     solve, used = factorize(M)
     assert used in ("cholmod", "superlu")  # scikit-sparse's LDL' where it is installed, else SuperLU
-    with pytest.raises(SpecdescError, match="not positive definite"):
-        factorize(M, "supernodal")
+    for kind in ("supernodal", "simplicial"):
+        with pytest.raises(SpecdescError, match="not positive definite"):
+            factorize(M, kind)
     b = np.random.default_rng(0).standard_normal(M.shape[0])
     np.testing.assert_allclose(M @ solve(b), b, atol=1e-8 * np.abs(b).max())
 
@@ -219,7 +228,7 @@ def test_lapy_cholmod_solves_beside_specdesc_in_one_process(order):
     assert out.returncode == 0 and "already registered" not in out.stderr, out.stderr[-2000:]
     got = json.loads(out.stdout.strip().splitlines()[-1])
     np.testing.assert_allclose(got["specdesc"][1:], got["lapy"][1:], rtol=1e-9)
-    assert got["counts"].get("factorization:supernodal") == 1  # the default, beside LaPy's cholespy
+    assert got["counts"].get("factorization:simplicial") == 1  # the default, beside LaPy's cholespy
 
 
 def test_repeatable():

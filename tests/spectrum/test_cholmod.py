@@ -18,11 +18,14 @@ def _shifted(m=None):
     return sp.csc_matrix(A + 1e-3 * B)
 
 
-def test_block_solves_agree_with_a_dense_solve():
+@pytest.mark.parametrize("kind", ["simplicial", "supernodal"])
+def test_block_solves_agree_with_a_dense_solve(kind):
     M = _shifted()
     n = M.shape[0]
-    F = cholmod.SupernodalCholesky(M)
-    assert F.n == n and F.supernodes > 1 and F.ordering == "amd" and F.nnz >= M.nnz // 2 and F.flops > 0
+    F = cholmod.Cholesky(M, kind)
+    assert F.n == n and F.method == kind and F.ordering == "amd" and F.nnz >= M.nnz // 2 and F.flops > 0
+    assert (F.supernodes > 1) == (kind == "supernodal")
+    assert F.library == {"simplicial": "cholespy", "supernodal": "cvxopt"}[kind]
     rng = np.random.default_rng(0)
     B = rng.standard_normal((n, 7))
     ref = np.linalg.solve(M.toarray(), B)
@@ -58,29 +61,33 @@ def test_only_the_lower_triangle_is_read():
 
 def test_an_indefinite_matrix_is_refused_with_the_column():
     A, B = get_operator("cotangent")(blob(4, seed=3))
-    with pytest.raises(SpecdescError, match=r"not positive definite \(CHOLMOD stopped at column \d+"):
-        cholmod.SupernodalCholesky(sp.csc_matrix(A - 5.0 * B))
+    for kind in ("simplicial", "supernodal"):
+        with pytest.raises(SpecdescError, match=r"not positive definite \(CHOLMOD stopped at column \d+"):
+            cholmod.Cholesky(sp.csc_matrix(A - 5.0 * B), kind)
 
 
 def test_a_library_of_another_layout_is_refused_and_auto_goes_on(monkeypatch, caplog):
     """The declared structures are checked against what cholmod_l_start writes: a library whose defaults
     sit elsewhere is refused with the reason, and auto takes the next factorization."""
-    cholmod.library.cache_clear()
+    for load in (cholmod.supernodal_library, cholmod.simplicial_library):
+        load.cache_clear()
     monkeypatch.setitem(cholmod._DEFAULTS, "grow2", 6)  # as if the field held another value
     try:
-        with pytest.raises(SpecdescError, match="grow2=5, expected 6"):
-            cholmod.library()
+        for load in (cholmod.supernodal_library, cholmod.simplicial_library):
+            with pytest.raises(SpecdescError, match="grow2=5, expected 6"):
+                load()
         assert cholmod.version() is None
         M = _shifted()
         solve, used = factorize(M)
-        assert used != "supernodal"
-        assert "factorization 'supernodal' unavailable" in caplog.text
+        assert used not in ("supernodal", "simplicial")
+        assert "CHOLMOD through its C interface unavailable" in caplog.text
         b = np.ones(M.shape[0])
         np.testing.assert_allclose(M @ solve(b), b, rtol=1e-8)
     finally:
         monkeypatch.undo()
-        cholmod.library.cache_clear()
-    assert cholmod.version()[0] in cholmod.VERSIONS
+        for load in (cholmod.supernodal_library, cholmod.simplicial_library):
+            load.cache_clear()
+    assert cholmod.version()[0] in cholmod.VERSIONS and cholmod.simplicial_library().wheel == "cholespy"
 
 
 def test_a_factor_frees_what_it_holds():
@@ -89,10 +96,11 @@ def test_a_factor_frees_what_it_holds():
     import gc
 
     M = _shifted(blob(3, seed=4))
-    F = cholmod.SupernodalCholesky(M)
-    F.solve(np.ones((M.shape[0], 3)))
-    common = F._common
-    assert common.malloc_count > 0 and common.memory_inuse > 8 * F.nnz
-    del F
-    gc.collect()
-    assert common.malloc_count == 0 and common.memory_inuse == 0
+    for kind in ("simplicial", "supernodal"):
+        F = cholmod.Cholesky(M, kind)
+        F.solve(np.ones((M.shape[0], 3)))
+        common = F._common
+        assert common.malloc_count > 0 and common.memory_inuse > 8 * F.nnz
+        del F
+        gc.collect()
+        assert common.malloc_count == 0 and common.memory_inuse == 0
