@@ -12,8 +12,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import DESCRIPTORS, OPERATORS, SpecdescError, build_descriptor, describe_many
-from .registry import describe_parameters
+_package = sys.modules.get(__package__ or "specdesc")
+if getattr(_package, "__file__", None) is None:  # a namespace package: a folder named specdesc, no __init__.py
+    _where = ", ".join(os.path.abspath(p) for p in getattr(_package, "__path__", []))
+    sys.exit(f"specdesc: the folder {_where} shadows the installed package (a clone of the repository in the "
+             "current folder? Python imports it as an empty namespace package). Run the command from another "
+             "folder or from inside the clone, or use the installed `specdesc` command.")
+
+from . import DESCRIPTORS, OPERATORS, SpecdescError, build_descriptor, describe_many  # noqa: E402
+from .registry import describe_parameters  # noqa: E402
 
 
 def _parse_value(s: str):
@@ -218,11 +225,22 @@ def cmd_cache(args) -> int:
         if args.older_than is None and args.max_size is None and not args.kind and args.dataset is None:
             raise SpecdescError("cache prune needs what to prune: --kind, --dataset, --older-than or --max-size "
                                 "(`--kind spectra --kind features --kind meshes --kind data` empties it)")
+        held: list = []
         gone = prune(root, kinds=kinds, dataset=args.dataset,
                      older_than=parse_age(args.older_than) if args.older_than else None,
-                     max_size=parse_size(args.max_size) if args.max_size else None, dry_run=args.dry_run)
+                     max_size=parse_size(args.max_size) if args.max_size else None, dry_run=args.dry_run,
+                     in_use=held)
         verb = "would remove" if args.dry_run else "removed"
         print(f"{verb} {len(gone)} entries ({human(sum(e.size for e in gone))}) from {root}")
+        for e in held:
+            print(f"  kept, in use by a running process: {e.kind} {e.dataset} ({human(e.size)}) {e.path}")
+        if args.dry_run:  # what would go, entry by entry, oldest first; nothing else
+            if gone:
+                w = max(len(e.dataset) for e in gone)
+                for e in sorted(gone, key=lambda e: e.mtime):
+                    print(f"  {e.kind:<9} {e.dataset:<{w}} {human(e.size):>10}  {e.path.relative_to(root)}")
+            return 0
+        print("left:")
     items = [e for e in entries(root, kinds) if args.dataset is None or e.dataset == args.dataset
              or (args.dataset.endswith("*") and e.dataset.startswith(args.dataset[:-1]))]
     rows = summary(items)

@@ -113,17 +113,88 @@ def parse_age(text: str) -> float:
     return float(m.group(1)) * {"s": 1, "m": 60, "h": 3600, "d": 86400, "w": 604800}[m.group(2)]
 
 
+#: the shared locks this process holds on unpacked archives (path -> open lock file), for its lifetime
+_HELD: dict[str, object] = {}
+
+
+def _lock_file(folder: Path) -> Path:
+    """The lock file of an unpacked archive: beside it, hidden, so that it is no entry of its own."""
+    return folder.parent / f".{folder.name}.lock"
+
+
+def hold(folder: str | os.PathLike) -> None:
+    """Mark the unpacked archive ``folder`` as in use by this process until it exits.
+
+    A shared lock (``flock``) on a lock file beside the folder, which any number of readers hold at
+    once and the operating system releases when the process ends, however it ends; :func:`prune`
+    leaves a folder alone while anyone holds it. Where locks cannot be taken (no ``fcntl``, a file
+    system without them) nothing is marked.
+    """
+    folder = Path(folder)
+    key = str(folder.resolve())
+    if key in _HELD:
+        return
+    try:
+        import fcntl
+
+        fh = open(_lock_file(folder), "a+b")  # noqa: SIM115 (held open for the process's lifetime)
+    except (ImportError, OSError):
+        return
+    try:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_SH)
+    except OSError:
+        fh.close()
+        return
+    _HELD[key] = fh
+
+
+def _take(folder: Path):
+    """An exclusive lock on ``folder``'s lock file if no one holds it (the open file, to close after the
+    removal), else None; ``True`` where locks cannot be taken."""
+    try:
+        import fcntl
+
+        fh = open(_lock_file(folder), "a+b")  # noqa: SIM115
+    except (ImportError, OSError):
+        return True
+    try:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.close()
+        return None
+    return fh
+
+
+def _is_held(entry: Entry) -> bool:
+    """Whether a process holds the entry (an unpacked archive some run is reading, see :func:`hold`)."""
+    if entry.kind != "data":
+        return False
+    if str(entry.path.resolve()) in _HELD:
+        return True
+    fh = _take(entry.path)
+    if fh is None:
+        return True
+    if fh is not True:
+        fh.close()
+    return False
+
+
 def prune(root=None, *, kinds=KINDS, dataset: str | None = None, older_than: float | None = None,
-          max_size: int | None = None, dry_run: bool = False) -> list[Entry]:
+          max_size: int | None = None, dry_run: bool = False, in_use: list | None = None) -> list[Entry]:
     """Delete cache entries; returns those deleted (or that would be, with ``dry_run``).
 
     The candidates are the entries of ``kinds`` (and ``dataset``, a name or a prefix ending in ``*``,
     when given). With ``older_than`` (seconds), candidates not modified for that long go. With
     ``max_size`` (bytes), candidates go oldest first until the whole cache is at most that size. With
-    neither, every candidate goes.
+    neither, every candidate goes. An unpacked archive that a running process reads (:func:`hold`) is
+    never a candidate: it is appended to ``in_use`` when that list is given.
     """
     everything = entries(root)
     cand = [e for e in everything if e.kind in kinds and _matches(e.dataset, dataset)]
+    held = [e for e in cand if _is_held(e)]
+    if in_use is not None:
+        in_use.extend(held)
+    cand = [e for e in cand if e not in held]
     now = time.time()
     gone: list[Entry] = []
     if older_than is not None:
@@ -140,9 +211,19 @@ def prune(root=None, *, kinds=KINDS, dataset: str | None = None, older_than: flo
                 gone.append(e)
                 total -= e.size
     if not dry_run:
-        for e in gone:
+        for e in list(gone):
             if e.path.is_dir():
-                shutil.rmtree(e.path, ignore_errors=True)
+                lock = _take(e.path)  # held while the folder goes, so that no run starts reading it meanwhile
+                if lock is None:  # a run started reading it since
+                    gone.remove(e)
+                    if in_use is not None:
+                        in_use.append(e)
+                    continue
+                try:
+                    shutil.rmtree(e.path, ignore_errors=True)
+                finally:
+                    if lock is not True:
+                        lock.close()
             else:
                 try:
                     e.path.unlink()

@@ -61,3 +61,18 @@ def test_the_installed_apps_help_names_run(capsys):
     with pytest.raises(SystemExit):
         app(["--help"])
     assert "specdesc run OVERRIDES" in capsys.readouterr().out
+
+
+def test_a_clone_named_specdesc_in_the_current_folder_is_named_not_a_bare_import_error(tmp_path):
+    """Trial finding 5: ``python -m specdesc`` from the folder above a clone named ``specdesc`` (git's default)
+    imported the clone as a namespace package: "cannot import name 'DESCRIPTORS' from 'specdesc' (unknown
+    location)". Whatever the install, the command either works or says what shadows the package."""
+    root = Path(__file__).resolve().parents[1]
+    (tmp_path / "specdesc").symlink_to(root, target_is_directory=True)
+    r = subprocess.run([sys.executable, "-m", "specdesc", "list", "operators"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=300)
+    if r.returncode == 0:
+        assert "cotangent" in r.stdout
+    else:
+        assert "Traceback" not in r.stderr and "unknown location" not in r.stderr, r.stderr
+        assert "shadows" in r.stderr and str(tmp_path / "specdesc") in r.stderr, r.stderr

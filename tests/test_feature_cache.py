@@ -219,3 +219,38 @@ def test_a_transformation_that_shrinks_the_shape_is_estimated_at_its_own_size(tm
     assert kept_full > full > small  # a kept mesh costs its vertices; 2.5% of them cost less still
     assert small < 0.1 * kept_full
 
+
+
+def test_a_dry_run_prune_lists_what_would_go_and_an_unpacked_archive_in_use_is_kept(tmp_path, capsys,
+                                                                                    monkeypatch):
+    """Trial finding 10: ``cache prune --dry-run --max-size 1M`` said "would remove 184 entries" and then printed
+    the whole cache; those 184 included the unpacked archive another run was reading."""
+    import os
+    import subprocess
+    import sys
+
+    from specdesc.__main__ import main
+
+    compute_features(Synthetic(n_classes=1, per_class=2), ["lesi"], **_caches(tmp_path))
+    data = tmp_path / "data" / "toy_archive"
+    data.mkdir(parents=True)
+    (data / "a.off").write_bytes(b"x" * 50_000)
+    os.utime(data, (1, 1))  # the oldest entry: the first to go by age or size
+    os.utime(data / "a.off", (1, 1))
+    # another process holds the unpacked archive, as a dataset run reading it does
+    monkeypatch.setenv("SPECDESC_CACHE", str(tmp_path))
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from specdesc.caches import hold; hold(sys.argv[1]); print('held', flush=True);"
+         " sys.stdin.read()", str(data)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"  # a sign, not a sleep
+        assert main(["cache", "prune", "--root", str(tmp_path), "--max-size", "1K", "--dry-run"]) == 0
+        out = capsys.readouterr().out
+        assert "would remove 4 entries" in out and "in use" in out and "toy_archive" in out
+        listed = [line for line in out.splitlines() if line.strip().startswith(("spectra", "features"))]
+        assert len(listed) == 4 and all(".npz" in line for line in listed), out  # each entry, not a summary
+        held = prune(tmp_path, max_size=1024, in_use=(kept := []))
+        assert data.is_dir() and [e.path for e in kept] == [data] and len(held) == 4
+    finally:
+        holder.communicate("")
+    assert [e.path for e in prune(tmp_path, kinds=("data",))] == [data] and not data.exists()  # released

@@ -4,7 +4,8 @@ The data directory is given explicitly or by the ``SPECDESC_DATA`` environment v
 holds archives such as ``tosca_hires.tar.xz`` (or already unpacked folders of the same name).
 An archive is unpacked on first use into ``$SPECDESC_CACHE/data`` (default
 ``~/.cache/specdesc/data``): into a temporary folder first, renamed into place when complete,
-so an interrupted unpacking is never mistaken for a finished one.
+so an interrupted unpacking is never mistaken for a finished one. A process that reads an unpacked
+archive holds it (:func:`specdesc.caches.hold`), so that ``specdesc cache prune`` leaves it alone.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import tarfile
 import tempfile
 from pathlib import Path
 
+from ..caches import hold
 from ..store import cache_root
 from ..errors import SpecdescError
 
@@ -51,6 +53,8 @@ def benchmark_dir(name: str, root: str | os.PathLike | None = None) -> Path:
         raise SpecdescError(f"benchmark {name!r}: neither {name}/ nor {name}.tar.xz in {base}")
     dest_parent = data_cache_dir()
     dest = dest_parent / name
+    if dest_parent.is_dir():
+        hold(dest)  # in use until this process ends: `specdesc cache prune` leaves it (it waits for a removal)
     if dest.is_dir():
         return dest
     try:
@@ -76,4 +80,5 @@ def benchmark_dir(name: str, root: str | os.PathLike | None = None) -> Path:
         raise SpecdescError(f"cannot unpack {archive}: {exc}") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    hold(dest)
     return dest
