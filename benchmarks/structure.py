@@ -55,7 +55,9 @@ def grep(root: Path, pattern: str, also: str | None = None) -> list[str]:
     return hits
 
 
-def cycles(root: Path) -> list[list[str]]:
+def import_edges(root: Path, top_level_only: bool = False) -> dict[str, set[str]]:
+    """module -> the project modules (of ``specdesc`` and ``experiments``) it imports, relative imports
+    resolved; with ``top_level_only``, only the imports at a module's top level (not the late ones)."""
     mods = {}
     for pkg in ("specdesc", "experiments"):
         for p in python_files(root, pkg):
@@ -63,7 +65,8 @@ def cycles(root: Path) -> list[list[str]]:
     edges = {m: set() for m in mods}
     for m, p in mods.items():
         here = m.split(".") if p.name == "__init__.py" else m.split(".")[:-1]
-        for node in ast.walk(ast.parse(p.read_text())):
+        tree = ast.parse(p.read_text())
+        for node in (tree.body if top_level_only else ast.walk(tree)):
             if isinstance(node, ast.ImportFrom):
                 base = here[: len(here) - node.level + 1] if node.level else []
                 target = ".".join(base + ([node.module] if node.module else [])) if node.level else node.module
@@ -73,6 +76,12 @@ def cycles(root: Path) -> list[list[str]]:
             else:
                 continue
             edges[m] |= {c for c in cands if c in mods and c != m and not c.startswith(m + ".")}
+    return edges
+
+
+def cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    """The import cycles of a module graph: its strongly connected components of more than one module
+    (Tarjan's algorithm), each sorted."""
     index, low, stack, on, found = {}, {}, [], set(), []
 
     def visit(v):
@@ -96,10 +105,14 @@ def cycles(root: Path) -> list[list[str]]:
             if len(comp) > 1:
                 found.append(sorted(comp))
 
-    sys.setrecursionlimit(10000)
-    for v in edges:
-        if v not in index:
-            visit(v)
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, 10000))
+    try:
+        for v in edges:
+            if v not in index:
+                visit(v)
+    finally:
+        sys.setrecursionlimit(limit)
     return found
 
 
@@ -118,7 +131,7 @@ def report(root: Path) -> None:
     ops = grep(root, r"get_operator\([^)]*\)\.resolve\(|op\.resolve\(|OPERATORS\.resolve\(|OperatorSpec\.make\(|"
                      r"self\.resolve\(params|operator_params.*if v is not None")
     print(f"operator parameters resolved or defaulted: {len(ops)}: {', '.join(ops)}")
-    print(f"import cycles: {cycles(root) or 'none'}")
+    print(f"import cycles: {cycles(import_edges(root)) or 'none'}")
 
 
 def trace() -> None:

@@ -56,65 +56,32 @@ LAYERS = [
 ]
 
 
-def _modules() -> dict[str, Path]:
-    out = {}
-    for pkg in ("specdesc", "experiments"):
-        for p in (ROOT / pkg).rglob("*.py"):
-            name = ".".join(p.relative_to(ROOT).with_suffix("").parts)
-            out[name.removesuffix(".__init__")] = p
-    return out
+def _load_structure():
+    """benchmarks/structure.py, the one place that parses the import graph and finds its cycles."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_structure", ROOT / "benchmarks" / "structure.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+_structure = _load_structure()
 
 
 def _edges(top_level_only: bool) -> dict[str, set[str]]:
-    """module -> the project modules it imports (relative imports resolved)."""
-    mods = _modules()
-    out = {m: set() for m in mods}
-    for m, p in mods.items():
-        tree = ast.parse(p.read_text())
-        here = m.split(".") if p.name == "__init__.py" else m.split(".")[:-1]
-        nodes = tree.body if top_level_only else list(ast.walk(tree))
-        for node in nodes:
-            if isinstance(node, ast.ImportFrom):
-                base = here[: len(here) - node.level + 1] if node.level else []
-                target = ".".join(base + ([node.module] if node.module else [])) if node.level else node.module
-                cands = [target] + [f"{target}.{a.name}" for a in node.names]
-            elif isinstance(node, ast.Import):
-                cands = [a.name for a in node.names]
-            else:
-                continue
-            out[m] |= {c for c in cands if c in mods and c != m and not c.startswith(m + ".")}
-    return out
+    return _structure.import_edges(ROOT, top_level_only=top_level_only)
 
 
-def _cycles(edges: dict[str, set[str]]) -> list[list[str]]:
-    index, low, stack, on, found, counter = {}, {}, [], set(), [], [0]
+_cycles = _structure.cycles
 
-    def visit(v):
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on.add(v)
-        for w in edges[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                found.append(sorted(comp))
 
-    for v in edges:
-        if v not in index:
-            visit(v)
-    return found
+def test_the_cycle_search_finds_a_cycle_and_only_cycles():
+    """A three-module cycle with a tail, a self-contained pair, and a chain: the cycle search must tell them
+    apart (the structure tests below rely on it finding what is there)."""
+    edges = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"f"}, "f": {"e"}, "g": {"a"}}
+    assert sorted(_cycles(edges)) == [["a", "b", "c"], ["e", "f"]]
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": set()}) == []
 
 
 def test_no_import_cycle_even_inside_packages_and_through_late_imports():
