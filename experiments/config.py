@@ -14,6 +14,7 @@ from specdesc.descriptors.base import setting_params
 from specdesc.datasets import PerturbedDataset, as_point_clouds, build_dataset
 from specdesc.features import FeatureSet
 from specdesc.mesh.sampling import METHODS
+from specdesc.operators import get_operator
 from specdesc.perturbations import PERTURBATIONS, setting_tag
 from specdesc.pipeline import compute_features, require_described
 from specdesc.spectrum import SpectrumCache
@@ -177,9 +178,15 @@ def descriptor_for(name: str, rep: DictConfig | None = None, **params) -> Descri
 
 def run_info(task: str, label: str, d: Descriptor, dataset: str, rep: DictConfig | None = None) -> dict:
     """The fields every task's ``metrics.json`` starts with (``experiments.collect`` tables them)."""
-    return {"task": task, "descriptor": label, "operator": d.operator,
-            "operator_params": d.request().operator_params, "dataset": dataset,
-            **representation_info(rep if rep is not None else OmegaConf.create({"name": "mesh"}))}
+    rep = rep if rep is not None else OmegaConf.create({"name": "mesh"})
+    req = d.request()
+    # the parameters the operator used on this representation's kind of shape (not a point cloud's n_neighbors
+    # on a mesh run)
+    kind = "pointcloud" if rep.name == "pointcloud" else "mesh"
+    used = req.spec.for_kind(kind) if hasattr(req, "spec") and kind in get_operator(d.operator).funcs \
+        else req.operator_params
+    return {"task": task, "descriptor": label, "operator": d.operator, "operator_params": used,
+            "dataset": dataset, **representation_info(rep)}
 
 
 def svm_kwargs(task) -> dict:

@@ -67,6 +67,11 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read
     mesh = as_shape(mesh_or_path)
+    for label, d in items:  # an operator that refuses the kind of shape, or a parameter it would ignore
+        try:
+            d.check_kind(getattr(mesh, "kind", "mesh"))
+        except SpecdescError as exc:
+            raise SpecdescError(f"{label}: {exc.fault}" if len(items) > 1 else exc.fault, mesh.name) from None
     out: OrderedDict[str, np.ndarray] = OrderedDict()
     for (label, d), spec in zip(items, serve(mesh, requests, cache=cache, check=check, errors="return")):
         if isinstance(spec, SpecdescError):  # among several, the descriptor that could not be served, by name

@@ -23,7 +23,6 @@ from ._optional import require
 from ._plugins import ensure_plugins, loaded_plugins
 from .descriptors.base import Descriptor, descriptor_labels
 from .errors import SpecdescError
-from .operators import get_operator
 from .features import Failure, FeatureSet, align  # noqa: F401  (re-exported: the pipeline's results)
 from .caches import check_free_space, estimate_bytes
 from .feature_cache import FeatureCache, feature_key, resolve_feature_cache
@@ -198,9 +197,9 @@ def compute_features(
     kind = getattr(dataset, "kind", None)
     for label, d in items:
         d.request()  # fail on bad parameters before any work
-        if kind is not None:  # and on an operator that refuses the dataset's kind of shape
-            try:
-                get_operator(d.operator).check_kind(kind)
+        if kind is not None:  # and on an operator that refuses the dataset's kind of shape, or a parameter
+            try:             # that its function for that kind does not take (it would be ignored)
+                d.check_kind(kind)
             except SpecdescError as exc:
                 raise SpecdescError(f"{label} on {dataset.name or 'the dataset'}: {exc.fault}") from None
     records = dataset.records()

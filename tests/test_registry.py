@@ -219,3 +219,86 @@ def test_a_named_setting_builds_its_parameters_and_an_unknown_one_is_named(scrat
         build_descriptor("with_settings", setting="new")
     with pytest.raises(SpecdescError, match="not both"):
         build_descriptor(d, setting="old")
+
+
+@pytest.mark.parametrize("func, params, message", [
+    ("cotangent.cotangent", {"mass": "lumped"},
+     "operator 'cotangent': mass must be one of 'voronoi', 'barycentric', 'full', got 'lumped'"),
+    ("graph.graph", {"t_rule": "mean"}, "operator 'graph': t_rule must be one of 'dmax', 'median', got 'mean'"),
+    ("lle.lle", {"reg": 0.0}, "operator 'lle': reg must be a number > 0, got 0.0"),
+    ("lle.lle_points", {"n_neighbors": 0}, "operator 'lle': n_neighbors must be an integer >= 1, got 0"),
+    ("graph.graph_knn", {"n_neighbors": 2.5}, "operator 'graph': n_neighbors must be an integer, got 2.5"),
+])
+def test_an_operator_parameter_is_declared_once_and_checked_by_that_declaration(func, params, message):
+    """Issue 33: ``mass`` was checked twice (its Literal and the function's body, with two messages), the graph's
+    and LLE's ranges again for every shape. The declaration is the one check: the registry applies it when a
+    spec is made, and an operator function called directly applies the same one, with the same message."""
+    import importlib
+
+    from specdesc.mesh.shapes import icosphere
+    from specdesc.mesh.pointcloud import PointCloud
+    from specdesc.operators import OperatorSpec
+
+    mod, name = func.split(".")
+    f = getattr(importlib.import_module(f"specdesc.operators.{mod}"), name)
+    shape = icosphere(1)
+    if name in ("lle_points", "graph_knn"):
+        shape = PointCloud(shape.verts, name="cloud")
+    with pytest.raises(SpecdescError, match="^" + message.replace("[", r"\[").replace(".", r"\.") + "$"):
+        f(shape, **params)
+    with pytest.raises(SpecdescError, match=message.split(": ", 1)[1].replace(".", r"\.")):
+        OperatorSpec.make(mod, params)
+
+
+def test_the_parameters_are_checked_once_per_descriptor_not_once_per_shape(monkeypatch):
+    """A dataset of 2 shapes and one of 6 make as many type checks: none is repeated for a shape."""
+    import specdesc.registry as registry
+    from specdesc.datasets import Synthetic
+    from specdesc.pipeline import compute_features
+
+    calls = []
+    real = registry.type_problem
+    monkeypatch.setattr(registry, "type_problem", lambda hint, value: calls.append(1) or real(hint, value))
+    counts = []
+    for per_class in (1, 3):
+        calls.clear()
+        d = specdesc.build_descriptor("lesi", n_eigs=5, operator_params={"t_rule": "median", "alpha": 0.5})
+        compute_features(Synthetic(n_classes=2, per_class=per_class), [d], n_jobs=1, cache=False,
+                                  feature_cache=False, progress=False)
+        counts.append(len(calls))
+    assert counts[0] == counts[1] and counts[0] > 0, counts
+
+
+def test_an_operator_parameter_of_the_other_kind_of_shape_is_refused_not_ignored(tmp_path, capsys, caplog):
+    """Trial finding 1: ``describe sphere.off -d lesi -p 'operator_params={"n_neighbors": 5}'`` printed the
+    ordinary 1-ring LESI vector (exit 0); the kNN graph's parameter is a point cloud's. Refused in the library
+    (describe, compute_features), the CLI says why (exit 2, as for every file it cannot describe); a configuration that serves both kinds
+    (Descriptor.for_kind) drops it with a warning; and a mesh run's record lists only the mesh's parameters."""
+    import logging
+
+    from specdesc.__main__ import main
+    from specdesc.datasets import Synthetic
+    from specdesc.mesh.io import write_mesh
+    from specdesc.mesh.shapes import icosphere
+    from specdesc.pipeline import compute_features
+
+    d = specdesc.build_descriptor("lesi", operator_params={"n_neighbors": 5})
+    with pytest.raises(SpecdescError, match="operator 'graph' on a mesh takes t, t_rule, alpha; n_neighbors is "
+                                            "a point cloud's parameter and would be ignored"):
+        specdesc.describe(icosphere(2), d)
+    with pytest.raises(SpecdescError, match="n_neighbors is a point cloud's parameter"):
+        compute_features(Synthetic(n_classes=1, per_class=2), [d], cache=False, feature_cache=False)
+    path = tmp_path / "sphere.off"
+    write_mesh(icosphere(2), path)
+    assert main(["describe", str(path), "-d", "lesi", "-p", 'operator_params={"n_neighbors": 5}']) == 2
+    assert "n_neighbors is a point cloud's parameter" in capsys.readouterr().err
+    with caplog.at_level(logging.WARNING, logger="specdesc.descriptors.base"):
+        mesh_d = d.for_kind("mesh")
+    assert mesh_d.operator_params == {} and "n_neighbors not used" in caplog.text
+    assert d.for_kind("pointcloud").operator_params == {"n_neighbors": 5}
+    specdesc.describe(icosphere(2), mesh_d)  # served
+
+    from experiments.config import run_info
+
+    assert "n_neighbors" not in run_info("retrieval", "lesi", specdesc.build_descriptor("lesi"), "synthetic")[
+        "operator_params"]

@@ -56,10 +56,6 @@ class PerturbedDataset(Dataset):
         self.store = None if root is None else NpzStore(root, "perturbed-mesh")
         self._records = base.records()
 
-    @property
-    def cache_dir(self) -> Path | None:
-        return None if self.store is None else self.store.root
-
     def content_key(self, record: ShapeRecord) -> str | None:
         """The base shape's key, the perturbation, its parameters and the shape's seed (None when the
         base's is not known)."""

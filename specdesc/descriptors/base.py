@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import inspect
+import logging
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
@@ -33,6 +34,11 @@ from ..registry import Registry, check_types, parameter_types
 from ..spectrum.request import ShapeRequest, SpectrumRequest
 
 DESCRIPTORS = Registry("descriptor", entry_point_group="specdesc.descriptors")
+log = logging.getLogger(__name__)
+
+
+def _a(kind: str) -> str:
+    return {"mesh": "a mesh", "pointcloud": "a point cloud"}.get(kind, repr(kind))
 
 
 def register_descriptor(name: str):
@@ -241,9 +247,50 @@ class Descriptor:
         return alt
 
     def for_kind(self, kind: str, cloud_operator: str | None = None) -> "Descriptor":
-        """This descriptor, or a copy reading :meth:`operator_for` ``kind`` (its other parameters kept)."""
+        """This descriptor, or a copy reading :meth:`operator_for` ``kind`` (its other parameters kept).
+
+        For a configuration that serves meshes and point clouds alike: an ``operator_params`` entry that
+        the operator takes on another kind of shape only (a point cloud's ``n_neighbors``, for a mesh) is
+        dropped from the copy, with a warning, where :meth:`check_kind` would refuse it."""
         op = self.operator_for(kind, cloud_operator)
-        return self if op == self.operator else type(self)(**{**self.get_params(), "operator": op})
+        foreign = self._foreign_params(op, kind)
+        if op == self.operator and not foreign:
+            return self
+        params = {**self.get_params(), "operator": op}
+        if foreign:
+            log.warning("%s on %s: %s not used (%s)", self._label(), _a(kind), ", ".join(foreign),
+                        self._foreign_reason(op, kind, foreign))
+            params["operator_params"] = {k: v for k, v in self.operator_params.items() if k not in foreign}
+        return type(self)(**params)
+
+    def check_kind(self, kind: str) -> None:
+        """Refuse ``kind`` of shape ("mesh" or "pointcloud") when the operator does not take it, or when
+        ``operator_params`` gives a parameter that the operator's function for that kind does not take
+        (``n_neighbors``, the kNN graph's, given for a mesh: it would be ignored)."""
+        op = get_operator(self.operator)
+        op.check_kind(kind)
+        foreign = self._foreign_params(self.operator, kind)
+        if foreign:
+            raise SpecdescError(f"{self._label()}: {self._foreign_reason(self.operator, kind, foreign)}; remove "
+                                f"{'it' if len(foreign) == 1 else 'them'} from operator_params")
+
+    def _foreign_params(self, operator: str, kind: str) -> list[str]:
+        """The given (not None) ``operator_params`` that ``operator``'s function for ``kind`` does not take."""
+        op = get_operator(operator)
+        if kind not in op.funcs:
+            return []
+        own = op.parameters(kind)
+        return sorted(k for k, v in (self.operator_params or {}).items() if v is not None and k not in own)
+
+    @staticmethod
+    def _foreign_reason(operator: str, kind: str, foreign: list[str]) -> str:
+        op = get_operator(operator)
+        own = ", ".join(op.parameters(kind)) or "no parameters"
+        others = [_a(k) for k in op.kinds if k != kind and set(foreign) & set(op.parameters(k))]
+        whose = f"{' or '.join(others)}'s" if others else "no kind of shape's"
+        verb = "is" if len(foreign) == 1 else "are"
+        return (f"operator {operator!r} on {_a(kind)} takes {own}; {', '.join(foreign)} {verb} {whose} "
+                f"parameter{'s' if len(foreign) > 1 else ''} and would be ignored")
 
     @classmethod
     def operators(cls) -> list[str]:
@@ -338,10 +385,3 @@ def check_positive_int(owner: Descriptor, name: str, minimum: int = 1) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < minimum:
         raise SpecdescError(f"{type(owner).__name__}: {name} must be an integer >= {minimum}, got {v!r}")
     return int(v)
-
-
-def check_choice(owner: Descriptor, name: str, choices) -> Any:
-    v = getattr(owner, name)
-    if v not in choices:
-        raise SpecdescError(f"{type(owner).__name__}: {name} must be one of {', '.join(map(str, choices))}, got {v!r}")
-    return v

@@ -6,7 +6,7 @@ from typing import Literal
 
 import numpy as np
 
-from .base import Descriptor, check_choice, register_descriptor
+from .base import Descriptor, register_descriptor
 from .kernels import check_grid, scale_free_eigenvalues
 
 NORMALIZATIONS = ("none", "empty", "complete")
@@ -59,7 +59,6 @@ class HeatTrace(Descriptor):
 
     def check_params(self) -> None:
         check_grid(self, "t_min", "t_max", "n_times")
-        check_choice(self, "normalization", NORMALIZATIONS)
 
     def n_features(self) -> int:
         return int(self.n_times)

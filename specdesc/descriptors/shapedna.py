@@ -7,7 +7,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import SpecdescError
-from .base import Descriptor, check_choice, register_descriptor
+from .base import Descriptor, register_descriptor
 
 NORMALIZATIONS = ("none", "first", "area", "volume", "reweight")
 
@@ -84,9 +84,6 @@ class ShapeDNA(Descriptor):
     @property
     def needs_area_mass(self) -> bool:
         return self.normalize in ("area", "volume")
-
-    def check_params(self) -> None:
-        check_choice(self, "normalize", NORMALIZATIONS)
 
     def values_are_eigenvalues(self) -> bool:
         return True

@@ -25,18 +25,3 @@ def geodesic_distances(G: sp.csr_matrix, sources, limit: float = np.inf) -> np.n
     (at most sqrt(2) too long on a regular grid's diagonals, a few percent on irregular meshes)."""
     src = np.atleast_1d(np.asarray(sources, dtype=np.int64))
     return dijkstra(G, directed=False, indices=src, limit=float(limit), min_only=True)
-
-
-def farthest_points(G: sp.csr_matrix, m: int, start: int) -> np.ndarray:
-    """``m`` vertices by geodesic farthest-point sampling from ``start``: each next one the vertex
-    farthest along ``G`` from those chosen (within ``start``'s component)."""
-    chosen = [int(start)]
-    nearest = geodesic_distances(G, start)
-    for _ in range(m - 1):
-        d = np.where(np.isfinite(nearest), nearest, -1.0)
-        nxt = int(np.argmax(d))
-        if d[nxt] <= 0:
-            break
-        chosen.append(nxt)
-        nearest = np.minimum(nearest, geodesic_distances(G, nxt))
-    return np.asarray(chosen, dtype=np.int64)

@@ -11,6 +11,7 @@ functions' signatures and nowhere else; a parameter two kinds share has one defa
 
 from __future__ import annotations
 
+import functools
 import inspect
 from dataclasses import dataclass, field
 from typing import Any, Callable
@@ -19,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import SpecdescError
-from ..registry import Registry
+from ..registry import Registry, check_types, parameter_types
 
 #: name -> :class:`Operator`; the shape is the input, the rest of the signature are parameters
 OPERATORS = Registry("operator", entry_point_group="specdesc.operators", inputs=("mesh",))
@@ -205,7 +206,7 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
         if name not in OPERATORS:
             OPERATORS.add(name, Operator(name, {kind: func}, drop_zero_area, area_mass, dict(instead or {}),
                                          dict(length_params or {})))
-            return func
+            return _checked(name, func)
         op = get_operator(name)
         if kind in op.funcs:
             raise SpecdescError(f"operator {name!r} already has a function for {kind}")
@@ -219,9 +220,24 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
         op.funcs[kind] = func
         op.instead.update(instead or {})
         op.length_params.update(length_params or {})
-        return func
+        return _checked(name, func)
 
     return deco
+
+
+def _checked(name: str, func):
+    """``func`` called directly (``specdesc.operators.graph(mesh, alpha=2)``) with its parameters held to
+    their declared types first, as :meth:`Operator.resolve` holds them on the registry's path; the
+    registry keeps ``func`` itself, so that a spec's parameters, checked once when it is made, are not
+    checked again for every shape."""
+    types_ = parameter_types(func)
+
+    @functools.wraps(func)
+    def checked(shape, **params):
+        check_types(f"operator {name!r}", types_, params)
+        return func(shape, **params)
+
+    return checked
 
 
 def _a(kind: str) -> str:

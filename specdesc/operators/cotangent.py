@@ -47,8 +47,6 @@ def cotangent(mesh, *, mass: Literal["voronoi", "barycentric", "full"] = "vorono
     B : (n, n) sparse
         The mass matrix.
     """
-    if mass not in MASS_TYPES:
-        raise SpecdescError(f"unknown mass type {mass!r}; choose one of {', '.join(MASS_TYPES)}")
     V = np.ascontiguousarray(mesh.verts)
     F = np.ascontiguousarray(mesh.triangles, dtype=np.int64)
     A = -igl.cotmatrix(V, F)

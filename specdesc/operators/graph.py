@@ -25,8 +25,6 @@ def heat_kernel_weights(verts: np.ndarray, edges: np.ndarray, t: float | None = 
     ``t = 2 * dmed**2`` with ``dmed`` the median edge length, so that one long edge does not flatten
     every weight towards 1. Either rule is unchanged by uniform scaling.
     """
-    if t_rule not in T_RULES:
-        raise SpecdescError(f"unknown t_rule {t_rule!r}; choose one of {', '.join(T_RULES)}")
     d2 = np.sum((verts[edges[:, 0]] - verts[edges[:, 1]]) ** 2, axis=1)
     if t is None:
         t = 2.0 * float(d2.max() if t_rule == "dmax" else np.median(d2))
@@ -39,8 +37,6 @@ def laplacian(n: int, edges: np.ndarray, w: np.ndarray, source: str | None,
               alpha: float = 0.0) -> tuple[sp.csc_matrix, sp.csc_matrix]:
     """``(D - W, D)`` of the undirected graph with ``edges`` (each once) weighted ``w``; with
     ``alpha``, of Coifman and Lafon's ``W_alpha = Q^-alpha W Q^-alpha`` (``Q`` the degrees of ``W``)."""
-    if not (isinstance(alpha, (int, float)) and not isinstance(alpha, bool) and 0.0 <= alpha <= 1.0):
-        raise SpecdescError(f"the diffusion-map alpha must be a number in [0, 1], got {alpha!r}", source)
     deg = np.bincount(edges[:, 0], w, n) + np.bincount(edges[:, 1], w, n)
     if (deg <= 0).any():
         i = int(np.flatnonzero(deg <= 0)[0])
@@ -130,8 +126,6 @@ def graph_knn(cloud, *, n_neighbors: Annotated[int, AT_LEAST_ONE] = 10, t: Annot
         The diffusion-map normalization, as on meshes (:func:`graph`).
     """
     k = n_neighbors
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
-        raise SpecdescError(f"the kNN graph's n_neighbors must be a positive integer, got {k!r}", cloud.name)
     if cloud.n_points <= k:
         raise SpecdescError(f"{cloud.n_points} points: a {k}-nearest-neighbour graph needs at least {k + 1}",
                             cloud.name)

@@ -22,8 +22,6 @@ def reconstruction_weights(points: np.ndarray, indptr: np.ndarray, nbrs: np.ndar
     ``C = Z Z^T + reg * trace(Z Z^T) I`` (the neighbours outnumber the dimensions, so ``Z Z^T`` is
     singular), ``C w = 1``, ``w / sum(w)``. Points of one neighbour count are solved together.
     """
-    if not (isinstance(reg, (int, float)) and reg > 0):
-        raise SpecdescError(f"the LLE regularization must be a positive number, got {reg!r}")
     counts = np.diff(indptr)
     out = np.empty(len(nbrs))
     for k in np.unique(counts):
@@ -75,8 +73,6 @@ def lle_points(cloud, *, reg: Annotated[float, POSITIVE] = LLE_REG, n_neighbors:
     from scipy.spatial import cKDTree
 
     k = n_neighbors
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
-        raise SpecdescError(f"LLE's n_neighbors must be a positive integer, got {k!r}", cloud.name)
     if cloud.n_points <= k:
         raise SpecdescError(f"{cloud.n_points} points: LLE with n_neighbors={k} needs at least {k + 1}", cloud.name)
     _, idx = cKDTree(cloud.points).query(cloud.points, k=k + 1)

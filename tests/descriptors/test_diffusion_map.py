@@ -49,8 +49,11 @@ def test_the_normalized_graph_by_hand():
     np.testing.assert_allclose(B.diagonal(), [1 / 3, 2 / 3, 1 / 3])
     np.testing.assert_allclose(A.toarray(), np.diag([1 / 3, 2 / 3, 1 / 3]) - np.array(
         [[0, 1 / 3, 0], [1 / 3, 0, 1 / 3], [0, 1 / 3, 0]]))
-    with pytest.raises(SpecdescError, match="alpha must be a number in \\[0, 1\\]"):
-        laplacian(3, np.array([[0, 1], [1, 2]]), np.array([1.0, 2.0]), "path", alpha=2.0)
+    from specdesc.mesh.shapes import icosphere
+    from specdesc.operators.graph import graph
+
+    with pytest.raises(SpecdescError, match="operator 'graph': alpha must be a number in \\[0, 1\\], got 2.0"):
+        graph(icosphere(1), alpha=2.0)  # called directly, checked as the registry checks it
 
 
 def test_the_diffusion_map_reads_only_a_graph_with_alpha():
