@@ -27,7 +27,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, build_descriptor, plotting, sample_points
-from specdesc.evaluation import METRIC_NAMES, check_distance, retrieve, retrieve_across
+from specdesc.evaluation import METRIC_NAMES, check_distance, point_cloud_claim, retrieve, retrieve_across
 
 from ..config import MESH, cloud_representation, compute, descriptor_for, represent
 from ..report import Report, fmt, picture_records, refuse_single_groups, report_datasets
@@ -199,12 +199,9 @@ def _verdict(task, names, sizes, rep: Report, results) -> None:
         r = res["retrieval"]
         mesh_ft = r[who]["mesh"].get("FT")
         pc_ft = {s: r[who][f"{s} points"].get("FT") for s in sizes}
-        others = {n: r[n] for n in names if n != who}
-        best_other = {s: max(((n, o[f"{s} points"].get("FT") or 0.0) for n, o in others.items()),
-                             key=lambda t: t[1], default=(None, None)) for s in sizes}
-        keeps = all(v is not None and mesh_ft is not None and v >= mesh_ft - 0.05 for v in pc_ft.values())
-        beats = all(pc_ft[s] is not None and best_other[s][1] is not None and pc_ft[s] >= best_other[s][1]
-                    for s in sizes)
+        claim = point_cloud_claim(mesh_ft, pc_ft, {n: {s: r[n][f"{s} points"].get("FT") for s in sizes}
+                                                   for n in names if n != who})
+        keeps, beats, best_other = claim["keeps"], claim["beats"], claim["best_other"]
         cross = res["cross"].get(who, {})
         verdict[dname] = {f"{who}_mesh_FT": mesh_ft, f"{who}_cloud_FT": pc_ft, "keeps_mesh_FT_within_0.05": keeps,
                           "best_other_cloud": {s: best_other[s] for s in sizes}, "beats_every_other_on_clouds": beats,

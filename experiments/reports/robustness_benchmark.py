@@ -32,6 +32,8 @@ from omegaconf import DictConfig
 from specdesc import DESCRIPTORS, SpecdescError, build_descriptor, plotting
 from specdesc.datasets import PerturbedDataset
 from specdesc.evaluation import against_clean, check_distance, retrieve, within_class_scale
+from specdesc.evaluation.robustness import (COMPLETE, FAILED, PARTIAL, SIZE_GAIN, benchmark_summary, cell_state,
+                                           mean_over, output_size_verdict, triangulation_verdict)
 from specdesc.perturbations import PERTURBATIONS
 
 from ..config import check_disk, compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
@@ -39,8 +41,6 @@ from ..report import Report, fmt, transformation_pictures
 
 log = logging.getLogger(__name__)
 
-#: the mean-mAP gain per step of d that counts as a larger output helping (below: noise of the protocol)
-SIZE_GAIN = 0.01
 
 
 def rows_of(task) -> dict[str, dict]:
@@ -141,28 +141,14 @@ def _write_cells(results: dict, path: Path) -> None:
 
 
 #: how a cell of a table reads: every shape described, some failed (flagged), none described
-OK, PARTIAL, FAILED = "complete", "with failures", "failed"
+OK = COMPLETE
 #: the legend every table with flagged cells gets
 FLAG_NOTE = ("`*`: some shapes failed in this cell, or in a cell this mean is over (the value is over the shapes "
              "described; see Failures); *failed*: no shape was described; *incomplete*: a mean over cells one of "
              "which failed, not printed as a mean.")
 
 
-def state(e: dict | None) -> str:
-    """Whether a cell is complete (:data:`OK`), has failures (:data:`PARTIAL`) or has no value
-    (:data:`FAILED`: every shape failed, or the cell is missing)."""
-    if not e or not e.get("n_queries") or e.get("mAP") is None or not np.isfinite(e.get("mAP")):
-        return FAILED
-    return PARTIAL if e.get("n_failed") else OK
-
-
-def summary(cells: list, key: str = "mAP") -> tuple[float | None, str]:
-    """The mean of ``key`` over ``cells`` and its state: :data:`FAILED` ("incomplete", no value)
-    when any cell has no value, :data:`PARTIAL` when any has failures."""
-    states = [state(e) for e in cells]
-    if not cells or FAILED in states:
-        return None, FAILED
-    return float(np.mean([e[key] for e in cells])), PARTIAL if PARTIAL in states else OK
+state, summary = cell_state, mean_over  # the report's names for the library's rules
 
 
 def flagged(value: float | None, st: str, *, mean: bool = False, nd: int = 4) -> str:
@@ -189,19 +175,13 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
     by_mean, at_top = [], []
     results["summary"] = {}
     for label in labels:
-        mean_row, top_row = [label], [label]
-        for t in tnames:
-            by_s = cells[t].get(label)
-            mean_row.append(flagged(*summary([by_s.get(s) for s in strengths]), mean=True) if by_s else "")
-            top_row.append(flagged(by_s.get(top, {}).get("mAP"), state(by_s.get(top))) if by_s else "")
-        mine = [t for t in tnames if label in cells[t]]
-        every = [cells[t][label].get(s) for t in mine for s in strengths]
-        overall, overall_state = summary(every)
-        top_all, top_state = summary([cells[t][label].get(top) for t in mine])
-        mean_row.append(flagged(overall, overall_state, mean=True))
-        top_row.append(flagged(top_all, top_state, mean=True))
-        results["summary"][label] = {"mean_mAP": overall, "mean_state": overall_state, "top_mAP": top_all,
-                                     "top_state": top_state}
+        row = benchmark_summary({t: cells[t][label] for t in tnames if label in cells[t]}, strengths, top)
+        by_t = row.pop("by_transformation")
+        mean_row = [label, *[flagged(*by_t[t]["mean"], mean=True) if t in by_t else "" for t in tnames],
+                    flagged(row["mean_mAP"], row["mean_state"], mean=True)]
+        top_row = [label, *[flagged(*by_t[t]["top"]) if t in by_t else "" for t in tnames],
+                   flagged(row["top_mAP"], row["top_state"], mean=True)]
+        results["summary"][label] = row
         for r in (mean_row, top_row):
             r[1:1] = [fmt(results["clean"][label].get("mAP")), fmt(results["clean"][label].get("mAP_strength0"))]
         by_mean.append(mean_row)
@@ -311,29 +291,21 @@ def _triangulation(results, labels, strengths, rep: Report, *, descriptor: str, 
           "descriptor's displacement is divided by its own median within-class distance, so one whose classes are "
           "tight (LESI on a dataset whose classes share a triangulation, as TOSCA's do) shows a larger displacement "
           "for the same move: read the mAP, which needs no scale, beside it.")
-    verdict = {}
-    gaps = []
     for t in have:
-        trows = []
-        for label in [lesi, *cot]:
-            by_s = cells[t][label]
-            trows.append([label, *[_cell(by_s.get(s)) for s in strengths]])
-            gaps += [f"{label} at {t} {s}" for s in strengths if state(by_s.get(s)) != OK]
+        trows = [[label, *[_cell(cells[t][label].get(s)) for s in strengths]] for label in [lesi, *cot]]
         rep.p(f"**{t}**: mAP / displacement")
         rep.table(["descriptor", *[f"strength {s}" for s in strengths]], trows)
-        wins = {c: sum(1 for s in strengths if _lt(cells[t][lesi][s].get("displacement"),
-                                                   cells[t][c][s].get("displacement"))) for c in cot}
-        map_wins = {c: sum(1 for s in strengths if _lt(-(cells[t][lesi][s].get("mAP") or np.nan),
-                                                       -(cells[t][c][s].get("mAP") or np.nan))) for c in cot}
-        verdict[t] = {"lesi_less_displaced_than": wins, "lesi_higher_mAP_than": map_wins,
-                      "holds": all(v == len(strengths) for v in wins.values())}
+    v = triangulation_verdict({t: cells[t] for t in have}, lesi, cot, strengths)
+    verdict = {t: {"lesi_less_displaced_than": x["less_displaced_than"], "lesi_higher_mAP_than": x["higher_mAP_than"],
+                   "holds": x["holds"]} for t, x in v["by_transformation"].items()}
     results["triangulation_claim"] = verdict
+    gaps = v["incomplete"]
     if gaps:  # no verdict from incomplete data
         rep.p(f"**No verdict**: the claim is judged on complete cells only, and {len(gaps)} have failures "
               f"({', '.join(gaps[:6])}{', ...' if len(gaps) > 6 else ''}; see Failures).")
         results["triangulation_claim_holds"] = None
         return
-    holds = all(v["holds"] for v in verdict.values())
+    holds = v["holds"]
     lines = []
     for t, v in verdict.items():
         lines.append(f"- `{t}`: LESI moves less than " + ", ".join(
@@ -345,10 +317,6 @@ def _triangulation(results, labels, strengths, rep: Report, *, descriptor: str, 
           f"cotangent descriptor at every strength of {' and '.join(have)}"
           + ("." if holds else "; the lines above say where it does not."))
     results["triangulation_claim_holds"] = holds
-
-
-def _lt(a, b) -> bool:
-    return a is not None and b is not None and np.isfinite(a) and np.isfinite(b) and a < b
 
 
 def _output_size(results, rows, strengths, rep: Report, *, descriptor: str, transformation: str) -> None:
@@ -365,25 +333,24 @@ def _output_size(results, rows, strengths, rep: Report, *, descriptor: str, tran
     rep.p(f"The paper remarks that {name}'s loss under downsampling \"could also be improved by increasing the size "
           f"of the output vector\". {name} with d eigenvalues, mAP (FT) against the clean shapes at each strength"
           + (f" ({strength_words})" if strength_words else "") + ":")
-    trows, out, gaps = [], {}, []
+    v = output_size_verdict({d: cells.get(label, {}) for label, d in sized.items()}, strengths)
+    trows, out = [], {}
     for label, d in sorted(sized.items(), key=lambda kv: kv[1]):
         by_s = cells.get(label, {})
-        mean, st = summary([by_s.get(s) for s in strengths])
-        gaps += [f"d = {d} at strength {s}" for s in strengths if state(by_s.get(s)) != OK]
+        mean, st = v["by_d"][d]["mean_mAP"], v["by_d"][d]["mean_state"]
         trows.append([f"d = {d}", fmt(results["clean"][label].get("mAP")),
                       *[flagged(by_s[s].get("mAP"), state(by_s[s]), nd=3) + f" ({fmt(by_s[s].get('FT'), 3)})"
                         if state(by_s.get(s)) != FAILED else "failed" for s in strengths], flagged(mean, st, mean=True)])
         out[d] = {"clean_mAP": results["clean"][label].get("mAP"),
                   "mAP": {s: by_s[s].get("mAP") for s in by_s}, "mean_mAP": mean, "mean_state": st}
     rep.table([name, "clean", *[f"strength {s}" for s in strengths], "mean"], trows)
+    gaps = v["incomplete"]
     if gaps:  # no verdict from incomplete data
         results["lesi_sizes"] = {"by_d": out, "larger_d_better": None, "incomplete": gaps}
         rep.p(f"{FLAG_NOTE} **No verdict**: the remark is judged on complete cells only, and {len(gaps)} have "
               f"failures ({', '.join(gaps[:6])}{', ...' if len(gaps) > 6 else ''}; see Failures).")
         return
-    ds = sorted(out)
-    steps = [(out[b]["mean_mAP"] or 0) - (out[a]["mean_mAP"] or 0) for a, b in zip(ds, ds[1:])]
-    better = all(x >= SIZE_GAIN for x in steps)
+    ds, steps, better = sorted(out), v["steps"], v["larger_d_better"]
     results["lesi_sizes"] = {"by_d": out, "larger_d_better": better, "steps": steps}
     rep.p(f"**The remark {'holds' if better else 'does not hold'} here**: the mean mAP under {transformation} "
           + " -> ".join(f"{fmt(out[d]['mean_mAP'])} (d = {d})" for d in ds)

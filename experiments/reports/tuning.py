@@ -30,8 +30,8 @@ from omegaconf import DictConfig, ListConfig
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import check_folds, corrected_resampled_t, holm
 from specdesc.evaluation.classification import MAX_ITER
-from specdesc.evaluation.tuning import (SCORES, choose, format_value, grid, nested_cv, profile, same_value, score,
-                                        search_space)
+from specdesc.evaluation.tuning import (SCORES, choose_complete, fewest_failed, format_value, grid, nested_cv, profile,
+                                        propose_default, score, search_space)
 from specdesc.features import align
 
 from ..config import compute, plain
@@ -84,7 +84,7 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         scores[dname] = {n: [_score(feats[s.features], s.distance) for s in grids[n]] for n in names}
         results["datasets"][dname] = {"wall_time_s": round(time.perf_counter() - t1, 1), "n_shapes": len(ds),
                                       "scores": scores[dname]}
-    chosen = {n: {d: _choose(scores[d][n], metric) for d in datasets} for n in names}
+    chosen = {n: {d: choose_complete(scores[d][n], metric) for d in datasets} for n in names}
     results["chosen"] = {n: {d: grids[n][i].label if i is not None else None for d, i in c.items()}
                          for n, c in chosen.items()}
     _grid_section(rep, names, grids, refused, datasets, results)
@@ -107,21 +107,6 @@ def _score(fs, distance: str) -> dict:
     if fs.n_shapes < 2:
         return {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
     return {**score(fs, distance), "n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
-
-
-def _fewest_failed(scs: list) -> list[bool]:
-    """Which settings fail on the fewest shapes: the only ones compared (a setting that leaves shapes
-    out is not compared with one scored on all of them)."""
-    fewest = min(s["n_failed"] for s in scs)
-    return [s["n_failed"] == fewest for s in scs]
-
-
-def _choose(scs: list, metric: str) -> int | None:
-    """The best setting among those that fail on the fewest shapes; None when none has a score."""
-    try:
-        return choose([s if ok else None for s, ok in zip(scs, _fewest_failed(scs))], metric)
-    except SpecdescError:
-        return None
 
 
 def _cells(sc: dict | None) -> list[str]:
@@ -197,7 +182,7 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
     t1 = time.perf_counter()
     per = {}
     for n in names:  # the settings that fail on the fewest shapes, one matrix per feature set
-        keys = list(dict.fromkeys(s.features for s, ok in zip(grids[n], _fewest_failed(scores[dname][n])) if ok))
+        keys = list(dict.fromkeys(s.features for s, ok in zip(grids[n], fewest_failed(scores[dname][n])) if ok))
         per[n] = [k for k in keys if feats[k].n_shapes > 0]
     sets = [feats[k] for n in names for k in per[n]]
     if not sets:
@@ -305,21 +290,8 @@ def _defaults(rep, names, grids, scores, chosen, sources, results, metric: str =
     rows, out = [], {}
     for n in names:
         ia, ib = chosen[n][a], chosen[n][b]
-        if ia is None or ib is None:
-            verdict, new = "no score", None
-        elif ia == ib and ia != 0:
-            verdict, new = f"change: {grids[n][ia].changed()}", ia
-        elif ia == ib:
-            verdict, new = "keep (both chose the default)", None
-        else:
-            agree = _agreeing_axes(grids[n], ia, ib)
-            j = _moved(grids[n], ia, ib) if agree else None
-            if j is not None and all(_beats(scores[d][n][j], scores[d][n][0], metric) for d in (a, b)):
-                verdict, new = f"change: {agree} (the axes both directions moved alike)", j
-            else:
-                why = "" if not agree else (f"; they agree on {agree}, which alone " + (
-                    "is not in the grid" if j is None else f"does not beat the default on both by {metric}"))
-                verdict, new = f"keep (the directions differ{why})", None
+        v = propose_default(grids[n], ia, ib, scores[a][n], scores[b][n], metric)
+        verdict, new = v.reason, v.setting
         cells = []
         for d in (a, b):
             s0 = scores[d][n][0]
@@ -331,25 +303,3 @@ def _defaults(rep, names, grids, scores, chosen, sources, results, metric: str =
         out[n] = {"verdict": verdict, "setting": grids[n][new].label if new is not None else None}
     results["defaults"] = out
     rep.table(["descriptor", f"chosen on {a}", f"chosen on {b}", "verdict", f"{a} mAP / FT", f"{b} mAP / FT"], rows)
-
-
-def _beats(s: dict, base: dict, metric: str) -> bool:
-    x, y = s.get(metric), base.get(metric)
-    return x is not None and y is not None and s.get("n_failed", 0) <= base.get("n_failed", 0) and x > y
-
-
-def _moved(settings, i: int, j: int) -> int | None:
-    """The index of the setting that is the default with only the axes that settings i and j both moved
-    to the same value moved (None: not in the grid)."""
-    base, si, sj = dict(settings[0].values), dict(settings[i].values), dict(settings[j].values)
-    want = {a: (si[a] if same_value(si[a], sj[a]) else v) for a, v in base.items()}
-    for k, s in enumerate(settings):
-        if all(same_value(v, want[a]) for a, v in s.values):
-            return k
-    return None
-
-
-def _agreeing_axes(settings, i: int, j: int) -> str:
-    """The axes on which settings i and j agree and leave the default (``a=v, ...``)."""
-    base, si, sj = dict(settings[0].values), dict(settings[i].values), dict(settings[j].values)
-    return ", ".join(f"{a}={format_value(v)}" for a, v in si.items() if same_value(v, sj[a]) and not same_value(v, base[a]))

@@ -1,5 +1,6 @@
 """Evaluation on feature matrices and labels, or on feature sets: distances, retrieval metrics,
-classification with paired comparisons, and the SHREC'10 robustness measures."""
+classification with paired comparisons, the SHREC'10 robustness measures, and the decisions the
+experiments draw from them (a robustness claim's verdict, a default moved by tuning) as plain functions."""
 
 from .classification import (check_folds, classify, compare, corrected_resampled_t, cross_validate, holm,
                              make_classifier, paired_ttest)
@@ -15,9 +16,13 @@ from .retrieval import (
     retrieve,
     retrieve_across,
 )
-from .robustness import against_clean, displacement, within_class_scale
+from .robustness import (against_clean, benchmark_summary, cell_state, displacement, mean_over, output_size_verdict,
+                         point_cloud_claim, triangulation_verdict, within_class_scale)
+from .tuning import DefaultVerdict, choose_complete, propose_default
 
-__all__ = ["METRIC_NAMES", "RECALL_LEVELS", "against_clean", "bootstrap_ci", "check_distance", "check_folds",
-           "classify", "compare", "corrected_resampled_t", "cross_retrieval_metrics", "cross_validate", "displacement",
-           "evaluate_cross_retrieval", "evaluate_retrieval", "holm", "make_classifier", "paired_ttest",
-           "pairwise_distances", "retrieval_metrics", "retrieve", "retrieve_across", "within_class_scale"]
+__all__ = ["METRIC_NAMES", "RECALL_LEVELS", "DefaultVerdict", "against_clean", "benchmark_summary", "bootstrap_ci", "cell_state",
+           "check_distance", "check_folds", "choose_complete", "classify", "compare", "corrected_resampled_t",
+           "cross_retrieval_metrics", "cross_validate", "displacement", "evaluate_cross_retrieval",
+           "evaluate_retrieval", "holm", "make_classifier", "mean_over", "output_size_verdict", "paired_ttest",
+           "pairwise_distances", "point_cloud_claim", "propose_default", "retrieval_metrics", "retrieve", "retrieve_across",
+           "triangulation_verdict", "within_class_scale"]

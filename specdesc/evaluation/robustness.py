@@ -41,3 +41,152 @@ def against_clean(clean, moved, distance: str = "euclidean", scale: float | None
     return {**out, **{k: entry[k] for k in ("NN", "FT", "ST", "E", "DCG", "mAP", "self_match", "per_class")},
             "displacement": float(disp.mean()), "displacement_median": float(np.median(disp)),
             "displacement_max": float(disp.max())}
+
+
+# --- the decisions drawn from a benchmark's cells ----------------------------------------------------------
+# A cell is what :func:`against_clean` gives for one descriptor, transformation and strength, with the number
+# of queries (``n_queries``) and of shapes the descriptor failed on (``n_failed``): a mapping such as
+# ``{"mAP": 0.9, "FT": 0.8, "displacement": 0.3, "n_queries": 20, "n_failed": 0}``.
+
+#: the states of a cell (:func:`cell_state`)
+COMPLETE, PARTIAL, FAILED = "complete", "with failures", "failed"
+
+#: the mean-mAP gain per step of ``n_eigs`` that counts as a larger output helping (below it: the noise of
+#: the protocol), in :func:`output_size_verdict`
+SIZE_GAIN = 0.01
+
+
+def cell_state(cell) -> str:
+    """:data:`COMPLETE`, :data:`PARTIAL` (some shapes failed) or :data:`FAILED` (no value: every shape
+    failed, or the cell is missing)."""
+    m = None if not cell else cell.get("mAP")
+    if not cell or not cell.get("n_queries") or m is None or not np.isfinite(m):
+        return FAILED
+    return PARTIAL if cell.get("n_failed") else COMPLETE
+
+
+def mean_over(cells, key: str = "mAP") -> tuple[float | None, str]:
+    """The mean of ``key`` over ``cells`` and its state: no mean (None, :data:`FAILED`) when any cell has
+    no value, for a mean over fewer cells than asked is not that mean; :data:`PARTIAL` when any has
+    failures."""
+    states = [cell_state(c) for c in cells]
+    if not cells or FAILED in states:
+        return None, FAILED
+    return float(np.mean([c[key] for c in cells])), PARTIAL if PARTIAL in states else COMPLETE
+
+
+def _less(a, b) -> bool:
+    return a is not None and b is not None and bool(np.isfinite(a)) and bool(np.isfinite(b)) and a < b
+
+
+def triangulation_verdict(cells, descriptor: str, against, strengths) -> dict:
+    """Bashiri et al.'s claim that ``descriptor`` (LESI) is robust to the triangulation where the
+    ``against`` ones (the cotangent descriptors) are not, judged on ``cells[transformation][label]
+    [strength]`` for the transformations given (those that change the triangulation and keep the surface).
+
+    The claim holds when ``descriptor`` moves less (``displacement``) than every one of ``against`` at
+    every strength of every transformation. It is judged on complete cells only: with any cell of these
+    incomplete, ``holds`` is None and ``incomplete`` names them.
+
+    Returns
+    -------
+    dict
+        ``by_transformation``: per transformation, ``less_displaced_than`` and ``higher_mAP_than`` (for
+        each of ``against``, at how many strengths) and ``holds``; ``holds`` (bool or None);
+        ``incomplete`` (``"label at transformation strength"`` of the incomplete cells).
+    """
+    strengths = list(strengths)
+    by_t, gaps = {}, []
+    for t, by_label in cells.items():
+        for label in [descriptor, *against]:
+            gaps += [f"{label} at {t} {s}" for s in strengths if cell_state(by_label.get(label, {}).get(s)) != COMPLETE]
+        mine = by_label.get(descriptor, {})
+
+        def wins(key, sign, other):
+            return sum(1 for s in strengths if _less(sign * _get(mine.get(s), key), sign * _get(other.get(s), key)))
+
+        less = {c: wins("displacement", 1, by_label.get(c, {})) for c in against}
+        by_t[t] = {"less_displaced_than": less,
+                   "higher_mAP_than": {c: wins("mAP", -1, by_label.get(c, {})) for c in against},
+                   "holds": all(v == len(strengths) for v in less.values())}
+    holds = None if gaps else all(v["holds"] for v in by_t.values())
+    return {"by_transformation": by_t, "holds": holds, "incomplete": gaps}
+
+
+def _get(cell, key):
+    v = None if not cell else cell.get(key)
+    return np.nan if v is None else v
+
+
+def output_size_verdict(cells_by_size, strengths, min_gain: float = SIZE_GAIN) -> dict:
+    """The paper's remark that LESI's loss under downsampling "could also be improved by increasing the
+    size of the output vector", judged on ``cells_by_size[n_eigs][strength]`` (one descriptor, one
+    transformation, output sizes that differ in ``n_eigs`` only).
+
+    It holds when the mean mAP over ``strengths`` grows by at least ``min_gain`` at every step from one
+    size to the next larger; on incomplete cells there is no verdict (``larger_d_better`` None).
+
+    Returns
+    -------
+    dict
+        ``by_d``: per size, ``mean_mAP`` and ``mean_state``; ``steps`` (the gains, smallest size first);
+        ``larger_d_better`` (bool or None); ``incomplete`` (``"d = n at strength s"``).
+    """
+    strengths = list(strengths)
+    by_d, gaps = {}, []
+    for d in sorted(cells_by_size):
+        by_s = cells_by_size[d]
+        mean, st = mean_over([by_s.get(s) for s in strengths])
+        gaps += [f"d = {d} at strength {s}" for s in strengths if cell_state(by_s.get(s)) != COMPLETE]
+        by_d[d] = {"mean_mAP": mean, "mean_state": st}
+    if gaps or len(by_d) < 2:
+        return {"by_d": by_d, "steps": None, "larger_d_better": None, "incomplete": gaps}
+    ds = sorted(by_d)
+    steps = [by_d[b]["mean_mAP"] - by_d[a]["mean_mAP"] for a, b in zip(ds, ds[1:])]
+    return {"by_d": by_d, "steps": steps, "larger_d_better": all(x >= min_gain for x in steps), "incomplete": []}
+
+
+def benchmark_summary(cells_by_transformation, strengths, top) -> dict:
+    """One descriptor's row of the SHREC'10 table from its cells ``{transformation: {strength: cell}}``:
+    per transformation the mean mAP over ``strengths`` and the mAP at strength ``top``, and over every
+    transformation the mean of all its cells (``mean_mAP``) and of its cells at ``top`` (``top_mAP``),
+    each with its state (:func:`mean_over`: no mean over an incomplete set of cells).
+
+    Returns
+    -------
+    dict
+        ``by_transformation``: ``{t: {"mean": (value, state), "top": (value, state)}}``; ``mean_mAP``,
+        ``mean_state``, ``top_mAP``, ``top_state``.
+    """
+    strengths = list(strengths)
+    by_t = {}
+    for t, by_s in cells_by_transformation.items():
+        c = by_s.get(top)
+        by_t[t] = {"mean": mean_over([by_s.get(s) for s in strengths]),
+                   "top": (None if cell_state(c) == FAILED else c.get("mAP"), cell_state(c))}
+    overall = mean_over([by_s.get(s) for by_s in cells_by_transformation.values() for s in strengths])
+    at_top = mean_over([by_s.get(top) for by_s in cells_by_transformation.values()])
+    return {"by_transformation": by_t, "mean_mAP": overall[0], "mean_state": overall[1], "top_mAP": at_top[0],
+            "top_state": at_top[1]}
+
+
+def point_cloud_claim(mesh_FT, cloud_FT, others_cloud_FT, tolerance: float = 0.05) -> dict:
+    """Bashiri et al.'s claim that a descriptor (LESI) "is not limited to triangulated mesh structures",
+    in numbers: its FT on the meshes (``mesh_FT``) and on point clouds of each size (``cloud_FT``:
+    ``{size: FT}``), beside the other descriptors' on the same clouds (``others_cloud_FT``: ``{name:
+    {size: FT}}``).
+
+    Returns
+    -------
+    dict
+        ``keeps``: the cloud FT is at most ``tolerance`` below the mesh FT at every size; ``best_other``:
+        ``{size: (name, FT)}`` of the best other descriptor; ``beats``: the descriptor's cloud FT is at
+        least the best other's at every size. A missing FT (None) neither keeps nor beats.
+    """
+    sizes = list(cloud_FT)
+    keeps = all(v is not None and mesh_FT is not None and v >= mesh_FT - tolerance for v in cloud_FT.values())
+    best_other = {s: max(((n, o.get(s) or 0.0) for n, o in others_cloud_FT.items()), key=lambda t: t[1],
+                         default=(None, None)) for s in sizes}
+    beats = all(cloud_FT[s] is not None and best_other[s][1] is not None and cloud_FT[s] >= best_other[s][1]
+                for s in sizes)
+    return {"keeps": keeps, "best_other": best_other, "beats": beats}

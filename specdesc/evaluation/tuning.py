@@ -22,6 +22,9 @@ Choosing never looks at the data it is reported on:
 * the oracle, the best setting on the reported dataset itself, is an upper bound, not a result;
 * :func:`nested_cv` gives a linear SVM's accuracy with the setting and ``C`` chosen in an inner
   cross-validation of each outer training fold only.
+
+Moving a default takes two datasets that agree (:func:`propose_default`): ``experiment=tuning``
+applies that rule, which a notebook can call on its own scores.
 """
 
 from __future__ import annotations
@@ -243,6 +246,82 @@ def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") ->
     if best < 0:
         raise SpecdescError(f"no setting has a {metric} score to choose by")
     return best
+
+
+def fewest_failed(scores: Sequence[Mapping[str, Any]]) -> list[bool]:
+    """Which settings fail on the fewest shapes (``n_failed``): the only ones compared, for a setting that
+    leaves shapes out is not compared with one scored on all of them."""
+    fewest = min(s.get("n_failed", 0) for s in scores)
+    return [s.get("n_failed", 0) == fewest for s in scores]
+
+
+def choose_complete(scores: Sequence[Mapping[str, Any]], metric: str = "mAP") -> int | None:
+    """:func:`choose` among the settings that fail on the fewest shapes (:func:`fewest_failed`); None when
+    none of them has a score."""
+    try:
+        return choose([s if ok else None for s, ok in zip(scores, fewest_failed(scores))], metric)
+    except SpecdescError:
+        return None
+
+
+def beats(s: Mapping[str, Any], base: Mapping[str, Any], metric: str = "mAP") -> bool:
+    """Whether score ``s`` is higher than ``base`` by ``metric``, failing on no more shapes."""
+    x, y = s.get(metric), base.get(metric)
+    return x is not None and y is not None and s.get("n_failed", 0) <= base.get("n_failed", 0) and x > y
+
+
+def agreeing_axes(settings: Sequence[Setting], i: int, j: int) -> dict[str, Any]:
+    """The axes on which settings ``i`` and ``j`` agree and leave the default (``settings[0]``), with their
+    common value."""
+    base, si, sj = dict(settings[0].values), dict(settings[i].values), dict(settings[j].values)
+    return {a: v for a, v in si.items() if same_value(v, sj[a]) and not same_value(v, base[a])}
+
+
+def moved_alike(settings: Sequence[Setting], i: int, j: int) -> int | None:
+    """The index of the default with only the axes that settings ``i`` and ``j`` both moved to one value
+    moved (None: no such setting in the grid)."""
+    want = {**dict(settings[0].values), **agreeing_axes(settings, i, j)}
+    for k, s in enumerate(settings):
+        if all(same_value(v, want[a]) for a, v in s.values):
+            return k
+    return None
+
+
+@dataclass(frozen=True)
+class DefaultVerdict:
+    """What :func:`propose_default` decided: ``setting`` (the index of the proposed default in the grid, None to
+    keep the default) and ``reason`` ("change: ...", "keep (...)" or "no score")."""
+
+    setting: int | None
+    reason: str
+
+
+def propose_default(settings: Sequence[Setting], chosen_a: int | None, chosen_b: int | None,
+                    scores_a: Sequence[Mapping[str, Any]], scores_b: Sequence[Mapping[str, Any]],
+                    metric: str = "mAP") -> DefaultVerdict:
+    """The rule that moves a default on the evidence of two datasets A and B.
+
+    ``settings`` is a descriptor's grid (its default first, :func:`grid`), ``chosen_a`` and ``chosen_b``
+    the settings chosen on A and on B (:func:`choose_complete`), ``scores_a`` and ``scores_b`` every
+    setting's scores on each. A setting becomes the default where the two transfer directions agree:
+    both chose it, and it is not the default; or, where the choices differ, the axes on which both left
+    the default for the same value, moved alone (:func:`moved_alike`), beat the default by ``metric``
+    on both A and B (:func:`beats`). Otherwise the default stays.
+    """
+    if chosen_a is None or chosen_b is None:
+        return DefaultVerdict(None, "no score")
+    if chosen_a == chosen_b:
+        if chosen_a == 0:
+            return DefaultVerdict(None, "keep (both chose the default)")
+        return DefaultVerdict(chosen_a, f"change: {settings[chosen_a].changed()}")
+    agree = agreeing_axes(settings, chosen_a, chosen_b)
+    said = ", ".join(f"{a}={format_value(v)}" for a, v in agree.items())
+    j = moved_alike(settings, chosen_a, chosen_b) if agree else None
+    if j is not None and beats(scores_a[j], scores_a[0], metric) and beats(scores_b[j], scores_b[0], metric):
+        return DefaultVerdict(j, f"change: {said} (the axes both directions moved alike)")
+    why = "" if not agree else (f"; they agree on {said}, which alone " + (
+        "is not in the grid" if j is None else f"does not beat the default on both by {metric}"))
+    return DefaultVerdict(None, f"keep (the directions differ{why})")
 
 
 def profile(settings: Sequence[Setting], scores: Sequence[Mapping[str, float] | None], axis: str,

@@ -5,8 +5,8 @@ import pytest
 
 from specdesc import DESCRIPTORS, SpecdescError, describe
 from specdesc.evaluation import cross_validate
-from specdesc.evaluation.tuning import (DISTANCE, Setting, choose, default_setting, grid, nested_cv, profile,
-                                        search_space)
+from specdesc.evaluation.tuning import (DISTANCE, Setting, beats, choose, choose_complete, default_setting,
+                                        fewest_failed, grid, nested_cv, profile, propose_default, search_space)
 from specdesc.mesh.shapes import icosphere
 
 
@@ -126,3 +126,54 @@ def test_setting_labels_read_like_the_grid():
     assert s.label == "n_eigs=50, t_min+t_max=(0.003, 0.3), log=True"
     assert s.kwargs() == {"n_eigs": 50, "t_min": 0.003, "t_max": 0.3, "log": True}
     assert s.changed() == "n_eigs=50, t_min+t_max=(0.003, 0.3), log=True"
+
+
+def test_a_default_moves_where_both_directions_agree_on_a_setting_or_on_axes_that_beat_the_default():
+    """The rule experiment=tuning applies (issue 33: it lived in the report, its test reached into a private
+    name), called as a notebook would."""
+    settings, _ = grid("hks")
+    labels = [s.label for s in settings]
+
+    def at(**moved):  # the index of the default with these axes moved
+        want = {a: moved.get(a.replace("+", "_"), v) for a, v in settings[0].values}
+        return next(i for i, s in enumerate(settings) if all(str(v) == str(want[a]) for a, v in s.values))
+
+    fifty, tosca_pick = at(n_eigs=50), at(n_eigs=50, t_min_t_max=(0.003, 0.3), log=True)
+    shrec_pick = at(n_eigs=50, log=False, t_min_t_max=(0.01, 1.0))
+    assert shrec_pick == fifty and tosca_pick != fifty and fifty != 0
+
+    def scores(high: dict):
+        return [{"mAP": high.get(i, 0.5), "FT": 0.4, "n_failed": 0} for i in range(len(settings))]
+
+    def verdict(chosen, sc_a, sc_b):
+        v = propose_default(settings, chosen["A"], chosen["B"], sc_a, sc_b, "mAP")
+        return {"setting": None if v.setting is None else labels[v.setting], "verdict": v.reason}
+
+    # the same setting chosen both ways: it becomes the default
+    v = verdict({"A": tosca_pick, "B": tosca_pick}, scores({tosca_pick: 0.9}), scores({tosca_pick: 0.8}))
+    assert v["setting"] == labels[tosca_pick] and v["verdict"].startswith("change")
+    # different choices that moved some axes alike, which alone beat the default on both
+    both = at(n_eigs=50, log=True)
+    v = verdict({"A": tosca_pick, "B": both}, scores({tosca_pick: 0.9, both: 0.7}), scores({both: 0.8}))
+    assert v["setting"] == labels[both]  # they agree on n_eigs=50 and log=True: both move, t stays
+    v = verdict({"A": tosca_pick, "B": fifty}, scores({tosca_pick: 0.9, fifty: 0.6}), scores({fifty: 0.8}))
+    assert v["setting"] == labels[fifty] and "n_eigs=50" in v["verdict"]
+    # ... but not when the agreed axes alone lose to the default on one dataset
+    v = verdict({"A": tosca_pick, "B": fifty}, scores({tosca_pick: 0.9, fifty: 0.4}), scores({fifty: 0.8}))
+    assert v["setting"] is None and "does not beat the default" in v["verdict"]
+    # no axis in common: keep
+    v = verdict({"A": at(log=True), "B": at(n_eigs=100)}, scores({}), scores({}))
+    assert v["setting"] is None and v["verdict"] == "keep (the directions differ)"
+    # the same choice on both, the default: keep; a missing choice: no verdict
+    assert propose_default(settings, 0, 0, scores({}), scores({})).setting is None
+    assert propose_default(settings, None, fifty, scores({}), scores({})).reason == "no score"
+
+
+def test_only_the_settings_that_fail_on_the_fewest_shapes_are_compared():
+    sc = [{"mAP": 0.5, "n_failed": 0}, {"mAP": 0.9, "n_failed": 2}, {"mAP": 0.6, "n_failed": 0}]
+    assert fewest_failed(sc) == [True, False, True]
+    assert choose_complete(sc) == 2  # 0.9 left shapes out: not compared
+    assert choose_complete([{"n_failed": 0}, {"mAP": 0.9, "n_failed": 1}]) is None
+    assert beats({"mAP": 0.6, "n_failed": 0}, {"mAP": 0.5, "n_failed": 0})
+    assert not beats({"mAP": 0.6, "n_failed": 1}, {"mAP": 0.5, "n_failed": 0})  # higher on fewer shapes
+    assert not beats({"mAP": 0.5}, {"mAP": 0.5}) and not beats({}, {"mAP": 0.5})

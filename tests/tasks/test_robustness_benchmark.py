@@ -100,7 +100,7 @@ def _cell(mAP, n_queries=4, n_failed=0, displacement=0.5):
 
 
 def test_a_mean_over_a_failed_cell_is_not_a_mean():
-    from experiments.reports.robustness_benchmark import FAILED, OK, PARTIAL, flagged, state, summary
+    from experiments.reports.robustness_benchmark import FAILED, OK, PARTIAL, flagged, state, summary  # the library's
 
     ok, part, gone = _cell(0.8), _cell(0.6, n_queries=3, n_failed=1), _cell(float("nan"), n_queries=0, n_failed=4)
     assert [state(c) for c in (ok, part, gone, None)] == [OK, PARTIAL, FAILED, FAILED]
