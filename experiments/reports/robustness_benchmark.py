@@ -112,7 +112,11 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             features[f"{pname} {s}"] = feats
             for label, fs in feats.items():
                 e = against_clean(clean[label], fs, task.distance, scales[label])
-                within, _ = retrieve(fs, task.distance)  # the paper's protocol: retrieval inside the transformed set
+                try:  # the paper's protocol: retrieval inside the transformed set
+                    within, _ = retrieve(fs, task.distance)
+                except SpecdescError as exc:  # too few shapes left in every class (the others failed): no value
+                    log.info("%s %s %s: no retrieval inside the transformed set (%s)", pname, s, label, exc.fault)
+                    within = {}
                 e["within_FT"], e["within_mAP"] = within.get("FT"), within.get("mAP")
                 e["failures"] = [f.as_row() for f in fs.failures]
                 col.setdefault(label, {})[s] = e

@@ -10,6 +10,9 @@ the way non-rigid benchmarks do:
   descriptors see;
 * a small random perturbation of the profile (about 3%).
 
+With ``coil`` the tubes are coiled into helices instead, whose neighbouring turns lie close: shapes the
+``topology`` transformation can weld.
+
 So descriptors differ in how well they retrieve it: nothing is trivially 1.0 across the board.
 """
 
@@ -54,13 +57,58 @@ CLASSES = [("capsule", 6.0), ("spindle", 5.0), ("dumbbell", 6.5), ("beads", 7.0)
            ("ripples", 6.0), ("bulb", 6.0), ("hourglass", 5.0)]
 
 
+#: a coiled tube's gap between neighbouring turns, in tube radii (before the shape's scale)
+COIL_GAP = 0.45
+
+
+def coil_centreline(turns: float, rho, u: np.ndarray):
+    """A helix of ``turns`` turns around the z axis carrying a tube of radius ``rho(u)`` at arc parameter
+    ``u`` in [0, 1], its height climbing so that each turn lies :data:`COIL_GAP` above the one below it
+    wherever they face each other (the height gained over a turn is the two radii there plus the gap).
+
+    Returns the centreline's points at ``u``, unit normals (towards the axis) and binormals, and the
+    helix's length."""
+    g = np.linspace(0.0, 1.0, 4001)
+    rg = rho(g)
+    R = 1.5 * float(rg.max()) + 3.0  # the coil's radius: the tube's inner side stays clear of the axis
+    th = 2 * np.pi * turns * g
+    h = np.empty_like(g)
+    first = th <= 2 * np.pi
+    h[first] = (2 * float(rg[first].max()) + COIL_GAP) * th[first] / (2 * np.pi)
+    for k in range(1, int(np.ceil(turns))):  # turn k rests on turn k - 1, one turn at a time
+        sel = (th > 2 * np.pi * k) & (th <= 2 * np.pi * (k + 1))
+        below = th[sel] - 2 * np.pi
+        h[sel] = np.interp(below, th, h) + np.interp(below, th, rg) + rg[sel] + COIL_GAP
+    c = np.stack([R * np.cos(th), R * np.sin(th), h], axis=-1)
+    length = float(np.sum(np.linalg.norm(np.diff(c, axis=0), axis=1)))
+    tu = 2 * np.pi * turns * u
+    hu = np.interp(u, g, h)
+    dh = np.interp(u, g, np.gradient(h, th))
+    t = np.stack([-R * np.sin(tu), R * np.cos(tu), dh], axis=-1)
+    t /= np.linalg.norm(t, axis=-1, keepdims=True)
+    n = np.stack([-np.cos(tu), -np.sin(tu), np.zeros_like(tu)], axis=-1)
+    return np.stack([R * np.cos(tu), R * np.sin(tu), hu], axis=-1), n, np.cross(t, n), length
+
+
 def tube_mesh(kind: str, aspect: float, *, bend: float, bend_phase: float, scale: float, n_rings: int,
-              n_segments: int, jitter=(0.0, 0.0), name: str | None = None) -> Mesh:
+              n_segments: int, jitter=(0.0, 0.0), coil: float = 0.0, name: str | None = None) -> Mesh:
     """A closed tube of class ``kind`` along a planar centreline of length ``aspect`` (radius 1).
 
     ``bend`` is the peak curvature times the length; rings are uniform in arc length, with one
-    pole vertex at each end.
+    pole vertex at each end. With ``coil`` (a number of turns), the centreline is a helix instead
+    (``aspect`` and ``bend`` unused), its turns :data:`COIL_GAP` apart all along (:func:`coil_centreline`): a
+    shape whose parts lie close in space and far along the surface, as the ``topology``
+    transformation needs.
     """
+    if coil:
+        u = np.arange(1, n_rings + 1) / (n_rings + 1)
+        jit = np.asarray(jitter, dtype=np.float64)
+        rho = _profile(kind, u, jit)
+        c, nrm, bi, _ = coil_centreline(coil, lambda v: _profile(kind, v, jit), np.concatenate([[0.0], u, [1.0]]))
+        th = np.arange(n_segments) * (2 * np.pi / n_segments)
+        ring = (c[1:-1, None, :] + rho[:, None, None] * (np.cos(th)[None, :, None] * nrm[1:-1, None, :]
+                                                          + np.sin(th)[None, :, None] * bi[1:-1, None, :]))
+        return _close(c[0], ring.reshape(-1, 3), c[-1], n_rings, n_segments, scale, name)
     L = float(aspect)
     s = np.linspace(0.0, L, 2001)
     kappa = (bend / L) * np.sin(2 * np.pi * s / L + bend_phase)
@@ -79,9 +127,14 @@ def tube_mesh(kind: str, aspect: float, *, bend: float, bend_phase: float, scale
          rho[:, None] * np.sin(th)[None, :]],
         axis=-1,
     ).reshape(-1, 3)
-    start = np.array([[cx[0], cy[0], 0.0]])
-    end = np.array([[cx[-1], cy[-1], 0.0]])
-    verts = np.vstack([start, ring, end]) * scale
+    return _close(np.array([cx[0], cy[0], 0.0]), ring, np.array([cx[-1], cy[-1], 0.0]), n_rings, n_segments,
+                  scale, name)
+
+
+def _close(start, ring, end, n_rings: int, n_segments: int, scale: float, name) -> Mesh:
+    """The tube's mesh: ``n_rings`` rings of ``n_segments`` vertices (``ring``, ring by ring) between two
+    pole vertices, scaled."""
+    verts = np.vstack([start[None], ring, end[None]]) * scale
     idx = lambda i, j: 1 + i * n_segments + (j % n_segments)  # noqa: E731
     faces = []
     j = np.arange(n_segments)
@@ -108,14 +161,22 @@ class Synthetic(Dataset):
     scale_range : (float, float), default (0.6, 1.7)
     classes : list of str, optional
         Keep only these of the generated classes (see :meth:`Dataset.keep_classes`).
+    coil : float, default 0
+        With a number of turns (2 say), every tube is coiled into a helix of that many turns instead of
+        bent in a plane (:func:`coil_centreline`), its neighbouring turns close: shapes that the
+        ``topology`` transformation can weld (a planar tube has no parts close in space and far
+        along the surface). The profiles, and so the classes, stay; a coil has about half the
+        rings per unit length of a planar tube (1.5k to 5k vertices).
     """
 
     description = "generated tubes: 6 classes x 10 near-isometric variants with random scale and resolution"
     kind = "mesh"
 
     def __init__(self, n_classes: int = 6, per_class: int = 10, seed: int = 0, scale_range=(0.6, 1.7),
-                 classes: str | list[str] | None = None):
+                 classes: str | list[str] | None = None, coil: float = 0.0):
         super().__init__()
+        if isinstance(coil, bool) or not isinstance(coil, (int, float)) or not 0 <= coil <= 10:
+            raise SpecdescError(f"synthetic: coil must be a number of turns in [0, 10], got {coil!r}")
         if not 1 <= n_classes <= len(CLASSES):
             raise SpecdescError(f"synthetic: n_classes must be 1..{len(CLASSES)}, got {n_classes}")
         if per_class < 1:
@@ -125,13 +186,19 @@ class Synthetic(Dataset):
         for kind, aspect in CLASSES[:n_classes]:
             for i in range(per_class):
                 n_seg = int(rng.integers(14, 27))
-                n_rings = int(round(n_seg * aspect / (2 * np.pi) * rng.uniform(1.9, 2.3)))
+                density = rng.uniform(1.9, 2.3)
+                n_rings = int(round(n_seg * aspect / (2 * np.pi) * density))
                 spec = (
                     ("kind", kind), ("aspect", aspect),
                     ("bend", float(rng.uniform(-2.5, 2.5))), ("bend_phase", float(rng.uniform(0, 2 * np.pi))),
                     ("scale", float(rng.uniform(*scale_range))), ("n_rings", n_rings), ("n_segments", n_seg),
                     ("jitter", (float(rng.uniform(-0.03, 0.03)), float(rng.uniform(0, 2)))),
                 )
+                if coil:  # as many rings as the helix's length takes, at half the planar density
+                    jit = np.asarray(dict(spec)["jitter"])
+                    length = coil_centreline(coil, lambda v, k=kind, j=jit: _profile(k, v, j), np.zeros(1))[3]
+                    n_rings = int(round(n_seg * length / (2 * np.pi) * density / 2))
+                    spec = tuple((k, n_rings if k == "n_rings" else v) for k, v in spec) + (("coil", float(coil)),)
                 self._records.append(ShapeRecord(f"{kind}{i}", kind, None, spec))
         self.keep_classes(classes)
 

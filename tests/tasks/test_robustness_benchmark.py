@@ -69,7 +69,11 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
     cell = res["cells"]["scale"]["Shape-DNA (normalized)"][5]
     assert cell["displacement"] < 1e-6  # scale-invariant: not moved by a factor 4
     assert res["cells"]["scale"]["Shape-DNA"][5]["displacement"] > 1  # Shape-DNA is not
-    assert isinstance(res["triangulation_claim_holds"], bool)
+    # a verdict, or none because a cell of the claim has failures (remesh refuses a few of the coiled tubes: its
+    # surface would be more than 1.5 target edges from the input); never a verdict from incomplete cells
+    holds = res["triangulation_claim_holds"]
+    remesh_failed = any(c["n_failed"] for by_s in res["cells"]["remesh"].values() for c in by_s.values())
+    assert isinstance(holds, bool) if not remesh_failed else holds is None
     lines = (tmp_path / "out" / "cells.csv").read_text().splitlines()
     assert lines[0].startswith("transformation,strength,descriptor,NN,FT,mAP")
     # a cell where every shape failed is recorded, not fatal: 2.5% of a tube of ~1,000 vertices is too few
@@ -83,6 +87,10 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
     gps = res["cells"]["sampling"]["GPS"][5]["failures"]
     assert all(f["stage"] == "load" for f in gps), gps
     assert res["summary"]["cShape-DNA"]["mean_state"] in ("with failures", "failed")  # flagged, not averaged silently
+    # trial finding 13: the preset's tubes are coiled, so that topology welds every one of them (on planar
+    # tubes it found "0 pairs of vertices to weld" on all, and every row's "all" was incomplete)
+    for label, by_s in res["cells"]["topology"].items():
+        assert all(by_s[s]["n_failed"] == 0 and by_s[s]["n_queries"] == 9 for s in (1, 5)), (label, by_s)
 
 
 def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
