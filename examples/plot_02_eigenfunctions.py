@@ -34,4 +34,6 @@ for op in ("cotangent", "graph", "robust"):
         panels[f"{op}, phi {i + 1}, lambda={sp.nonzero(4)[i]:.3g}"] = (mesh, phi[:, i])
     print(op, np.round(sp.nonzero(4), 4))
 
-fig = plotting.surfaces(panels, ncols=4, cmap="RdBu_r", title=f"{name}: first nonzero eigenfunctions")
+# a diverging map centred at 0 (white is zero: the nodal lines), one colour bar a panel
+fig = plotting.surfaces(panels, ncols=4, cmap="RdBu_r", centred=True, colorbar=True,
+                        title=f"{name}: first nonzero eigenfunctions")

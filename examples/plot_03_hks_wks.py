@@ -31,4 +31,4 @@ times = np.geomspace(0.003, 0.3, 3)
 energies = np.linspace(2.0, 6.0, 3)
 panels = {f"log HKS, t={t:.3g}": (mesh, np.log(hks[:, j])) for j, t in enumerate(times)}
 panels |= {f"WKS, e={e:.1f}": (mesh, wks[:, j]) for j, e in enumerate(energies)}
-fig = plotting.surfaces(panels, ncols=3, cmap="magma", title=f"{name}: HKS (top) and WKS (bottom)")
+fig = plotting.surfaces(panels, ncols=3, cmap="magma", colorbar=True, title=f"{name}: HKS (top) and WKS (bottom)")

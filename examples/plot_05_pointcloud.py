@@ -26,5 +26,6 @@ panels = {"mesh": (mesh, None), "uniform, 2,000 points": (uniform, None), "Poiss
 sp = specdesc.compute_spectrum(poisson, "graph", n_nonzero=3, vectors=True, n_neighbors=10)
 for i in range(3):
     panels[f"kNN graph, phi {i + 1}"] = (poisson, sp.nonzero_vectors(3)[:, i])
-fig = plotting.surfaces(panels, ncols=3, cmap="RdBu_r", title="A mesh, two clouds, and the kNN graph's eigenfunctions")
+fig = plotting.surfaces(panels, ncols=3, cmap="RdBu_r", centred=True, colorbar=True,
+                        title="A mesh, two clouds, and the kNN graph's eigenfunctions")
 print("LESI of the Poisson cloud:", specdesc.describe(poisson, "lesi")[:5])

@@ -44,7 +44,8 @@ for ax, (name, fs) in zip(axes, feats.items()):
     m, D = retrieve(fs)
     print(f"{name}: mAP {m['mAP']:.3f}, FT {m['FT']:.3f}")
     order = np.argsort(fs.labels, kind="stable")  # shapes by class: a good descriptor shows dark diagonal blocks
-    ax.imshow(D[np.ix_(order, order)], cmap="viridis")
+    im = ax.imshow(D[np.ix_(order, order)], cmap="viridis")
+    fig.colorbar(im, ax=ax, shrink=0.8, label="distance")
     ax.set_title(f"{name}: mAP {m['mAP']:.3f}")
     ax.set_xlabel("shape")
     ax.set_ylabel("shape")

@@ -90,7 +90,32 @@ def _cell(x) -> str:
     return s.replace("*", r"\*").replace("|", r"\|").replace("`", "'")
 
 
+#: how the configuration reference names a plain type
+_PLAIN = {bool: "true or false", int: "integer", float: "number", str: "string", list: "list", tuple: "list",
+          dict: "mapping"}
+
+
 def _typename(t) -> str:
+    """A declared type as the configuration reference shows it: a Literal's choices, an Annotated range, a
+    union spelt out (``one of 'voronoi', 'barycentric', 'full'``; ``number > 0 or null``)."""
+    import types
+    import typing
+
+    from specdesc.registry import Range
+
+    origin, args = typing.get_origin(t), typing.get_args(t)
+    if origin is typing.Literal:
+        return "one of " + ", ".join(map(repr, args))
+    if origin is typing.Annotated:
+        ranges = [str(r) for r in args[1:] if isinstance(r, Range)]
+        return " ".join([_typename(args[0]), *ranges])
+    if origin is typing.Union or origin is types.UnionType:
+        parts = [_typename(a) for a in args if a is not type(None)]
+        return " or ".join(parts + (["null"] if type(None) in args else []))
+    if origin in _PLAIN:
+        return _PLAIN[origin]
+    if t in _PLAIN:
+        return _PLAIN[t]
     s = getattr(t, "__name__", None) or str(t)
     return re.sub(r"typing\.|<class '([^']*)'>", r"\1", s)
 

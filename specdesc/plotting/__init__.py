@@ -294,13 +294,16 @@ def _fit_view(ax, pts: np.ndarray, view) -> None:
 
 
 def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: str = "viridis",
-             view=(20, -60), size: float = 2.6, colorbar: bool = False, share_rows: bool = False):
+             view=(20, -60), size: float = 2.6, colorbar: bool = False, share_rows: bool = False,
+             centred: bool = False):
     """One 3-D panel per entry ``title -> (shape, values)``: a mesh drawn as its triangles, coloured by
     ``values`` per vertex (each face the mean of its corners), or shaded grey when ``values`` is None;
     a point cloud as its points, coloured likewise. Each panel is scaled to its own shape, equal axes;
     ``colorbar`` adds one per panel (values are not comparable across panels unless the caller says so).
     A panel whose shape is None shows its ``values`` as text: why that shape is missing. With
-    ``share_rows`` the panels of a row share one scale (a scaled or cut shape then looks it)."""
+    ``share_rows`` the panels of a row share one scale (a scaled or cut shape then looks it). With
+    ``centred`` (signed values: eigenfunctions) each panel's colour scale is symmetric about 0, so that a
+    diverging ``cmap``'s middle colour is zero and the two signs read as two colours."""
     plt = _plt()
     from matplotlib import colors
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -327,7 +330,13 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
             continue
         pts = _points_of(shape)
         vals = None if values is None else np.asarray(values, dtype=float)
-        norm = colors.Normalize(*(np.nanpercentile(vals, [1, 99]) if vals is not None else (0, 1)))
+        if vals is None:
+            norm = colors.Normalize(0, 1)
+        elif centred:
+            top = float(np.nanpercentile(np.abs(vals), 99)) or 1.0
+            norm = colors.Normalize(-top, top)
+        else:
+            norm = colors.Normalize(*np.nanpercentile(vals, [1, 99]))
         if getattr(shape, "kind", "mesh") == "mesh":
             tri = pts[shape.faces]
             if vals is None:
