@@ -64,3 +64,27 @@ def test_every_public_name_is_placed_on_exactly_one_api_page():
             homes = [k for k, names in layout.items() for x in names
                      if getattr(importlib.import_module(k), x) is obj and (x == n or not isinstance(obj, (int, str)))]
             assert homes, f"{m}.{n} has no page"
+
+
+def test_every_figure_the_pages_quote_has_one_measured_record():
+    """Issue 32: the pages disagreed (the benchmark 58.5 min on one, 77 on another): every figure is a
+    substitution from benchmarks/figures.json, with its value, date and command, and every substitution a
+    page uses is there."""
+    import json
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    figures = {k: v for k, v in json.loads((root / "benchmarks" / "figures.json").read_text()).items()
+               if not k.startswith("_")}
+    for name, fig in figures.items():
+        assert set(fig) >= {"value", "date", "command"}, name
+        assert fig["value"] and "TBD" not in fig["value"], name
+        assert re.fullmatch(r"\d{4}-\d{2}-\d{2}", fig["date"]), name
+    used = set()
+    for page in (root / "docs").glob("*.rst"):
+        used |= set(re.findall(r"\|(\w+)\|", page.read_text()))
+    for page in (root / "docs").glob("*.md"):
+        used |= set(re.findall(r"\{\{\s*(\w+)\s*\}\}", page.read_text()))
+    assert used <= set(figures), sorted(used - set(figures))
+    assert {"bench_run", "paper_run", "tuning_run", "sweep_values"} <= used
