@@ -110,7 +110,8 @@ def test_archives_unpack_once_into_the_cache(tmp_path, monkeypatch):
     assert d == tmp_path / "cache" / "data" / "toy" and (d / "labels.csv").is_file()
     (d / "marker").write_text("still here")
     assert benchmark_dir("toy") == d and (d / "marker").exists()  # not unpacked again
-    assert not [p for p in (tmp_path / "cache" / "data").iterdir() if p.name.startswith(".")]
+    # no temporary folder left behind; the lock file that marks the archive in use stays beside it
+    assert [p.name for p in (tmp_path / "cache" / "data").iterdir() if p.name.startswith(".")] == [".toy.lock"]
     with pytest.raises(SpecdescError, match="neither"):
         benchmark_dir("other")
 
