@@ -52,10 +52,58 @@ RECALL_LEVELS = tuple(np.round(np.arange(1, 11) / 10, 1))
 def retrieval_metrics(D: np.ndarray, labels, *, e_count: int = 32, ci: bool = True) -> dict[str, float]:
     """NN, FT, ST, E, DCG and mAP of a distance matrix ``D`` (n, n) and class ``labels`` (n,).
 
-    Returns a dict with those keys plus ``n_queries`` (queries averaged over), ``pr`` (the mean
-    interpolated precision at :data:`RECALL_LEVELS`), ``per_class`` (class -> NN, FT and the
-    number of queries of that class) and, with ``ci``, ``ci`` (the bootstrap intervals; a caller
-    that scores hundreds of settings and reports none of them leaves them out).
+    Every shape is a query against the others, with the definitions of the module's docstring (the
+    Princeton Shape Benchmark's).
+
+    Parameters
+    ----------
+    D : (n, n) array_like of float
+        Distances, finite; the diagonal is not read (the query is excluded).
+    labels : (n,) array_like
+        The class of each shape.
+    e_count : int, default 32
+        How many results the E-measure reads (``min(e_count, n - 1)``).
+    ci : bool, default True
+        Whether to add bootstrap confidence intervals over the queries (``ci``); a caller that scores
+        hundreds of settings and reports none of them leaves them out.
+
+    Returns
+    -------
+    dict
+        ``NN``, ``FT``, ``ST``, ``E``, ``DCG``, ``mAP`` (floats in [0, 1]), ``n_queries`` (the
+        queries averaged over: shapes alone in their class have nothing to retrieve), ``n_classes``,
+        ``pr`` (the mean interpolated precision at :data:`RECALL_LEVELS`), ``per_class`` (class -> NN,
+        FT and the number of queries), ``ci`` with ``ci=True``, and ``warnings`` when every shape is
+        of one class.
+
+    Raises
+    ------
+    SpecdescError
+        ``D`` is not (n, n) for n labels, has non-finite entries, or n < 2.
+
+    See Also
+    --------
+    retrieve : the same from a FeatureSet and a distance name.
+    cross_retrieval_metrics : queries against a separate database.
+
+    References
+    ----------
+    .. [1] P. Shilane, P. Min, M. Kazhdan, T. Funkhouser, "The Princeton Shape Benchmark", Shape
+       Modeling International, 2004 (NN, first and second tier, E-measure, DCG).
+    .. [2] K. Jarvelin, J. Kekalainen, "Cumulated gain-based evaluation of IR techniques", ACM TOIS
+       20(4), 2002 (DCG).
+    .. [3] C. J. van Rijsbergen, *Information Retrieval*, 2nd ed., 1979 (the E- and F-measures).
+
+    Examples
+    --------
+    Four shapes on a line, classes a b a b: each query's nearest shape is of the other class (NN 0),
+    and its classmate comes second or third, so the average precisions are 1/2, 1/3, 1/3, 1/2:
+
+    >>> import numpy as np
+    >>> x = np.array([0.0, 1.0, 2.0, 3.0])
+    >>> m = retrieval_metrics(np.abs(x[:, None] - x[None, :]), ["a", "b", "a", "b"], ci=False)
+    >>> float(m["NN"]), round(float(m["mAP"]), 4), m["n_queries"]
+    (0.0, 0.4167, 4)
     """
     D = np.asarray(D, dtype=np.float64)
     labels = np.asarray(labels)
@@ -205,10 +253,45 @@ KEPT = (*METRIC_NAMES, "mAP", "pr", "per_class", "ci", "n_classes", "warnings", 
 
 
 def retrieve(fs, distance: str = "euclidean") -> tuple[dict, np.ndarray | None]:
-    """The PSB metrics of a :class:`~specdesc.features.FeatureSet` (each shape a query against the
-    others) and its distance matrix; with fewer than two shapes described, only the counts and None.
+    """The Princeton Shape Benchmark's metrics of a :class:`~specdesc.features.FeatureSet` (each shape
+    a query against the others) and its distance matrix.
 
-    Returns ``({"n_shapes", "n_failed", NN, FT, ST, E, DCG, mAP, pr, per_class, ci, n_classes[, warnings]}, D)``.
+    Parameters
+    ----------
+    fs : FeatureSet
+        A dataset's matrix of one descriptor (:func:`specdesc.pipeline.compute_features`).
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows (``euclidean``, ``cosine``,
+        ``wesd``, ...).
+
+    Returns
+    -------
+    entry : dict
+        ``n_shapes`` and ``n_failed`` (the shapes described and the ones that failed), and with at
+        least two shapes described the metrics of :func:`retrieval_metrics`: ``NN``, ``FT``, ``ST``,
+        ``E``, ``DCG``, ``mAP``, ``pr``, ``per_class``, ``ci``, ``n_classes`` (and ``warnings``).
+    D : (n, n) ndarray or None
+        The distances; None with fewer than two shapes described (and only the counts in ``entry``).
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance, or features that the distance cannot compare.
+
+    See Also
+    --------
+    retrieval_metrics : the definitions, on a distance matrix.
+    retrieve_across : transformed shapes or point clouds against a clean database.
+
+    Examples
+    --------
+    >>> from specdesc.pipeline import compute_features
+    >>> from specdesc.datasets import Synthetic
+    >>> fs = compute_features(Synthetic(n_classes=2, per_class=3), ["shapedna"], cache=False,
+    ...                       feature_cache=False, progress=False)["shapedna"]
+    >>> entry, D = retrieve(fs)
+    >>> entry["n_shapes"], D.shape, 0.0 <= entry["mAP"] <= 1.0
+    (6, (6, 6), True)
     """
     entry = {"n_shapes": fs.n_shapes, "n_failed": fs.n_failed}
     if fs.n_shapes < 2:

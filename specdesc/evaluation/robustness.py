@@ -68,7 +68,18 @@ def cell_state(cell) -> str:
 def mean_over(cells, key: str = "mAP") -> tuple[float | None, str]:
     """The mean of ``key`` over ``cells`` and its state: no mean (None, :data:`FAILED`) when any cell has
     no value, for a mean over fewer cells than asked is not that mean; :data:`PARTIAL` when any has
-    failures."""
+    failures.
+
+    Examples
+    --------
+    >>> ok = {"mAP": 0.8, "n_queries": 20, "n_failed": 0}
+    >>> part = {"mAP": 0.6, "n_queries": 19, "n_failed": 1}
+    >>> gone = {"mAP": float("nan"), "n_queries": 0, "n_failed": 20}
+    >>> mean_over([ok, part])
+    (0.7, 'with failures')
+    >>> mean_over([ok, gone])
+    (None, 'failed')
+    """
     states = [cell_state(c) for c in cells]
     if not cells or FAILED in states:
         return None, FAILED
@@ -182,6 +193,12 @@ def point_cloud_claim(mesh_FT, cloud_FT, others_cloud_FT, tolerance: float = 0.0
         ``keeps``: the cloud FT is at most ``tolerance`` below the mesh FT at every size; ``best_other``:
         ``{size: (name, FT)}`` of the best other descriptor; ``beats``: the descriptor's cloud FT is at
         least the best other's at every size. A missing FT (None) neither keeps nor beats.
+
+    Examples
+    --------
+    >>> v = point_cloud_claim(0.80, {500: 0.74, 1000: 0.78}, {"gps": {500: 0.70, 1000: 0.79}})
+    >>> v["keeps"], v["beats"]  # 0.74 is more than 0.05 below 0.80; GPS's 0.79 beats 0.78 at 1000 points
+    (False, False)
     """
     sizes = list(cloud_FT)
     keeps = all(v is not None and mesh_FT is not None and v >= mesh_FT - tolerance for v in cloud_FT.values())
