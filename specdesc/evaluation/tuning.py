@@ -250,14 +250,48 @@ def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") ->
 
 def fewest_failed(scores: Sequence[Mapping[str, Any]]) -> list[bool]:
     """Which settings fail on the fewest shapes (``n_failed``): the only ones compared, for a setting that
-    leaves shapes out is not compared with one scored on all of them."""
+    leaves shapes out is not compared with one scored on all of them.
+
+    Parameters
+    ----------
+    scores : sequence of mapping
+        One score per setting, each with its ``n_failed`` (missing: 0).
+
+    Returns
+    -------
+    list of bool
+        True for the settings with the fewest failures.
+
+    Examples
+    --------
+    >>> fewest_failed([{"mAP": 0.5, "n_failed": 0}, {"mAP": 0.9, "n_failed": 2}, {"mAP": 0.6}])
+    [True, False, True]
+    """
     fewest = min(s.get("n_failed", 0) for s in scores)
     return [s.get("n_failed", 0) == fewest for s in scores]
 
 
 def choose_complete(scores: Sequence[Mapping[str, Any]], metric: str = "mAP") -> int | None:
     """:func:`choose` among the settings that fail on the fewest shapes (:func:`fewest_failed`); None when
-    none of them has a score."""
+    none of them has a score.
+
+    Parameters
+    ----------
+    scores : sequence of mapping
+        One score per setting (:func:`score` with ``n_failed``), the default first.
+    metric : str, default "mAP"
+        The score to choose by.
+
+    Returns
+    -------
+    int or None
+        The index of the chosen setting (the earliest of equals).
+
+    Examples
+    --------
+    >>> choose_complete([{"mAP": 0.5, "n_failed": 0}, {"mAP": 0.9, "n_failed": 2}, {"mAP": 0.6, "n_failed": 0}])
+    2
+    """
     try:
         return choose([s if ok else None for s, ok in zip(scores, fewest_failed(scores))], metric)
     except SpecdescError:
@@ -301,12 +335,37 @@ def propose_default(settings: Sequence[Setting], chosen_a: int | None, chosen_b:
                     metric: str = "mAP") -> DefaultVerdict:
     """The rule that moves a default on the evidence of two datasets A and B.
 
-    ``settings`` is a descriptor's grid (its default first, :func:`grid`), ``chosen_a`` and ``chosen_b``
-    the settings chosen on A and on B (:func:`choose_complete`), ``scores_a`` and ``scores_b`` every
-    setting's scores on each. A setting becomes the default where the two transfer directions agree:
-    both chose it, and it is not the default; or, where the choices differ, the axes on which both left
-    the default for the same value, moved alone (:func:`moved_alike`), beat the default by ``metric``
-    on both A and B (:func:`beats`). Otherwise the default stays.
+    A setting becomes the default where the two transfer directions agree: both chose it, and it is
+    not the default; or, where the choices differ, the axes on which both left the default for the
+    same value, moved alone (:func:`moved_alike`), beat the default by ``metric`` on both A and B
+    (:func:`beats`). Otherwise the default stays. ``experiment=tuning`` applies it to every descriptor.
+
+    Parameters
+    ----------
+    settings : sequence of Setting
+        A descriptor's grid, its default first (:func:`grid`).
+    chosen_a, chosen_b : int or None
+        The settings chosen on A and on B (:func:`choose_complete`; None: nothing could be chosen).
+    scores_a, scores_b : sequence of mapping
+        Every setting's scores on A and on B, in the grid's order.
+    metric : str, default "mAP"
+        The score that a moved setting must beat the default by on both.
+
+    Returns
+    -------
+    DefaultVerdict
+        ``setting``, the index of the proposed default (None: keep), and ``reason``.
+
+    Examples
+    --------
+    >>> settings, _ = grid("shapedna", {"n_eigs": [33, 50]})
+    >>> [s.label for s in settings]
+    ['n_eigs=33', 'n_eigs=50']
+    >>> sc = [{"mAP": 0.5, "n_failed": 0}, {"mAP": 0.7, "n_failed": 0}]
+    >>> propose_default(settings, 1, 1, sc, sc)
+    DefaultVerdict(setting=1, reason='change: n_eigs=50')
+    >>> propose_default(settings, 1, 0, sc, sc).reason
+    'keep (the directions differ)'
     """
     if chosen_a is None or chosen_b is None:
         return DefaultVerdict(None, "no score")
