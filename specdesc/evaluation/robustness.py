@@ -10,8 +10,28 @@ from .retrieval import retrieve_across
 
 
 def within_class_scale(clean, distance: str = "euclidean") -> float:
-    """The median distance between two clean shapes of one class (what displacements are divided by);
-    NaN when no class has two shapes."""
+    """The median distance between two clean shapes of one class: what displacements are divided by.
+
+    Parameters
+    ----------
+    clean : FeatureSet
+        The clean shapes' features.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+
+    Returns
+    -------
+    float
+        The median over the pairs of shapes of one class; NaN when no class has two shapes.
+
+    Examples
+    --------
+    >>> from specdesc.features import FeatureSet
+    >>> fs = FeatureSet("toy", {}, np.array([[0.0], [1.0], [10.0], [13.0]]), np.array(["a0", "a1", "b0", "b1"]),
+    ...                 np.array(["a", "a", "b", "b"]))
+    >>> within_class_scale(fs)  # the pairs of one class are 1 and 3 apart
+    2.0
+    """
     D = pairwise_distances(clean.X, distance)
     lab = np.asarray(clean.labels)
     same = np.triu(lab[:, None] == lab[None, :], k=1)
