@@ -119,12 +119,33 @@ def triangulation_verdict(cells, descriptor: str, against, strengths) -> dict:
     every strength of every transformation. It is judged on complete cells only: with any cell of these
     incomplete, ``holds`` is None and ``incomplete`` names them.
 
+    Parameters
+    ----------
+    cells : mapping
+        ``{transformation: {label: {strength: cell}}}`` for the transformations judged.
+    descriptor : str
+        The label of the descriptor the claim is about.
+    against : sequence of str
+        The labels it must move less than.
+    strengths : sequence of int
+        The strengths judged.
+
     Returns
     -------
     dict
         ``by_transformation``: per transformation, ``less_displaced_than`` and ``higher_mAP_than`` (for
         each of ``against``, at how many strengths) and ``holds``; ``holds`` (bool or None);
         ``incomplete`` (``"label at transformation strength"`` of the incomplete cells).
+
+    Examples
+    --------
+    >>> def cell(mAP, moved):
+    ...     return {"mAP": mAP, "displacement": moved, "n_queries": 20, "n_failed": 0}
+    >>> cells = {"remesh": {"LESI": {1: cell(0.9, 0.1), 5: cell(0.8, 0.4)},
+    ...                     "Shape-DNA": {1: cell(0.8, 0.9), 5: cell(0.6, 0.3)}}}
+    >>> v = triangulation_verdict(cells, "LESI", ["Shape-DNA"], [1, 5])
+    >>> v["by_transformation"]["remesh"]["less_displaced_than"], v["holds"]  # 0.4 > 0.3 at strength 5
+    ({'Shape-DNA': 1}, False)
     """
     strengths = list(strengths)
     by_t, gaps = {}, []
