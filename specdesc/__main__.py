@@ -87,31 +87,31 @@ def _list_operators() -> None:
             print(f"{'':20s} on a {'point cloud' if kind == 'pointcloud' else kind}: refused (use {alt})")
 
 
+def _list_family(registry, header: str, note) -> None:
+    """One line per registered name with its parameters and defaults, then ``note(name, meta)`` (what it
+    is, or what its strengths mean) when it says anything."""
+    print(header)
+    for name in registry.names():
+        params = ", ".join(f"{k}={v!r}" for k, v in registry.parameters(name).items())
+        print(f"{name:20s} {params}")
+        what = note(name, registry.meta(name))
+        if what:
+            print(f"{'':20s} {what}")
+
+
 def _list_datasets() -> None:
     from .datasets import DATASETS
 
-    print("datasets (dataset=NAME; parameters dataset.params.NAME=VALUE):")
-    for name in DATASETS.names():
-        meta = DATASETS.meta(name)
-        params = ", ".join(f"{k}={v!r}" for k, v in DATASETS.parameters(name).items())
-        print(f"{name:20s} {params}")
-        what = getattr(DATASETS.get(name), "description", "") or meta["summary"]
-        if what:
-            print(f"{'':20s} {what}")
+    _list_family(DATASETS, "datasets (dataset=NAME; parameters dataset.params.NAME=VALUE):",
+                 lambda name, meta: getattr(DATASETS.get(name), "description", "") or meta["summary"])
 
 
 def _list_transformations() -> None:
     from .perturbations import PERTURBATIONS
 
-    print("transformations (perturbation=NAME with task=robustness; task.transformations=[...] in the benchmark):")
-    for name in PERTURBATIONS.names():
-        meta = PERTURBATIONS.meta(name)
-        params = ", ".join(f"{k}={v!r}" for k, v in PERTURBATIONS.parameters(name).items())
-        print(f"{name:20s} {params}")
-        if meta.get("strengths"):
-            print(f"{'':20s} strengths 1-5: {meta['strengths']}")
-        elif meta["summary"]:
-            print(f"{'':20s} {meta['summary']}")
+    _list_family(PERTURBATIONS, "transformations (perturbation=NAME with task=robustness; task.transformations=[...] "
+                                "in the benchmark):",
+                 lambda name, meta: f"strengths 1-5: {meta['strengths']}" if meta.get("strengths") else meta["summary"])
 
 
 def _describe_file(path: str, d, cache: bool):

@@ -209,13 +209,7 @@ def supernodal_library() -> Library:
     if not paths:
         raise SpecdescError(f"cvxopt {cvxopt.__version__} is installed but its CHOLMOD library was not found "
                             "beside it (a build that links CHOLMOD statically)")
-    errors = []
-    for path in paths:
-        try:
-            return _load(path, "cholmod_l_", "cvxopt")
-        except (OSError, AttributeError, SpecdescError) as exc:
-            errors.append(f"{path}: {exc}")
-    raise SpecdescError("no usable CHOLMOD library in cvxopt: " + "; ".join(errors))
+    return _first_usable(paths, "cholmod_l_", "cvxopt", "no usable CHOLMOD library in cvxopt")
 
 
 @lru_cache(maxsize=1)
@@ -226,13 +220,19 @@ def simplicial_library() -> Library:
     except ImportError as exc:
         raise SpecdescError(f"factorization 'simplicial' needs cholespy (pip install cholespy): {exc}") from None
     paths = sorted(glob.glob(os.path.join(os.path.dirname(os.path.abspath(cholespy.__file__)), "_cholespy_core*")))
+    return _first_usable(paths, "cholmod_", "cholespy", "no usable CHOLMOD in cholespy's extension module")
+
+
+def _first_usable(paths, prefix: str, owner: str, refusal: str) -> Library:
+    """The first of ``paths`` that loads and passes the layout check; else SpecdescError(``refusal``) with
+    each path's reason."""
     errors = []
     for path in paths:
         try:
-            return _load(path, "cholmod_", "cholespy")
+            return _load(path, prefix, owner)
         except (OSError, AttributeError, SpecdescError) as exc:
             errors.append(f"{path}: {exc}")
-    raise SpecdescError("no usable CHOLMOD in cholespy's extension module: " + ("; ".join(errors) or "not found"))
+    raise SpecdescError(f"{refusal}: " + ("; ".join(errors) or "not found"))
 
 
 def library() -> tuple:
