@@ -25,7 +25,32 @@ def load_plugins(names, *, search: str | None = None) -> list[str]:
     path, and remember them: :func:`specdesc.compute_features` imports the same modules in each of its
     worker processes before any work there, so that an operator, a transformation or a dataset they
     register is known in every process that computes. An import that fails is an error naming the
-    module. Returns the names imported."""
+    module.
+
+    Parameters
+    ----------
+    names : str or iterable of str
+        Module names (``"my_operator"``, ``"lab.plugins"``); blanks are skipped.
+    search : str, optional
+        A folder put first on ``sys.path`` for the imports (default: the working directory).
+
+    Returns
+    -------
+    list of str
+        The names imported.
+
+    Raises
+    ------
+    SpecdescError
+        A module that cannot be imported, with the reason.
+
+    Examples
+    --------
+    >>> load_plugins("json")  # any importable module; a plugin registers itself when imported
+    ['json']
+    >>> loaded_plugins()["json"] == __import__("os").getcwd()
+    True
+    """
     import os
     import sys
 

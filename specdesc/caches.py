@@ -129,6 +129,20 @@ def hold(folder: str | os.PathLike) -> None:
     once and the operating system releases when the process ends, however it ends; :func:`prune`
     leaves a folder alone while anyone holds it. Where locks cannot be taken (no ``fcntl``, a file
     system without them) nothing is marked.
+
+    Parameters
+    ----------
+    folder : str or path
+        An unpacked archive (``<cache>/data/<name>``); it need not exist yet.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> root = Path(tempfile.mkdtemp())
+    >>> (root / "data" / "toy").mkdir(parents=True)
+    >>> hold(root / "data" / "toy")
+    >>> [(e.dataset, _is_held(e)) for e in entries(root, kinds=("data",))]
+    [('toy', True)]
     """
     folder = Path(folder)
     key = str(folder.resolve())

@@ -284,7 +284,18 @@ def check_operator(name: str, *, mesh: Mesh | None = None, params: dict | None =
 
     Returns
     -------
-    dict kind -> (A, B) of the shapes checked.
+    dict
+        kind -> ``(A, B)`` of the shapes checked.
+
+    Raises
+    ------
+    AssertionError
+        Naming the part of the contract that does not hold.
+
+    Examples
+    --------
+    >>> sorted(check_operator("graph"))  # the graph Laplacian takes meshes and point clouds
+    ['mesh', 'pointcloud']
     """
     from scipy.sparse import issparse
 
@@ -340,9 +351,27 @@ def check_dataset(name: str, **params) -> list:
     PointCloud (no dataset holds every shape in memory: they are loaded on demand); ``classes=[one]``
     keeps exactly that class's records; a parameter it does not have is refused by name.
 
+    Parameters
+    ----------
+    name : str
+        A registered dataset.
+    **params
+        Its parameters.
+
     Returns
     -------
-    list of the records.
+    list of ShapeRecord
+        The records.
+
+    Raises
+    ------
+    AssertionError
+        Naming the part of the contract that does not hold.
+
+    Examples
+    --------
+    >>> len(check_dataset("synthetic", n_classes=2, per_class=2))
+    4
     """
     from .datasets import build_dataset
     from .datasets.base import ShapeRecord
@@ -382,9 +411,30 @@ def check_transformation(name: str, *, mesh: Mesh | None = None, params: dict | 
     or refused with a :class:`~specdesc.SpecdescError` (a promise it cannot keep on this shape), at least
     one made, and refuses a strength outside 1..5.
 
+    Parameters
+    ----------
+    name : str
+        A registered transformation.
+    mesh : Mesh, optional
+        The shape to transform (default: the blob above).
+    params : dict, optional
+        Non-default parameters to check it with.
+
     Returns
     -------
-    dict setting -> the transformed shape (or the refusal's message).
+    dict
+        setting -> the transformed shape (or the refusal's message).
+
+    Raises
+    ------
+    AssertionError
+        Naming the part of the contract that does not hold.
+
+    Examples
+    --------
+    >>> made = check_transformation("noise")
+    >>> len(made)  # strengths 1 to 5
+    5
     """
     from .perturbations import PERTURBATIONS, perturb
 

@@ -266,7 +266,28 @@ class Descriptor:
     def check_kind(self, kind: str) -> None:
         """Refuse ``kind`` of shape ("mesh" or "pointcloud") when the operator does not take it, or when
         ``operator_params`` gives a parameter that the operator's function for that kind does not take
-        (``n_neighbors``, the kNN graph's, given for a mesh: it would be ignored)."""
+        (``n_neighbors``, the kNN graph's, given for a mesh: it would be ignored).
+
+        Parameters
+        ----------
+        kind : str
+            ``"mesh"`` or ``"pointcloud"``.
+
+        Raises
+        ------
+        SpecdescError
+            The operator does not take that kind, or a parameter would be ignored on it.
+
+        Examples
+        --------
+        >>> from specdesc import build_descriptor
+        >>> build_descriptor("lesi", operator_params={"n_neighbors": 6}).check_kind("pointcloud")  # used there
+        >>> build_descriptor("lesi", operator_params={"n_neighbors": 6}).check_kind("mesh")
+        Traceback (most recent call last):
+        ...
+        specdesc.errors.SpecdescError: lesi on 'graph': operator 'graph' on a mesh takes t, t_rule, alpha; \
+n_neighbors is a point cloud's parameter and would be ignored; remove it from operator_params
+        """
         op = get_operator(self.operator)
         op.check_kind(kind)
         foreign = self._foreign_params(self.operator, kind)

@@ -78,7 +78,23 @@ SIZE_GAIN = 0.01
 
 def cell_state(cell) -> str:
     """:data:`COMPLETE`, :data:`PARTIAL` (some shapes failed) or :data:`FAILED` (no value: every shape
-    failed, or the cell is missing)."""
+    failed, or the cell is missing).
+
+    Parameters
+    ----------
+    cell : mapping or None
+        One cell: ``mAP``, ``n_queries``, ``n_failed``.
+
+    Returns
+    -------
+    str
+        The state.
+
+    Examples
+    --------
+    >>> cell_state({"mAP": 0.8, "n_queries": 19, "n_failed": 1}), cell_state(None)
+    ('with failures', 'failed')
+    """
     m = None if not cell else cell.get("mAP")
     if not cell or not cell.get("n_queries") or m is None or not np.isfinite(m):
         return FAILED
@@ -178,11 +194,27 @@ def output_size_verdict(cells_by_size, strengths, min_gain: float = SIZE_GAIN) -
     It holds when the mean mAP over ``strengths`` grows by at least ``min_gain`` at every step from one
     size to the next larger; on incomplete cells there is no verdict (``larger_d_better`` None).
 
+    Parameters
+    ----------
+    cells_by_size : mapping
+        ``{n_eigs: {strength: cell}}``.
+    strengths : sequence of int
+        The strengths averaged over.
+    min_gain : float, default :data:`SIZE_GAIN`
+        The mean-mAP gain per step that counts.
+
     Returns
     -------
     dict
         ``by_d``: per size, ``mean_mAP`` and ``mean_state``; ``steps`` (the gains, smallest size first);
         ``larger_d_better`` (bool or None); ``incomplete`` (``"d = n at strength s"``).
+
+    Examples
+    --------
+    >>> ok = lambda m: {"mAP": m, "n_queries": 20, "n_failed": 0}
+    >>> v = output_size_verdict({33: {5: ok(0.50)}, 66: {5: ok(0.58)}, 100: {5: ok(0.585)}}, [5])
+    >>> [round(x, 3) for x in v["steps"]], v["larger_d_better"]  # the last step adds under 0.01
+    ([0.08, 0.005], False)
     """
     strengths = list(strengths)
     by_d, gaps = {}, []
@@ -204,11 +236,27 @@ def benchmark_summary(cells_by_transformation, strengths, top) -> dict:
     transformation the mean of all its cells (``mean_mAP``) and of its cells at ``top`` (``top_mAP``),
     each with its state (:func:`mean_over`: no mean over an incomplete set of cells).
 
+    Parameters
+    ----------
+    cells_by_transformation : mapping
+        ``{transformation: {strength: cell}}`` of one descriptor.
+    strengths : sequence of int
+        The strengths averaged over.
+    top : int
+        The strength of the "at strength" column (SHREC'10's 5).
+
     Returns
     -------
     dict
         ``by_transformation``: ``{t: {"mean": (value, state), "top": (value, state)}}``; ``mean_mAP``,
         ``mean_state``, ``top_mAP``, ``top_state``.
+
+    Examples
+    --------
+    >>> ok = lambda m: {"mAP": m, "n_queries": 20, "n_failed": 0}
+    >>> row = benchmark_summary({"noise": {1: ok(0.9), 5: ok(0.5)}, "holes": {1: ok(0.8), 5: ok(0.6)}}, [1, 5], 5)
+    >>> round(row["mean_mAP"], 3), round(row["top_mAP"], 3), row["by_transformation"]["noise"]["top"]
+    (0.7, 0.55, (0.5, 'complete'))
     """
     strengths = list(strengths)
     by_t = {}

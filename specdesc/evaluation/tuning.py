@@ -299,21 +299,77 @@ def choose_complete(scores: Sequence[Mapping[str, Any]], metric: str = "mAP") ->
 
 
 def beats(s: Mapping[str, Any], base: Mapping[str, Any], metric: str = "mAP") -> bool:
-    """Whether score ``s`` is higher than ``base`` by ``metric``, failing on no more shapes."""
+    """Whether score ``s`` is higher than ``base`` by ``metric``, failing on no more shapes.
+
+    Parameters
+    ----------
+    s, base : mapping
+        Two scores (``metric`` and ``n_failed``).
+    metric : str, default "mAP"
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> beats({"mAP": 0.6, "n_failed": 0}, {"mAP": 0.5}), beats({"mAP": 0.6, "n_failed": 1}, {"mAP": 0.5})
+    (True, False)
+    """
     x, y = s.get(metric), base.get(metric)
     return x is not None and y is not None and s.get("n_failed", 0) <= base.get("n_failed", 0) and x > y
 
 
 def agreeing_axes(settings: Sequence[Setting], i: int, j: int) -> dict[str, Any]:
     """The axes on which settings ``i`` and ``j`` agree and leave the default (``settings[0]``), with their
-    common value."""
+    common value.
+
+    Parameters
+    ----------
+    settings : sequence of Setting
+        A grid, its default first (:func:`grid`).
+    i, j : int
+        Two settings of it.
+
+    Returns
+    -------
+    dict
+        axis -> the value both moved it to.
+
+    Examples
+    --------
+    >>> settings, _ = grid("shapedna", {"n_eigs": [33, 50], "normalize": ["reweight", "none"]})
+    >>> [s.label for s in settings]
+    ['n_eigs=33, normalize=reweight', 'n_eigs=33, normalize=none', 'n_eigs=50, normalize=reweight',
+     'n_eigs=50, normalize=none']
+    >>> agreeing_axes(settings, 2, 3)  # both moved n_eigs to 50; they differ on normalize
+    {'n_eigs': 50}
+    >>> settings[moved_alike(settings, 2, 3)].label
+    'n_eigs=50, normalize=reweight'
+    """
     base, si, sj = dict(settings[0].values), dict(settings[i].values), dict(settings[j].values)
     return {a: v for a, v in si.items() if same_value(v, sj[a]) and not same_value(v, base[a])}
 
 
 def moved_alike(settings: Sequence[Setting], i: int, j: int) -> int | None:
     """The index of the default with only the axes that settings ``i`` and ``j`` both moved to one value
-    moved (None: no such setting in the grid)."""
+    moved (None: no such setting in the grid).
+
+    Parameters
+    ----------
+    settings : sequence of Setting
+        A grid, its default first (:func:`grid`).
+    i, j : int
+        Two settings of it.
+
+    Returns
+    -------
+    int or None
+
+    Examples
+    --------
+    See :func:`agreeing_axes`.
+    """
     want = {**dict(settings[0].values), **agreeing_axes(settings, i, j)}
     for k, s in enumerate(settings):
         if all(same_value(v, want[a]) for a, v in s.values):

@@ -41,6 +41,21 @@ def kd_nested_dissection(M, coords: np.ndarray, leaf: int = LEAF) -> np.ndarray:
     -------
     (n,) int64 array
         ``perm``: the unknown eliminated ``i``-th is ``perm[i]``.
+
+    Raises
+    ------
+    ValueError
+        ``M`` is not (n, n) for n coordinates.
+
+    Examples
+    --------
+    A path of 100 unknowns on a line: a permutation, whose last unknown is a separator in the middle.
+
+    >>> import scipy.sparse as sp
+    >>> M = sp.diags([np.ones(99), 2 * np.ones(100), np.ones(99)], [-1, 0, 1])
+    >>> perm = kd_nested_dissection(M, np.arange(100.0)[:, None], leaf=8)
+    >>> sorted(perm.tolist()) == list(range(100)), 30 <= int(perm[-1]) <= 70
+    (True, True)
     """
     from scipy.spatial import cKDTree
 
