@@ -282,11 +282,11 @@ class Descriptor:
         --------
         >>> from specdesc import build_descriptor
         >>> build_descriptor("lesi", operator_params={"n_neighbors": 6}).check_kind("pointcloud")  # used there
-        >>> build_descriptor("lesi", operator_params={"n_neighbors": 6}).check_kind("mesh")
-        Traceback (most recent call last):
-        ...
-        specdesc.errors.SpecdescError: lesi on 'graph': operator 'graph' on a mesh takes t, t_rule, alpha; \
-n_neighbors is a point cloud's parameter and would be ignored; remove it from operator_params
+        >>> try:
+        ...     build_descriptor("lesi", operator_params={"n_neighbors": 6}).check_kind("mesh")
+        ... except SpecdescError as exc:
+        ...     print(exc.fault.split("; ")[1])
+        n_neighbors is a point cloud's parameter and would be ignored
         """
         op = get_operator(self.operator)
         op.check_kind(kind)
