@@ -303,7 +303,38 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
     A panel whose shape is None shows its ``values`` as text: why that shape is missing. With
     ``share_rows`` the panels of a row share one scale (a scaled or cut shape then looks it). With
     ``centred`` (signed values: eigenfunctions) each panel's colour scale is symmetric about 0, so that a
-    diverging ``cmap``'s middle colour is zero and the two signs read as two colours."""
+    diverging ``cmap``'s middle colour is zero and the two signs read as two colours.
+
+    Parameters
+    ----------
+    panels : dict
+        title -> ``(shape, values)``: a Mesh or PointCloud and an (n,) array per vertex (or None: grey), or
+        ``(None, reason)`` for a shape that could not be made.
+    title : str, optional
+        The figure's title.
+    ncols : int, optional
+        Panels per row (default: up to 4).
+    cmap : str, default "viridis"
+    view : (float, float), default (20, -60)
+        Elevation and azimuth, in degrees.
+    size : float, default 2.6
+        Inches per panel.
+    colorbar : bool, default False
+    share_rows : bool, default False
+    centred : bool, default False
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> m = icosphere(1)
+    >>> fig = surfaces({"z": (m, m.verts[:, 2]), "missing": (None, "no such file")}, centred=True, colorbar=True)
+    >>> len(fig.axes)  # two panels and one colour bar
+    3
+    """
     plt = _plt()
     from matplotlib import colors
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
