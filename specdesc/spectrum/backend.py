@@ -73,6 +73,12 @@ FACTORIZATION_ENV = "SPECDESC_FACTORIZATION"
 METHODS = ("auto", "block", "arpack")
 #: block size of the block Lanczos
 BLOCK = 8
+#: ... times this through a supernodal factor, whose block solves get cheaper per column as the block
+#: widens (BLAS-3 on the supernodes): 655k-vertex sphere, 60 / 46 / 38 ms per column in blocks of 8 / 12
+#: / 16, 164k 13.0 / 11.9 / 9.2 ms; a simplicial factor's cost per column is flat (41k: 2.2 ms from 4 to 24
+#: columns). Whole solves, k = 35, medians of 2-3: 164k 4.92 / 4.62 / 4.72 s, 655k 21.0 / 20.0 / 22.0 s
+#: (blocks of 8 / 12 / 16; wider blocks take more columns to converge: 200 / 192-204 / 240-256)
+SUPERNODAL_BLOCK = 1.5
 #: block Lanczos convergence: residual norm at most BLOCK_TOL times the Ritz value. Eigenvalue
 #: errors go as the squared residual over the relative gap. Against ARPACK at machine precision on 16
 #: TOSCA meshes (two per class), both operators, k = 34, 67 and 101: at most 3.8e-11 relative at 1e-5
@@ -387,6 +393,8 @@ def _shift_invert(prob: Problem, opts: SolverOptions, m: int, block: int, info: 
         dinv = sp.diags(dv)
         solve, info.factorization = factorize((dinv @ (A - sigma * B) @ dinv).tocsc(), opts.factorization,
                                               coords=prob.coords, info=info)
+        if info.factorization == "supernodal":
+            block = int(round(block * SUPERNODAL_BLOCK))
         out = _block(prob, opts, m, block, solve, info)
         if out is not None:
             return out
@@ -452,7 +460,7 @@ def _block(prob: Problem, opts: SolverOptions, m: int, block: int, solve, info: 
     tols[:n_ritz] = tol or BLOCK_TOL_VECTORS
     run = LanczosInfo()
     settings = LanczosSettings(block=block, tol=tols, reorth=BLOCK_REORTH)
-    theta, X = block_lanczos(op, n, m - c, settings, locked=locked, vectors=n_ritz, info=run)
+    theta, X = block_lanczos(op, n, m - c, settings, locked=locked, vectors=n_ritz, info=run, op_owned=True)
     if not run.converged:
         return None
     lam = opts.sigma + 1.0 / theta

@@ -86,13 +86,17 @@ def _subtract(W: np.ndarray, V: np.ndarray, C: np.ndarray) -> None:
         W[...] = out
 
 
-def _fortran_copy(X) -> np.ndarray:
-    """A Fortran-ordered float copy of ``X`` (n, b), made a few thousand rows at a time.
+def _fortran_copy(X, owned: bool = False) -> np.ndarray:
+    """A Fortran-ordered float copy of ``X`` (n, b), made a few thousand rows at a time; ``X`` itself
+    when it is ``owned`` (the caller may overwrite it) and already a Fortran-ordered float array.
 
-    The factor's solves return C-ordered blocks; copying such a block whole into Fortran order took
-    2.7x as long (52k x 8: 1.05 ms against 0.39) as copying it in row chunks, whose transposition stays
-    in cache.
+    A C-ordered block copied whole into Fortran order took 2.7x as long (52k x 8: 1.05 ms against
+    0.39) as copied in row chunks, whose transposition stays in cache. CHOLMOD's solves return fresh
+    Fortran-ordered blocks: copying those again took 1.2 s of a 22 s run at 655k vertices.
     """
+    if owned and isinstance(X, np.ndarray) and X.dtype == np.float64 and X.ndim == 2 and X.flags.f_contiguous \
+            and X.flags.writeable:
+        return X
     X = np.asarray(X, dtype=float)
     out = np.empty(X.shape, order="F")
     for s in range(0, X.shape[0], _COPY_ROWS):
@@ -209,6 +213,7 @@ def block_lanczos(
     vectors: bool | int = True,
     start: np.ndarray | None = None,
     info: LanczosInfo | None = None,
+    op_owned: bool = False,
     **overrides,
 ):
     """The ``m`` largest eigenpairs of a symmetric positive semidefinite operator.
@@ -231,6 +236,9 @@ def block_lanczos(
         subspace, such as a nearby problem's eigenvectors); its width is the block size.
     info : LanczosInfo, optional
         Filled in with what the run did.
+    op_owned : bool, default False
+        ``op`` returns a new array at every call, which the iteration may overwrite (a factor's
+        solve does): a Fortran-ordered float64 result is then used as it is, not copied.
     **overrides
         Fields of :class:`LanczosSettings` over ``settings`` (``block=4``, ``tol=1e-10``).
 
@@ -274,7 +282,7 @@ def block_lanczos(
         w = P.shape[1]
         V[:, c + j : c + j + w] = P
         j += w
-        W = _fortran_copy(op(P))  # a fresh array we may overwrite
+        W = _fortran_copy(op(P), op_owned)  # an array of our own, which is overwritten
         info.columns += w
         info.steps += 1
         Vj = V[:, : c + j]  # a Fortran-ordered view

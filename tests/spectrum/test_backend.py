@@ -9,7 +9,7 @@ from specdesc.errors import SpecdescError
 from specdesc.mesh.shapes import blob, icosphere
 from specdesc.operators import get_operator
 from specdesc.spectrum import backend
-from specdesc.spectrum.backend import SolveInfo, count_below, dense_wins, eigensolve
+from specdesc.spectrum.backend import BLOCK, SUPERNODAL_BLOCK, SolveInfo, count_below, dense_wins, eigensolve
 
 
 def sphere_spectrum(n):
@@ -126,7 +126,9 @@ def test_auto_is_cholmod_through_its_c_interface_and_never_loads_sksparse_minima
     info = SolveInfo()
     w2, _ = eigensolve(A, B, 20, info=info)
     assert info.factorization == "supernodal"
-    np.testing.assert_allclose(w2, w, rtol=1e-11, atol=1e-14)
+    assert info.block == round(BLOCK * SUPERNODAL_BLOCK)  # wider blocks through a supernodal factor
+    # another block size is another Lanczos run: equal to the block tolerance's bound (BLOCK_TOL)
+    np.testing.assert_allclose(w2, w, rtol=1e-10, atol=1e-14)
     assert "sksparse_minimal" not in sys.modules
 
 

@@ -194,3 +194,28 @@ def test_a_start_block_sets_the_block_and_converges_to_the_same_values():
     np.testing.assert_allclose(tw, np.sort(values)[::-1][:12], rtol=1e-12)
     np.testing.assert_allclose(tw, tc, rtol=1e-12)
     assert warm.columns % 12 == 0  # the block is the start's width
+
+
+def test_an_owned_fortran_block_is_used_as_it_is_and_an_unowned_one_is_copied():
+    X = np.asfortranarray(np.arange(12.0).reshape(6, 2))
+    assert _fortran_copy(X, owned=True) is X
+    assert _fortran_copy(X) is not X
+    C = np.arange(12.0).reshape(6, 2)  # C-ordered: copied into Fortran order even when owned
+    out = _fortran_copy(C, owned=True)
+    assert out is not C and out.flags.f_contiguous
+
+
+def test_an_owned_operator_result_is_overwritten_without_changing_the_answer():
+    """op_owned lets the iteration overwrite what op returns: with an op that returns new
+    Fortran-ordered arrays, the pairs are those of the copying run."""
+    rng = np.random.default_rng(4)
+    values = rng.uniform(0.0, 1.0, 2000)
+
+    def op(X):
+        return np.asfortranarray(values[:, None] * X)
+
+    a, Xa = block_lanczos(op, 2000, 12, block=4, tol=1e-10)
+    b, Xb = block_lanczos(op, 2000, 12, block=4, tol=1e-10, op_owned=True)
+    np.testing.assert_allclose(b, a, rtol=1e-13)
+    np.testing.assert_allclose(b, np.sort(values)[::-1][:12], rtol=1e-12)
+    np.testing.assert_allclose(np.abs(Xb.T @ Xa), np.eye(12), atol=1e-8)
