@@ -104,6 +104,20 @@ def _fortran_copy(X, owned: bool = False) -> np.ndarray:
     return out
 
 
+def _restart_in_place(V: np.ndarray, c: int, j: int, Y: np.ndarray) -> None:
+    """``V[:, c : c + keep] = V[:, c : c + j] @ Y`` (``Y`` is (j, keep)), a few thousand rows at a time.
+
+    Each row block of the product reads only the same rows of ``V``, so it can overwrite them: no
+    (n, keep) temporary, which was the run's peak memory at 655k vertices (54 columns, 283 MB of a
+    2.1 GB peak).
+    """
+    Y = np.asfortranarray(Y)
+    keep = Y.shape[1]
+    for s in range(0, V.shape[0], _COPY_ROWS):
+        rows = slice(s, s + _COPY_ROWS)
+        V[rows, c : c + keep] = V[rows, c : c + j] @ Y
+
+
 def _column_norms(W: np.ndarray) -> np.ndarray:
     return np.sqrt(np.einsum("ij,ij->j", W, W))
 
@@ -326,7 +340,7 @@ def block_lanczos(
             # thick restart on the leading Ritz vectors: S (V Y_k) = (V Y_k) Theta_k + P R Y_last,k,
             # so H becomes diagonal and its coupling to P is picked up when S P is projected
             info.restarts += 1
-            V[:, c : c + keep] = blas.dgemm(1.0, Kj, Y[:, :keep])  # Fortran-ordered, as V
+            _restart_in_place(V, c, j, Y[:, :keep])
             H[:] = 0.0
             H[np.arange(keep), np.arange(keep)] = theta[:keep]
             j = keep
