@@ -55,12 +55,16 @@ autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
-# a documented parameter that is not in the signature (PR02) fails the build; the check that every
-# parameter of a function with a Parameters section is documented is specdesc_docs's (see there)
-numpydoc_validation_checks = {"PR02"}
+# numpydoc's validation of every documented name, as errors (-W): a docstring (GL08), every parameter
+# documented (PR01) and none that the signature lacks (PR02), a Returns section (RT01). The Example
+# (EX01) is checked by tests/test_docstrings.py, which tells a property (an attribute: a docstring is
+# enough) from a method; numpydoc here cannot, and would ask every property for an example
+numpydoc_validation_checks = {"GL08", "PR01", "PR02", "RT01"}
 # registries are instances (numpydoc would read the Registry class's constructor as theirs), and numpydoc
 # takes a first parameter named ``cls`` for a classmethod's implicit one (check_descriptor's is real)
-numpydoc_validation_exclude = {r"\.__init__$", r"\._", r"\.[A-Z_]+$", r"\.check_descriptor$"}
+# class attributes holding None or a type (Dataset.kind, perturbations.Strength) have no docstring of their own
+numpydoc_validation_exclude = {r"\.__init__$", r"\._", r"\.[A-Z_]+$", r"\.check_descriptor$", r"\.kind$",
+                               r"\.Strength$"}
 
 sphinx_gallery_conf = {
     "examples_dirs": str(ROOT / "examples"),

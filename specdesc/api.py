@@ -57,12 +57,53 @@ def describe_many(mesh_or_path, descriptors: Iterable[str | Descriptor] | Mappin
 
     Parameters
     ----------
+    mesh_or_path : Mesh, PointCloud or path
+        The shape, or a file read with :func:`specdesc.read_shape`.
     descriptors : list of names/instances, or a mapping label -> name/instance
-        Labels default to the registry names (a repeated name gets ``#2``, ``#3``...).
+        Labels default to the registry names (a repeated name gets ``#2``, ``#3``...). A single
+        name or instance is taken as a list of one.
+    cache : bool, path or SpectrumCache, default True
+        The spectrum cache (True: ``$SPECDESC_CACHE`` or ``~/.cache/specdesc``; False or None: none).
+    check : bool, default False
+        Verify the eigenvalue count by Sylvester's law of inertia.
 
     Returns
     -------
-    OrderedDict label -> (d,) array, in the order given.
+    OrderedDict of str to (d,) float64 array
+        Label -> descriptor vector, in the order given.
+
+    Raises
+    ------
+    SpecdescError
+        A bad descriptor parameter (before the shape is read), a shape that is neither a mesh, a point
+        cloud nor a readable file, an operator that refuses the kind of shape, or a spectrum that cannot
+        be computed (among several descriptors, the message starts with the label of the one that failed).
+
+    See Also
+    --------
+    describe : One descriptor.
+
+    Examples
+    --------
+    >>> import specdesc
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> out = specdesc.describe_many(icosphere(1), ["shapedna", "lesi", "shapedna"], cache=False)
+    >>> [(label, x.shape) for label, x in out.items()]
+    [('shapedna', (33,)), ('lesi', (33,)), ('shapedna#2', (33,))]
+    >>> out = specdesc.describe_many(icosphere(1), {"dna5": specdesc.build_descriptor("shapedna", n_eigs=5)},
+    ...                              cache=False)
+    >>> out["dna5"].shape
+    (5,)
+
+    A descriptor that cannot be served is named:
+
+    >>> try:
+    ...     specdesc.describe_many(icosphere(1), ["lesi", specdesc.build_descriptor("shapedna", n_eigs=500)],
+    ...                            cache=False)
+    ... except specdesc.SpecdescError as e:
+    ...     print(e)
+    icosphere1: shapedna: asked for 500 nonzero eigenvalues (+1 zero modes), but the mesh has only 42 vertices
+    after cleaning
     """
     items = descriptor_labels(descriptors)
     requests = [d.request() for _, d in items]  # every parameter checked before the mesh is read

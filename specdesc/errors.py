@@ -16,7 +16,28 @@ class SpecdescError(Exception):
     message : str
         What went wrong.
     source : str, optional
-        The file or mesh the fault belongs to; it is prefixed to the message.
+        The file or mesh the fault belongs to; it is prefixed to the message (``"<source>: <message>"``).
+
+    Attributes
+    ----------
+    fault : str
+        ``message`` as given, without the source.
+    source : str or None
+        ``source`` as given.
+
+    Examples
+    --------
+    >>> e = SpecdescError("NaN in the vertex coordinates", "cat0.off")
+    >>> print(e)
+    cat0.off: NaN in the vertex coordinates
+    >>> e.fault, e.source
+    ('NaN in the vertex coordinates', 'cat0.off')
+
+    It survives pickling (joblib workers send it back to the parent):
+
+    >>> import pickle
+    >>> str(pickle.loads(pickle.dumps(e)))
+    'cat0.off: NaN in the vertex coordinates'
     """
 
     def __init__(self, message: str, source: str | None = None):

@@ -41,6 +41,47 @@ def describe_shape(dataset, record, items: list[tuple[str, Descriptor]], *, cach
     """Every descriptor of one dataset record: label -> array, or label -> Failure.
 
     With a feature cache and ``keys`` (label -> feature key), each success is stored under its key.
+    The descriptors share their solves (:func:`~specdesc.spectrum.request.serve`). A shape that fails
+    does not raise: each descriptor it could not give gets a :class:`~specdesc.features.Failure` (a
+    failed load: one Failure of descriptor ``"*"`` for every label; a non-finite vector is a failure
+    too), and the failure is logged as a warning.
+
+    Parameters
+    ----------
+    dataset : Dataset
+        Loads the shape (:meth:`~specdesc.datasets.Dataset.load`); its name labels the cached features.
+    record : ShapeRecord
+        The shape.
+    items : list of (str, Descriptor)
+        Label and built descriptor pairs (:func:`~specdesc.descriptors.base.descriptor_labels`).
+    cache : bool, path or SpectrumCache, default True
+        The spectrum cache (see :func:`specdesc.compute_spectrum`).
+    check : bool, default False
+        Verify every eigenvalue count by Sylvester's law of inertia.
+    prefetch : list of SpectrumRequest, optional
+        Further spectrum needs added to the solves of the same operator (see :func:`compute_features`).
+    features : FeatureCache, optional
+        Where the successes are stored (with ``keys``).
+    keys : dict of str to str, optional
+        Label -> feature key; a label without one is not stored.
+
+    Returns
+    -------
+    tuple of (str, dict)
+        The record's name, and label -> (d,) float64 array or Failure, for every label of ``items``.
+
+    Examples
+    --------
+    >>> from specdesc import build_descriptor
+    >>> from specdesc.datasets import ShapeRecord, Synthetic
+    >>> ds = Synthetic(n_classes=1, per_class=2)
+    >>> items = [("dna", build_descriptor("shapedna")), ("dna5", build_descriptor("shapedna", n_eigs=5))]
+    >>> name, out = describe_shape(ds, ds.records()[0], items, cache=False)
+    >>> name, {label: x.shape for label, x in out.items()}
+    ('capsule0', {'dna': (33,), 'dna5': (5,)})
+    >>> name, out = describe_shape(ds, ShapeRecord("ghost", "capsule"), items, cache=False)
+    >>> out["dna"].stage, out["dna"].error
+    ('load', "record 'ghost' has no file and Synthetic cannot generate it")
     """
     out: dict[str, Any] = {}
     try:
@@ -118,7 +159,20 @@ def _sigint_ignored():
 
 def quiet_worker() -> None:
     """A worker process ignores SIGINT: on Ctrl-C the parent stops the run and its workers, and says so
-    in one line, instead of every worker printing a KeyboardInterrupt traceback."""
+    in one line, instead of every worker printing a KeyboardInterrupt traceback.
+
+    The initializer of the joblib (loky) workers of :func:`compute_features`; it sets the calling
+    process's SIGINT handler to "ignore" (from the main thread only, as :func:`signal.signal` requires).
+
+    Examples
+    --------
+    >>> import signal
+    >>> before = signal.getsignal(signal.SIGINT)
+    >>> quiet_worker()
+    >>> signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    True
+    >>> _ = signal.signal(signal.SIGINT, before)  # this process is no worker: Ctrl-C back
+    """
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -154,7 +208,9 @@ def compute_features(
     Parameters
     ----------
     dataset : Dataset
+        The shapes, loaded one at a time (in the workers).
     descriptors : names, instances, or a mapping label -> name/instance
+        Labels default to the registry names (a repeated name gets ``#2``, ``#3``...).
     n_jobs : int, default 1
         Worker processes (joblib/loky); -1 for one per core. Each solve is single-threaded.
     cache : bool or path, default True
@@ -189,7 +245,31 @@ def compute_features(
 
     Returns
     -------
-    dict label -> FeatureSet, in the order given.
+    dict of str to FeatureSet
+        Label -> its feature set (rows in dataset order, failures listed), in the order given.
+
+    Raises
+    ------
+    SpecdescError
+        Before any work: a bad descriptor parameter, an operator that refuses the dataset's kind of shape,
+        two records of one name (:func:`check_unique_names`), an unknown ``backend``, an ``n_jobs`` that is
+        not a non-zero integer, or too little disk space for the caches (:func:`specdesc.caches.check_free_space`).
+        After: a descriptor that returned vectors of different lengths. A shape that fails does not raise
+        (see :func:`require_described`).
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=2, per_class=2)
+    >>> feats = compute_features(ds, ["shapedna"], cache=False)
+    >>> fs = feats["shapedna"]
+    >>> fs.X.shape, fs.names.tolist(), fs.n_failed
+    ((4, 33), ['capsule0', 'capsule1', 'spindle0', 'spindle1'], 0)
+    >>> try:
+    ...     compute_features(ds, ["shapedna"], cache=False, n_jobs=0)
+    ... except SpecdescError as e:
+    ...     print(e)
+    n_jobs must be a number of worker processes (1, 2, ...; -1 for one per core), got 0 (Hydra: compute.n_jobs=2)
     """
     items = descriptor_labels(descriptors)
     pre = [r for _, d in descriptor_labels(list(prefetch)) if isinstance(r := d.request(), SpectrumRequest)] \
@@ -288,7 +368,34 @@ def _cached_features(dataset, records, items, features: FeatureCache | None):
 
 def require_described(feats: dict[str, FeatureSet], dataset) -> None:
     """Raise when a descriptor described none of the dataset's shapes (nothing to evaluate), naming
-    the first reasons; a dataset with no shape at all is not an error here."""
+    the first reasons; a dataset with no shape at all is not an error here.
+
+    Parameters
+    ----------
+    feats : dict of str to FeatureSet
+        What :func:`compute_features` returned.
+    dataset : Dataset
+        The dataset described (its size and name).
+
+    Raises
+    ------
+    SpecdescError
+        A feature set without rows for a non-empty dataset; the message gives up to three of the
+        distinct ``stage: error`` reasons.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> from specdesc.features import Failure
+    >>> ds = Synthetic(n_classes=1, per_class=2)
+    >>> none = FeatureSet("lesi", {}, np.zeros((0, 0)), np.array([]), np.array([]),
+    ...                   [Failure(r.name, "lesi", "spectrum", "solver did not converge") for r in ds])
+    >>> try:
+    ...     require_described({"lesi": none}, ds)
+    ... except SpecdescError as e:
+    ...     print(e)
+    every one of the 2 shapes of synthetic failed for lesi (first reasons: spectrum: solver did not converge)
+    """
     for label, fs in feats.items():
         if len(dataset) and fs.n_shapes == 0:
             reasons = "; ".join(sorted({f"{f.stage}: {f.error}" for f in fs.failures})[:3])
@@ -298,7 +405,31 @@ def require_described(feats: dict[str, FeatureSet], dataset) -> None:
 
 def check_unique_names(dataset, records) -> None:
     """Refuse a dataset whose records share a name: rows, failures and cached results are matched
-    to shapes by name, so two shapes of one name would be mixed up."""
+    to shapes by name, so two shapes of one name would be mixed up.
+
+    Parameters
+    ----------
+    dataset : Dataset
+        The dataset, for the message.
+    records : iterable of ShapeRecord
+        Its records.
+
+    Raises
+    ------
+    SpecdescError
+        The first name given twice (with both files, where they have one).
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=1, per_class=2)
+    >>> check_unique_names(ds, ds.records())  # unique: nothing happens
+    >>> try:
+    ...     check_unique_names(ds, ds.records() + ds.records()[:1])
+    ... except SpecdescError as e:
+    ...     print(e)
+    two shapes of dataset 'synthetic' are both named 'capsule0': every shape needs a name of its own
+    """
     seen: dict[str, Any] = {}
     for r in records:
         if r.name in seen:

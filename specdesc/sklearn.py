@@ -67,7 +67,26 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         Worker processes for the shapes.
     **params
         The descriptor's parameters (``n_eigs``, ``operator``, ``operator_params``, ...): each is a
-        parameter of the transformer too, so ``GridSearchCV`` can search them.
+        parameter of the transformer too, so ``GridSearchCV`` can search them. They are checked when
+        the descriptor is built (:meth:`make_descriptor`, by :meth:`fit` and :meth:`transform`), not here.
+
+    Attributes
+    ----------
+    n_features_out_ : int
+        The descriptor's output length, set by :meth:`fit`.
+
+    See Also
+    --------
+    specdesc.pipeline.compute_features : the descriptor matrices of a whole dataset.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere, torus
+    >>> t = DescriptorTransformer("shapedna", cache=False, n_eigs=10)
+    >>> t.fit_transform([icosphere(1), torus()]).shape
+    (2, 10)
+    >>> t.get_params()["n_eigs"], t.n_eigs
+    (10, 10)
     """
 
     def __init__(self, descriptor: str | Descriptor = "lesi", *, cache=True, check: bool = False, n_jobs: int = 1,
@@ -80,10 +99,46 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
 
     # scikit-learn reads parameters from the signature; the descriptor's come from the registry
     def get_params(self, deep: bool = True) -> dict[str, Any]:
+        """The transformer's parameters: its own four and the descriptor's, as scikit-learn reads them.
+
+        Parameters
+        ----------
+        deep : bool, default True
+            Accepted for scikit-learn; there are no sub-estimators, so it changes nothing.
+
+        Returns
+        -------
+        dict
+            ``descriptor``, ``cache``, ``check``, ``n_jobs`` and every descriptor parameter given.
+
+        Examples
+        --------
+        >>> DescriptorTransformer("shapedna", cache=False, n_eigs=10).get_params()
+        {'descriptor': 'shapedna', 'cache': False, 'check': False, 'n_jobs': 1, 'n_eigs': 10}
+        """
         return {"descriptor": self.descriptor, "cache": self.cache, "check": self.check, "n_jobs": self.n_jobs,
                 **self._params}
 
     def set_params(self, **params: Any) -> "DescriptorTransformer":
+        """Set parameters: the transformer's own (``descriptor``, ``cache``, ``check``, ``n_jobs``) or the
+        descriptor's (any other name, stored unchecked until the descriptor is built).
+
+        Parameters
+        ----------
+        **params
+            Parameter name -> new value.
+
+        Returns
+        -------
+        DescriptorTransformer
+            This transformer.
+
+        Examples
+        --------
+        >>> t = DescriptorTransformer("shapedna", cache=False).set_params(n_eigs=20, n_jobs=2)
+        >>> t.n_eigs, t.n_jobs
+        (20, 2)
+        """
         for k, v in params.items():
             if k in OWN:
                 setattr(self, k, v)
@@ -98,18 +153,90 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         raise AttributeError(name)
 
     def make_descriptor(self) -> Descriptor:
-        """The descriptor these parameters build (checked)."""
+        """The descriptor these parameters build (checked).
+
+        Returns
+        -------
+        Descriptor
+            :func:`~specdesc.descriptors.build_descriptor` of ``descriptor`` and the descriptor
+            parameters, its spectrum request checked too.
+
+        Raises
+        ------
+        SpecdescError
+            An unknown descriptor, parameters it refuses, or parameters given beside an instance.
+
+        Examples
+        --------
+        >>> DescriptorTransformer("shapedna", cache=False, n_eigs=10).make_descriptor()
+        ShapeDNA(n_eigs=10, normalize='reweight', operator='cotangent', operator_params=None)
+        >>> try:
+        ...     DescriptorTransformer("shapedna", n_eigs=0).make_descriptor()
+        ... except SpecdescError as e:
+        ...     print(e)
+        ShapeDNA: n_eigs must be an integer >= 1, got 0
+        """
         d = build_descriptor(self.descriptor, **self._params)
         d.request()
         return d
 
     def fit(self, X=None, y=None) -> "DescriptorTransformer":
-        """Check the parameters; nothing is learnt."""
+        """Check the parameters; nothing is learnt.
+
+        Parameters
+        ----------
+        X : iterable, optional
+            The shapes; not read.
+        y : array_like, optional
+            Their labels; not read.
+
+        Returns
+        -------
+        DescriptorTransformer
+            This transformer, with ``n_features_out_`` set to the descriptor's output length.
+
+        Raises
+        ------
+        SpecdescError
+            The descriptor or its parameters are refused (:meth:`make_descriptor`).
+
+        Examples
+        --------
+        >>> DescriptorTransformer("shapedna", cache=False, n_eigs=10).fit().n_features_out_
+        10
+        """
         self.n_features_out_ = self.make_descriptor().n_features()
         return self
 
     def transform(self, X) -> np.ndarray:
-        """``(len(X), d)`` descriptor matrix of the shapes ``X`` (paths or Mesh objects)."""
+        """``(len(X), d)`` descriptor matrix of the shapes ``X`` (paths or Mesh objects).
+
+        The shapes go through :func:`~specdesc.pipeline.compute_features` (``cache``, ``check`` and
+        ``n_jobs`` as set; the feature cache follows ``cache``).
+
+        Parameters
+        ----------
+        X : iterable
+            Shape files (paths) or Mesh / PointCloud objects.
+
+        Returns
+        -------
+        (len(X), d) ndarray of float64
+            One row per shape, in the order given; ``(0, d)`` for no shapes.
+
+        Raises
+        ------
+        SpecdescError
+            The descriptor or its parameters are refused, or a shape cannot be described (the first
+            such one is named, with its stage and error).
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere, torus
+        >>> t = DescriptorTransformer("shapedna", cache=False, n_eigs=10)
+        >>> t.transform([icosphere(1), torus()]).shape, t.transform([]).shape
+        ((2, 10), (0, 10))
+        """
         d = self.make_descriptor()
         shapes = list(X)
         if not shapes:
@@ -122,6 +249,28 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         return fs.X
 
     def get_feature_names_out(self, input_features=None) -> np.ndarray:
+        """The names of the output columns: the descriptor's registry name and the column index.
+
+        Parameters
+        ----------
+        input_features : array_like of str, optional
+            Accepted for scikit-learn; not read (the input is shapes, not columns).
+
+        Returns
+        -------
+        (d,) ndarray of object
+            ``"{name}0"``, ``"{name}1"``, ... (``shapedna0``, ...).
+
+        Raises
+        ------
+        SpecdescError
+            The descriptor or its parameters are refused.
+
+        Examples
+        --------
+        >>> DescriptorTransformer("shapedna", cache=False, n_eigs=3).get_feature_names_out().tolist()
+        ['shapedna0', 'shapedna1', 'shapedna2']
+        """
         d = self.make_descriptor()
         return np.array([f"{d.name}{i}" for i in range(d.n_features())], dtype=object)
 

@@ -37,7 +37,29 @@ from .spectrum.request import serve
 
 
 def random_rotation(seed: int) -> np.ndarray:
-    """A random proper rotation (3, 3), reproducible by seed."""
+    """A random proper rotation (3, 3), reproducible by seed.
+
+    The QR decomposition of a Gaussian matrix, signs fixed so that the draw is uniform over rotations,
+    and one axis flipped when needed so that the determinant is +1 (no reflection).
+
+    Parameters
+    ----------
+    seed : int
+        The seed of :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    (3, 3) float64 array
+        An orthogonal matrix of determinant 1.
+
+    Examples
+    --------
+    >>> R = random_rotation(0)
+    >>> R.shape, bool(np.allclose(R @ R.T, np.eye(3))), round(float(np.linalg.det(R)), 6)
+    ((3, 3), True, 1.0)
+    >>> bool(np.array_equal(R, random_rotation(0)))
+    True
+    """
     q, r = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
     q = q * np.sign(np.diag(r))
     if np.linalg.det(q) < 0:
@@ -46,7 +68,33 @@ def random_rotation(seed: int) -> np.ndarray:
 
 
 def moved(mesh: Mesh | PointCloud, seed: int = 1) -> Mesh | PointCloud:
-    """``mesh`` (or a point cloud, its normals turned too) under a random rotation and translation."""
+    """``mesh`` (or a point cloud, its normals turned too) under a random rotation and translation.
+
+    The rotation is :func:`random_rotation` of ``seed``, about the origin; the translation is always
+    ``(3, -2, 0.5)``. Faces and names are kept.
+
+    Parameters
+    ----------
+    mesh : Mesh or PointCloud
+        The shape.
+    seed : int, default 1
+        The rotation's seed.
+
+    Returns
+    -------
+    Mesh or PointCloud
+        The moved shape, of the same kind.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> ball = icosphere(1)
+    >>> m = moved(ball)
+    >>> m
+    Mesh(n_verts=42, n_faces=80 triangles, name='icosphere1')
+    >>> (m.verts.mean(axis=0) - ball.verts.mean(axis=0)).round(6).tolist()  # the centre moves; the shape does not
+    [3.0, -2.0, 0.5]
+    """
     R = random_rotation(seed)
     if isinstance(mesh, PointCloud):
         nr = None if mesh.normals is None else mesh.normals @ R.T
@@ -56,7 +104,34 @@ def moved(mesh: Mesh | PointCloud, seed: int = 1) -> Mesh | PointCloud:
 
 def renumbered(mesh: Mesh | PointCloud, seed: int = 2) -> Mesh | PointCloud:
     """``mesh`` with its vertices and faces in a random order and each face's corners rotated (a point
-    cloud: its points in a random order)."""
+    cloud: its points in a random order).
+
+    The surface is the same (the corner rotation keeps each face's orientation); only the numbering
+    changes, so that a descriptor's invariance to it can be checked.
+
+    Parameters
+    ----------
+    mesh : Mesh or PointCloud
+        The shape.
+    seed : int, default 2
+        The seed of the permutations.
+
+    Returns
+    -------
+    Mesh or PointCloud
+        The renumbered shape, of the same kind and size.
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> ball = icosphere(1)
+    >>> shuffled = renumbered(ball)
+    >>> shuffled.n_verts, bool(np.array_equal(shuffled.verts, ball.verts))
+    (42, False)
+    >>> bool(np.allclose(describe(shuffled, "shapedna", cache=False), describe(ball, "shapedna", cache=False)))
+    True
+    """
     rng = np.random.default_rng(seed)
     perm = rng.permutation(mesh.n_verts)
     if isinstance(mesh, PointCloud):
@@ -81,9 +156,11 @@ def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh:
                      params: dict | None = None, pointcloud: PointCloud | bool | None = True) -> dict[str, np.ndarray]:
     """Check that the Descriptor subclass ``cls`` keeps the contract; raise AssertionError if not.
 
+    ``cls``, the first argument, is the class itself (not an instance), built here from its defaults
+    and ``params``.
+
     Parameters
     ----------
-    cls : Descriptor subclass
     operators : iterable of str, optional
         Operators to check on; default every registered one the class accepts with ``params``
         (:meth:`Descriptor.operators`). Refusing an operator must happen in :meth:`request`.
@@ -97,8 +174,29 @@ def check_descriptor(cls: type, *, operators: Iterable[str] | None = None, mesh:
 
     Returns
     -------
-    dict operator -> the descriptor vector of ``mesh``, and ``"operator@pointcloud"`` -> that of the
-    point cloud.
+    dict of str to (d,) float64 array
+        Operator -> the descriptor vector of ``mesh``, and ``"operator@pointcloud"`` -> that of the
+        point cloud.
+
+    Raises
+    ------
+    AssertionError
+        ``cls`` is not a Descriptor subclass, accepts no operator, or breaks a promise (the message
+        names it).
+
+    Examples
+    --------
+    >>> from specdesc import DESCRIPTORS
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> out = check_descriptor(DESCRIPTORS.get("shapedna"), operators=["cotangent"], mesh=icosphere(2),
+    ...                        pointcloud=False)
+    >>> {op: x.shape for op, x in out.items()}
+    {'cotangent': (33,)}
+    >>> try:
+    ...     check_descriptor(int)
+    ... except AssertionError as e:
+    ...     print(e)
+    <class 'int'> is not a specdesc.Descriptor subclass
     """
     if not (isinstance(cls, type) and issubclass(cls, Descriptor)):
         raise AssertionError(f"{cls!r} is not a specdesc.Descriptor subclass")
@@ -294,7 +392,10 @@ def check_operator(name: str, *, mesh: Mesh | None = None, params: dict | None =
 
     Examples
     --------
-    >>> sorted(check_operator("graph"))  # the graph Laplacian takes meshes and point clouds
+    >>> from specdesc.mesh.shapes import blob
+    >>> from specdesc.mesh.sampling import sample_points
+    >>> small = blob(2, seed=1)
+    >>> sorted(check_operator("graph", mesh=small, pointcloud=sample_points(small, 300, seed=0)))
     ['mesh', 'pointcloud']
     """
     from scipy.sparse import issparse

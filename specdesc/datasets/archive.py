@@ -24,7 +24,25 @@ ARCHIVE_SUFFIXES = (".tar.xz", ".tar.gz", ".tgz", ".tar")
 
 
 def data_root(root: str | os.PathLike | None = None) -> Path | None:
-    """The data directory: ``root`` if given, else ``$SPECDESC_DATA``, else None."""
+    """The data directory: ``root`` if given, else ``$SPECDESC_DATA``, else None.
+
+    Parameters
+    ----------
+    root : str or path, optional
+        The data directory; ``~`` is expanded. Not checked for existence.
+
+    Returns
+    -------
+    Path or None
+        None when neither ``root`` nor a non-empty ``$SPECDESC_DATA`` is given.
+
+    Examples
+    --------
+    >>> data_root("/srv/benchmarks")
+    PosixPath('/srv/benchmarks')
+    >>> data_root("~/data") == Path.home() / "data"
+    True
+    """
     r = root if root is not None else os.environ.get("SPECDESC_DATA")
     return Path(r).expanduser() if r else None
 
@@ -36,10 +54,42 @@ def data_cache_dir() -> Path:
 def benchmark_dir(name: str, root: str | os.PathLike | None = None) -> Path:
     """The unpacked folder of benchmark ``name`` (e.g. "tosca_hires"), unpacking it if needed.
 
+    A folder ``<data>/<name>`` is used as it is. Otherwise the first of ``<name>.tar.xz``, ``.tar.gz``,
+    ``.tgz``, ``.tar`` in the data directory is unpacked into ``$SPECDESC_CACHE/data/<name>`` (once: a
+    later call finds it there; when the archive holds a top-level folder ``<name>``, that folder is the
+    result). The unpacked folder is held (:func:`specdesc.caches.hold`) until the process ends.
+
+    Parameters
+    ----------
+    name : str
+        The benchmark's folder and archive name, without suffix.
+    root : str or path, optional
+        The data directory (see :func:`data_root`); default ``$SPECDESC_DATA``.
+
+    Returns
+    -------
+    Path
+        The folder in the data directory, or the unpacked one in the cache.
+
     Raises
     ------
     SpecdescError
-        No data directory is configured, or it holds neither the folder nor an archive of it.
+        No data directory is configured, or it holds neither the folder nor an archive of it, or
+        the archive cannot be unpacked (a read-only or full cache, a damaged archive).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> (Path(tmp.name) / "toy_set").mkdir()
+    >>> benchmark_dir("toy_set", tmp.name) == Path(tmp.name) / "toy_set"  # a folder: nothing to unpack
+    True
+    >>> try:
+    ...     benchmark_dir("tosca_hires", tmp.name)
+    ... except SpecdescError as e:
+    ...     print(e)
+    benchmark 'tosca_hires': neither tosca_hires/ nor tosca_hires.tar.xz in /...
+    >>> tmp.cleanup()
     """
     base = data_root(root)
     if base is None:

@@ -22,13 +22,73 @@ DATASETS = Registry("dataset", entry_point_group="specdesc.datasets")
 
 
 def register_dataset(name: str):
-    """Class decorator: register a :class:`Dataset` subclass under ``name``."""
+    """Class decorator: register a :class:`Dataset` subclass under ``name``.
+
+    The class gets ``name`` as its class attribute ``name``, and :func:`build_dataset` (and Hydra's
+    ``dataset=<name>``) builds it from its constructor's keyword parameters::
+
+        @register_dataset("my_scans")
+        class MyScans(Dataset):
+            def __init__(self, root=None, classes=None):
+                super().__init__()
+                self._records = [...]  # ShapeRecord(name, label, path) per shape
+                self.keep_classes(classes)
+
+    Parameters
+    ----------
+    name : str
+        The registry name: a non-empty lowercase string not yet taken by another object.
+
+    Returns
+    -------
+    callable
+        The decorator; it returns the class unchanged (but for ``name``).
+
+    Raises
+    ------
+    SpecdescError
+        When the class is decorated: ``name`` is not lowercase, or another object is registered under it.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> register_dataset("synthetic")(Synthetic) is Synthetic  # the same class again: nothing changes
+    True
+    >>> try:
+    ...     register_dataset("synthetic")(type("Other", (Dataset,), {}))
+    ... except SpecdescError as e:
+    ...     print(str(e)[:49])
+    a dataset named 'synthetic' is already registered
+    """
     return DATASETS.register(name)
 
 
 @dataclass(frozen=True)
 class ShapeRecord:
-    """One shape of a dataset: its name, class label and file (None for generated shapes)."""
+    """One shape of a dataset: its name, class label and file (None for generated shapes).
+
+    Records are small and picklable: a dataset holds them, and loads a record's shape only when asked
+    (:meth:`Dataset.load`).
+
+    Parameters
+    ----------
+    name : str
+        Unique within its dataset: rows, failures and cached results are matched to shapes by name.
+    label : str
+        The class.
+    path : str, optional
+        The shape's file; None for a generated shape.
+    spec : tuple, default ()
+        How a generated shape is made (its generator's ``(argument, value)`` pairs); empty for a file.
+
+    Examples
+    --------
+    >>> r = ShapeRecord("cat0.off", "cat", "/data/tosca_hires/cat0.off")
+    >>> r.label, r.spec
+    ('cat', ())
+    >>> r == ShapeRecord("cat0.off", "cat", "/data/tosca_hires/cat0.off")
+    True
+    """
 
     name: str
     label: str
@@ -37,7 +97,36 @@ class ShapeRecord:
 
 
 class Dataset:
-    """Base class: subclasses build ``self._records`` and may override :meth:`load`."""
+    """Base class: subclasses build ``self._records`` and may override :meth:`load`.
+
+    A dataset is a list of :class:`ShapeRecord` (``len``, iteration, :meth:`records`) whose shapes are
+    read one at a time (:meth:`load`); it never holds every shape in memory. A subclass that overrides
+    :meth:`load` should override :meth:`content_key` too, or its shapes' features are not cached.
+
+    Attributes
+    ----------
+    name : str
+        The registry name (set by :func:`register_dataset`; "" for an unregistered class).
+    kind : {"mesh", "pointcloud"} or None
+        What every shape is, when known before reading them.
+
+    See Also
+    --------
+    build_dataset : A registered dataset by name.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=2, per_class=3)
+    >>> ds
+    Synthetic(6 shapes, 2 classes)
+    >>> len(ds), ds.classes
+    (6, ['capsule', 'spindle'])
+    >>> [r.name for r in ds][:4]
+    ['capsule0', 'capsule1', 'capsule2', 'spindle0']
+    >>> ds.load(ds.records()[0])
+    Mesh(n_verts=1202, n_faces=2400 triangles, name='synthetic:capsule0')
+    """
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
@@ -51,6 +140,20 @@ class Dataset:
         self._records: list[ShapeRecord] = []
 
     def records(self) -> list[ShapeRecord]:
+        """The dataset's records, in dataset order.
+
+        Returns
+        -------
+        list of ShapeRecord
+            A new list (changing it does not change the dataset).
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> recs = Synthetic(n_classes=2, per_class=3).records()
+        >>> len(recs), recs[0].name, recs[0].label, recs[0].path
+        (6, 'capsule0', 'capsule', None)
+        """
         return list(self._records)
 
     def __len__(self) -> int:
@@ -61,6 +164,7 @@ class Dataset:
 
     @property
     def labels(self) -> np.ndarray:
+        """(n_shapes,) str array: the class label of every record, in dataset order."""
         return np.array([r.label for r in self._records])
 
     @property
@@ -73,6 +177,30 @@ class Dataset:
 
         Every registered dataset takes this as its ``classes`` parameter (Hydra:
         ``dataset.params.classes=[ant,hand]``). An unknown name is an error listing the classes.
+        The dataset is changed in place.
+
+        Parameters
+        ----------
+        classes : str, list of str or None
+            A class name, or several; None keeps every shape.
+
+        Raises
+        ------
+        SpecdescError
+            A class the dataset does not have, or an empty list; the message lists its classes.
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> ds = Synthetic(n_classes=2, per_class=3)
+        >>> ds.keep_classes("spindle")
+        >>> [r.name for r in ds]
+        ['spindle0', 'spindle1', 'spindle2']
+        >>> try:
+        ...     ds.keep_classes(["cone"])
+        ... except SpecdescError as e:
+        ...     print(e)
+        dataset 'synthetic' has no class 'cone'; its classes: spindle
         """
         if classes is None:
             return
@@ -87,7 +215,42 @@ class Dataset:
 
     def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         """The shape of one record, read from its file (:func:`specdesc.read_shape`: a mesh, or a point
-        cloud when the file has no faces)."""
+        cloud when the file has no faces).
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        Mesh or PointCloud
+            Named by the file's path.
+
+        Raises
+        ------
+        SpecdescError
+            The record has no file (and this class generates no shapes), or the file cannot be read.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> from specdesc import write_mesh
+        >>> from specdesc.datasets import FolderDataset
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> (pathlib.Path(tmp.name) / "ball").mkdir()
+        >>> _ = write_mesh(icosphere(1), pathlib.Path(tmp.name) / "ball" / "a.off")
+        >>> ds = FolderDataset(tmp.name)
+        >>> ds.load(ds.records()[0])
+        Mesh(n_verts=42, n_faces=80 triangles, name='.../ball/a.off')
+        >>> tmp.cleanup()
+        >>> try:
+        ...     Dataset().load(ShapeRecord("blob0", "blob"))
+        ... except SpecdescError as e:
+        ...     print(e)
+        record 'blob0' has no file and Dataset cannot generate it
+        """
         if record.path is None:
             raise SpecdescError(f"record {record.name!r} has no file and {type(self).__name__} cannot generate it")
         return read_shape(record.path)
@@ -95,13 +258,79 @@ class Dataset:
     def content_key(self, record: ShapeRecord) -> str | None:
         """A key for the shape :meth:`load` gives for ``record``, known without reading it (the feature
         cache's key): the SHA-256 of its file's bytes. None, meaning "not known, do not cache", for a record
-        without a file and for a subclass that overrides :meth:`load` without overriding this too."""
+        without a file and for a subclass that overrides :meth:`load` without overriding this too.
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        str or None
+            A 64-character hex key, the same for the same file contents wherever the file lies.
+
+        Raises
+        ------
+        OSError
+            The record's file cannot be read.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> from specdesc import write_mesh
+        >>> from specdesc.datasets import FolderDataset
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> root = pathlib.Path(tmp.name)
+        >>> for f in ("ball/a.off", "ball/b.off"):
+        ...     (root / f).parent.mkdir(exist_ok=True)
+        ...     _ = write_mesh(icosphere(1), root / f)
+        >>> ds = FolderDataset(root)
+        >>> a, b = (ds.content_key(r) for r in ds.records())
+        >>> len(a), a == b  # two copies of one mesh: one key
+        (64, True)
+        >>> tmp.cleanup()
+        >>> print(Dataset().content_key(ShapeRecord("blob0", "blob")))
+        None
+        """
         if record.path is None or type(self).load is not Dataset.load:
             return None
         return store_key(1, file=file_digest(record.path))
 
     def subset(self, n_per_class: int | None = None, classes: list[str] | None = None) -> "Dataset":
-        """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default)."""
+        """A view with at most ``n_per_class`` shapes of each of ``classes`` (all by default).
+
+        The first shapes of each class are kept, in dataset order; the view loads its shapes (and keys
+        them) as this dataset does, and this dataset is not changed.
+
+        Parameters
+        ----------
+        n_per_class : int, optional
+            At most this many shapes of each class; None keeps them all.
+        classes : str or list of str, optional
+            Keep only these classes (see :meth:`keep_classes`); None keeps every class.
+
+        Returns
+        -------
+        Dataset
+            The view, of the same ``name``.
+
+        Raises
+        ------
+        SpecdescError
+            A class the dataset does not have.
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> ds = Synthetic(n_classes=3, per_class=3)
+        >>> small = ds.subset(n_per_class=2, classes=["dumbbell", "capsule"])
+        >>> [r.name for r in small]
+        ['capsule0', 'capsule1', 'dumbbell0', 'dumbbell1']
+        >>> len(ds), small.name
+        (9, 'synthetic')
+        """
         out = _Subset(self)
         out._records = list(self._records)
         out.keep_classes(classes)
@@ -115,6 +344,20 @@ class Dataset:
         return out
 
     def summary(self) -> dict[str, Any]:
+        """The dataset's name, size and shapes per class, for logs and reports.
+
+        Returns
+        -------
+        dict
+            ``{"name": str, "n_shapes": int, "classes": {class: count}}``, classes in order of first
+            appearance.
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> Synthetic(n_classes=2, per_class=3).summary()
+        {'name': 'synthetic', 'n_shapes': 6, 'classes': {'capsule': 3, 'spindle': 3}}
+        """
         return {"name": self.name, "n_shapes": len(self), "classes": {c: int(np.sum(self.labels == c)) for c in self.classes}}
 
     def __repr__(self) -> str:
@@ -135,5 +378,34 @@ class _Subset(Dataset):
 
 
 def build_dataset(name: str, **params) -> Dataset:
-    """The dataset registered as ``name``, built from keyword parameters (checked by the registry)."""
+    """The dataset registered as ``name``, built from keyword parameters (checked by the registry).
+
+    Parameters
+    ----------
+    name : str
+        A registered dataset (``DATASETS.names()``): ``synthetic``, ``folder``, ``tosca``, ...
+    **params
+        Its constructor's keyword parameters.
+
+    Returns
+    -------
+    Dataset
+        An instance of the registered class.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown name (the message lists the known ones), a parameter the dataset does not have or of
+        the wrong type, or whatever the dataset itself refuses (a missing data folder, say).
+
+    Examples
+    --------
+    >>> build_dataset("synthetic", n_classes=2, per_class=3)
+    Synthetic(6 shapes, 2 classes)
+    >>> try:
+    ...     build_dataset("synthetic", n_class=2)
+    ... except SpecdescError as e:
+    ...     print(str(e).split(";")[0])
+    dataset 'synthetic' has no parameter n_class
+    """
     return DATASETS.build(name, **params)

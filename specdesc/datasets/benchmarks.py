@@ -32,8 +32,42 @@ class TOSCA(FolderDataset):
     root : path, optional
         The unpacked folder, or a folder holding ``tosca_hires.tar.xz``; default ``$SPECDESC_DATA``.
     include_gorilla : bool, default False
-    classes : list of str, optional
+        Keep the ``gorilla`` class, where the copy has it.
+    classes : str or list of str, optional
         Keep only these classes.
+
+    Raises
+    ------
+    SpecdescError
+        No data directory, or neither the folder nor its archive in it (see
+        :func:`~specdesc.datasets.benchmark_dir`); a malformed ``labels.csv``; an unknown class.
+
+    References
+    ----------
+    .. [1] A. M. Bronstein, M. M. Bronstein, R. Kimmel, "Numerical Geometry of Non-Rigid Shapes",
+       Springer, 2008.
+
+    Examples
+    --------
+    A stand-in for the unpacked benchmark (its meshes and ``labels.csv``); ``TOSCA()`` reads the real
+    one from ``$SPECDESC_DATA``:
+
+    >>> import tempfile
+    >>> from specdesc import write_mesh
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> root, rows = Path(tmp.name), ["file,class"]
+    >>> for f, c in [("cat0.off", "cat"), ("cat1.off", "cat"), ("wolf0.off", "wolf"), ("gorilla1.off", "gorilla")]:
+    ...     _ = write_mesh(icosphere(0), root / f)
+    ...     rows.append(f"{f},{c}")
+    >>> _ = (root / "labels.csv").write_text("\\n".join(rows) + "\\n")
+    >>> TOSCA(root)
+    TOSCA(3 shapes, 2 classes)
+    >>> TOSCA(root, include_gorilla=True).classes
+    ['cat', 'wolf', 'gorilla']
+    >>> [r.name for r in TOSCA(root, classes="wolf")]
+    ['wolf0.off']
+    >>> tmp.cleanup()
     """
 
     description = "TOSCA high-resolution, 76 meshes in 8 classes (gorillas excluded as in the paper)"
@@ -59,8 +93,38 @@ class SHREC07(FolderDataset):
     root : path, optional
         The unpacked folder, or a folder holding ``shrec07_watertight.tar.xz``; default
         ``$SPECDESC_DATA``.
-    classes : list of str, optional
+    classes : str or list of str, optional
         Keep only these classes.
+
+    Raises
+    ------
+    SpecdescError
+        No data directory, or neither the folder nor its archive in it (see
+        :func:`~specdesc.datasets.benchmark_dir`); a malformed ``labels.csv``; an unknown class.
+
+    References
+    ----------
+    .. [1] D. Giorgi, S. Biasotti, L. Paraboschi, "SHape REtrieval Contest 2007: Watertight Models
+       Track", SHREC 2007.
+
+    Examples
+    --------
+    A stand-in for the unpacked benchmark (meshes and ``labels.csv``); ``SHREC07()`` reads the real one
+    from ``$SPECDESC_DATA``:
+
+    >>> import tempfile
+    >>> from specdesc import write_mesh
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> root = Path(tmp.name)
+    >>> for f in ("1.off", "2.off", "21.off"):
+    ...     _ = write_mesh(icosphere(0), root / f)
+    >>> _ = (root / "labels.csv").write_text("file,class\\n1.off,human\\n2.off,human\\n21.off,cup\\n")
+    >>> SHREC07(root)
+    SHREC07(3 shapes, 2 classes)
+    >>> SHREC07(root, classes=["cup"]).records()[0].name
+    '21.off'
+    >>> tmp.cleanup()
     """
 
     description = ("SHREC'07 watertight, 400 meshes in 20 classes (half of them rigid objects: cups, chairs, "
@@ -97,8 +161,44 @@ class SHREC07McGill(SHREC07):
     ----------
     root : path, optional
         As for ``shrec07``.
-    classes : list of str, optional
+    classes : str or list of str, optional
         A further restriction, among the seven.
+
+    Raises
+    ------
+    SpecdescError
+        As for :class:`SHREC07`; also a copy that lacks one of the seven classes, or a class of
+        ``classes`` that is not among them.
+
+    References
+    ----------
+    .. [1] D. Giorgi, S. Biasotti, L. Paraboschi, "SHape REtrieval Contest 2007: Watertight Models
+       Track", SHREC 2007.
+    .. [2] K. Siddiqi, J. Zhang, D. Macrini, A. Shokoufandeh, S. Bouix, S. Dickinson, "Retrieving
+       articulated 3-D models using medial surfaces", Machine Vision and Applications 19(4), 2008.
+
+    Examples
+    --------
+    A stand-in for SHREC'07 with one mesh of each of the seven classes and a chair:
+
+    >>> import tempfile
+    >>> from specdesc import write_mesh
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> root, rows = Path(tmp.name), ["file,class"]
+    >>> for i, c in enumerate(list(MCGILL_CLASSES) + ["chair"]):
+    ...     _ = write_mesh(icosphere(0), root / f"{i + 1}.off")
+    ...     rows.append(f"{i + 1}.off,{c}")
+    >>> _ = (root / "labels.csv").write_text("\\n".join(rows) + "\\n")
+    >>> ds = SHREC07McGill(root)
+    >>> ds
+    SHREC07McGill(7 shapes, 7 classes)
+    >>> ", ".join(f"{c} ({MCGILL_CLASSES[c]})" for c in ds.classes)
+    'ant (ants), glasses (spectacles), hand (hands), human (humans), octopus (octopuses), plier (pliers),
+    teddy (teddy bears)'
+    >>> SHREC07McGill(root, classes="hand")
+    SHREC07McGill(1 shapes, 1 classes)
+    >>> tmp.cleanup()
     """
 
     description = ("SHREC'07's 7 McGill articulated classes, 140 meshes (ant, glasses = McGill's spectacles, hand, "
@@ -129,8 +229,43 @@ class McGill(FolderDataset):
     ----------
     root : path
         The folder holding the class folders. Required: the data are not on this machine.
-    classes : list of str, optional
+    classes : str or list of str, optional
         Keep only these classes.
+
+    Raises
+    ------
+    SpecdescError
+        No ``root``, a ``root`` that is not a folder or holds no ``<class>/<class>Ply/*.ply`` file (the
+        message says where to get the data and how to lay it out), a ``.ply`` file directly in ``root``,
+        or an unknown class.
+
+    References
+    ----------
+    .. [1] K. Siddiqi, J. Zhang, D. Macrini, A. Shokoufandeh, S. Bouix, S. Dickinson, "Retrieving
+       articulated 3-D models using medial surfaces", Machine Vision and Applications 19(4), 2008.
+
+    Examples
+    --------
+    A stand-in for the published layout, with an image folder and an ``.off`` copy that are not read:
+
+    >>> import tempfile
+    >>> from specdesc import write_mesh
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> root = Path(tmp.name)
+    >>> for f in ("ants/antsPly/b1.ply", "ants/antsPly/b2.ply", "hands/handsPly/h1.ply", "hands/h1.off",
+    ...           "ants/antsIm/b1.ply"):
+    ...     (root / f).parent.mkdir(parents=True, exist_ok=True)
+    ...     _ = write_mesh(icosphere(0), root / f)
+    >>> ds = McGill(root)
+    >>> [(r.name, r.label) for r in ds]
+    [('ants/antsPly/b1.ply', 'ants'), ('ants/antsPly/b2.ply', 'ants'), ('hands/handsPly/h1.ply', 'hands')]
+    >>> tmp.cleanup()
+    >>> try:
+    ...     McGill()
+    ... except SpecdescError as e:
+    ...     print(e)
+    dataset 'mcgill' needs a root: the McGill 3D Shape Benchmark ... (or pass root= in Python)
     """
 
     description = "McGill articulated shapes, 255 meshes in 10 classes (needs dataset.params.root)"

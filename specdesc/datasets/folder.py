@@ -70,11 +70,49 @@ class FolderDataset(Dataset):
     Parameters
     ----------
     root : path
+        The folder (``~`` is expanded). Required; None is refused.
     labels : str, default "labels.csv"
+        The labels file's name, relative to ``root``. Its rows ``file,class`` are read in order; shape
+        files it does not list are not read (a warning names them).
     extensions : tuple of str, default (".off", ".ply", ".obj", ".stl", ".xyz", ".pts")
-        Files read as shapes in the subfolder layout (the others are counted in the log).
-    classes : list of str, optional
+        Files read as shapes in the subfolder layout (the others are counted in the log); in the
+        ``labels.csv`` layout, the files whose absence from it is warned about. Case-insensitive.
+    classes : str or list of str, optional
         Keep only these classes (see :meth:`Dataset.keep_classes`).
+
+    Raises
+    ------
+    SpecdescError
+        No ``root``, or not a folder; a malformed labels file (no ``file,class`` header, a short row, a
+        file outside ``root`` or listed twice); without a labels file, a shape file directly in
+        ``root``; no shapes at all; an unknown class.
+
+    Examples
+    --------
+    One subfolder per class:
+
+    >>> import tempfile
+    >>> from specdesc import write_mesh
+    >>> from specdesc.mesh.shapes import icosphere, torus
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> root = Path(tmp.name)
+    >>> for f, mesh in [("ball/a.off", icosphere(1)), ("ball/b.off", icosphere(2)), ("ring/a.off", torus(12, 6))]:
+    ...     (root / f).parent.mkdir(exist_ok=True)
+    ...     _ = write_mesh(mesh, root / f)
+    >>> ds = FolderDataset(root)
+    >>> ds
+    FolderDataset(3 shapes, 2 classes)
+    >>> [(r.name, r.label) for r in ds]
+    [('ball/a.off', 'ball'), ('ball/b.off', 'ball'), ('ring/a.off', 'ring')]
+    >>> ds.load(ds.records()[2]).n_verts
+    72
+
+    A ``labels.csv`` takes precedence (here it leaves ``ball/b.off`` out, with a warning):
+
+    >>> _ = (root / "labels.csv").write_text("file,class\\nball/a.off,sphere\\nring/a.off,torus\\n")
+    >>> [(r.name, r.label) for r in FolderDataset(root)]
+    [('ball/a.off', 'sphere'), ('ring/a.off', 'torus')]
+    >>> tmp.cleanup()
     """
 
     description = "any directory of meshes or point clouds with labels.csv (file,class) or one subfolder per class"
@@ -116,5 +154,36 @@ class FolderDataset(Dataset):
         self.keep_classes(classes)
 
     def class_of(self, path: Path) -> str:
-        """The class of a mesh file in the subfolder layout: its top-level folder under root."""
+        """The class of a mesh file in the subfolder layout: its top-level folder under root.
+
+        Subclasses with another layout override it.
+
+        Parameters
+        ----------
+        path : Path
+            A file under ``root``.
+
+        Returns
+        -------
+        str
+            The name of the first folder of ``path`` relative to ``root``.
+
+        Raises
+        ------
+        ValueError
+            ``path`` is not under ``root``.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> from specdesc import write_mesh
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> (Path(tmp.name) / "ball").mkdir()
+        >>> _ = write_mesh(icosphere(1), Path(tmp.name) / "ball" / "a.off")
+        >>> ds = FolderDataset(tmp.name)
+        >>> ds.class_of(ds.root / "ant" / "set2" / "7.off")
+        'ant'
+        >>> tmp.cleanup()
+        """
         return path.relative_to(self.root).parts[0]

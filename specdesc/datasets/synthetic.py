@@ -158,7 +158,10 @@ class Synthetic(Dataset):
     per_class : int, default 10
         (10, so that the default 10-fold cross-validation of ``task=classification`` runs)
     seed : int, default 0
+        The seed of every random draw (resolution, bend, scale, profile jitter): the same seed, the same
+        shapes.
     scale_range : (float, float), default (0.6, 1.7)
+        The uniform scale of each shape is drawn from this range.
     classes : list of str, optional
         Keep only these of the generated classes (see :meth:`Dataset.keep_classes`).
     coil : float, default 0
@@ -167,6 +170,29 @@ class Synthetic(Dataset):
         ``topology`` transformation can weld (a planar tube has no parts close in space and far
         along the surface). The profiles, and so the classes, stay; a coil has about half the
         rings per unit length of a planar tube (1.5k to 5k vertices).
+
+    Raises
+    ------
+    SpecdescError
+        ``n_classes`` outside 1..8, ``per_class`` < 1, ``coil`` not a number in [0, 10], or a class of
+        ``classes`` that is not generated.
+
+    Examples
+    --------
+    >>> ds = Synthetic(n_classes=2, per_class=3)
+    >>> ds, ds.classes
+    (Synthetic(6 shapes, 2 classes), ['capsule', 'spindle'])
+    >>> r = ds.records()[0]
+    >>> r.name, r.label, r.path, dict(r.spec)["n_segments"]
+    ('capsule0', 'capsule', None, 25)
+    >>> mesh = ds.load(r)
+    >>> mesh.n_verts, mesh.is_closed()
+    (1202, True)
+
+    The same seed gives the same shapes:
+
+    >>> Synthetic(n_classes=2, per_class=3).load(r) == mesh
+    True
     """
 
     description = "generated tubes: 6 classes x 10 near-isometric variants with random scale and resolution"
@@ -203,12 +229,55 @@ class Synthetic(Dataset):
         self.keep_classes(classes)
 
     def load(self, record: ShapeRecord) -> Mesh:
+        """The generated tube of ``record`` (:func:`tube_mesh` of its spec), or its file for a record
+        that has one and no spec.
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        Mesh
+            A closed triangle mesh named ``"synthetic:<record name>"``.
+
+        Raises
+        ------
+        SpecdescError
+            A record with neither a spec nor a file.
+
+        Examples
+        --------
+        >>> ds = Synthetic(n_classes=2, per_class=3)
+        >>> ds.load(ds.records()[3])
+        Mesh(n_verts=296, n_faces=588 triangles, name='synthetic:spindle0')
+        """
         if not record.spec:
             return super().load(record)
         return tube_mesh(name=f"synthetic:{record.name}", **dict(record.spec))
 
     def content_key(self, record: ShapeRecord) -> str | None:
-        """The generator's recipe for the record (its arguments), or the file's bytes for a file record."""
+        """The generator's recipe for the record (its arguments), or the file's bytes for a file record.
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        str or None
+            A 64-character hex key; None for a record with neither a spec nor a file (or a file record
+            of a subclass that overrides :meth:`load`).
+
+        Examples
+        --------
+        >>> a, b = Synthetic(n_classes=2, per_class=3), Synthetic(n_classes=2, per_class=3, seed=1)
+        >>> key = a.content_key(a.records()[0])
+        >>> len(key), key == a.content_key(a.records()[0]), key == b.content_key(b.records()[0])
+        (64, True, False)
+        """
         if not record.spec:
             if record.path is None or type(self).load is not Synthetic.load:
                 return None

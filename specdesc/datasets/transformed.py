@@ -35,6 +35,53 @@ class PerturbedDataset(Dataset):
 
     The dataset is ``transformed``: the batch pipeline then keeps its shapes' eigenvalues in the
     spectrum cache, not their eigenvectors (their features are cached instead).
+
+    Parameters
+    ----------
+    base : Dataset
+        The dataset perturbed; its records are the records of this one (same names and labels).
+    perturbation : str
+        A registered perturbation (``specdesc.perturbations.PERTURBATIONS.names()``).
+    params : dict, optional
+        Its parameters; checked, and completed with its defaults, when the dataset is made.
+    seed : int, default 0
+        The run's seed; shape ``name`` is perturbed with ``shape_seed(seed, name)``.
+    cache : bool or path, default True
+        Where kept shapes are stored: True for ``$SPECDESC_CACHE/meshes``, a folder, or False (or None)
+        for no store.
+    keep : bool, optional
+        Whether to store the perturbed shapes at all; default the perturbation's registered ``keep``.
+
+    Attributes
+    ----------
+    name : str
+        ``"<base name>+<perturbation>"``.
+    kind : {"mesh", "pointcloud"} or None
+        ``"pointcloud"`` for ``sample_points``, else the base's kind.
+    params : dict
+        Every parameter of the perturbation, defaults included.
+    store : NpzStore or None
+        The store of perturbed shapes; None when nothing is kept.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown perturbation, or a parameter it does not have or of the wrong type.
+
+    See Also
+    --------
+    specdesc.datasets.as_point_clouds : A dataset sampled into point clouds.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=2, per_class=3)
+    >>> noisy = PerturbedDataset(ds, "noise", {"strength": 2}, seed=1, cache=False)
+    >>> noisy, noisy.name, noisy.params
+    (PerturbedDataset(6 shapes, 2 classes), 'synthetic+noise', {'level': None, 'strength': 2})
+    >>> r = noisy.records()[0]
+    >>> noisy.load(r) == noisy.load(r), noisy.load(r) == ds.load(r)  # the same draw each time; moved vertices
+    (True, False)
     """
 
     #: its shapes are derived ones: their eigenvectors are not kept by default
@@ -58,7 +105,28 @@ class PerturbedDataset(Dataset):
 
     def content_key(self, record: ShapeRecord) -> str | None:
         """The base shape's key, the perturbation, its parameters and the shape's seed (None when the
-        base's is not known)."""
+        base's is not known).
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        str or None
+            A 64-character hex key, known without reading or perturbing the shape.
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> ds = Synthetic(n_classes=2, per_class=3)
+        >>> r = ds.records()[0]
+        >>> a = PerturbedDataset(ds, "noise", {"strength": 2}, cache=False).content_key(r)
+        >>> b = PerturbedDataset(ds, "noise", {"strength": 3}, cache=False).content_key(r)
+        >>> len(a), a == b, a == ds.content_key(r)
+        (64, False, False)
+        """
         base = self.base.content_key(record)
         if base is None:
             return None
@@ -66,6 +134,42 @@ class PerturbedDataset(Dataset):
                          seed=shape_seed(self.seed, record.name))
 
     def load(self, record: ShapeRecord) -> Mesh | PointCloud:
+        """The base's shape of ``record``, perturbed with the shape's own seed.
+
+        With a store, a shape perturbed before (the same input mesh, perturbation, parameters and seed) is
+        read back from it, and a new one is written to it.
+
+        Parameters
+        ----------
+        record : ShapeRecord
+            One of the dataset's records.
+
+        Returns
+        -------
+        Mesh or PointCloud
+            What the perturbation makes (a PointCloud for ``sample_points``).
+
+        Raises
+        ------
+        SpecdescError
+            The base cannot load the shape, or the perturbation refuses it.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> from specdesc.datasets import Synthetic
+        >>> ds = Synthetic(n_classes=2, per_class=3)
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> clouds = PerturbedDataset(ds, "sample_points", {"n_points": 100}, cache=tmp.name)
+        >>> first = clouds.load(clouds.records()[0])
+        >>> first
+        PointCloud(n_points=100, with normals, name='synthetic:capsule0 (100 uniform samples)')
+        >>> len(list(Path(tmp.name).rglob("*.npz")))  # kept: sample_points registers keep=True
+        1
+        >>> clouds.load(clouds.records()[0]) == first  # read back from the store
+        True
+        >>> tmp.cleanup()
+        """
         mesh = self.base.load(record)
         seed = shape_seed(self.seed, record.name)
         if self.store is None:

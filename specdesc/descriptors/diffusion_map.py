@@ -48,6 +48,14 @@ class DiffusionMap(Descriptor):
     ----------
     Coifman, R. R., Lafon, S. "Diffusion maps." Applied and Computational Harmonic Analysis 21(1),
     5-30 (2006).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> x = describe(icosphere(2), DiffusionMap(n_eigs=5), cache=False)
+    >>> x.round(4).tolist()  # log(mu_i / mu_1): the first three are the sphere's threefold mu_1
+    [0.0, 0.0, 0.0, 1.0724, 1.0724]
     """
 
     label = "diffusion map"
@@ -62,15 +70,87 @@ class DiffusionMap(Descriptor):
     normalize: bool = True
 
     def check_params(self) -> None:
+        """Refuse an ``alpha`` that is not a number in [0, 1].
+
+        Raises
+        ------
+        SpecdescError
+            ``alpha`` is a bool, not a number, or outside [0, 1].
+
+        Examples
+        --------
+        >>> DiffusionMap(alpha=0.5).check_params()
+        >>> try:
+        ...     DiffusionMap(alpha=1.5)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        DiffusionMap: alpha must be a number in [0, 1], got 1.5
+        """
         if isinstance(self.alpha, bool) or not (isinstance(self.alpha, (int, float)) and 0 <= self.alpha <= 1):
             raise SpecdescError(f"DiffusionMap: alpha must be a number in [0, 1], got {self.alpha!r}")
 
     def operator_defaults(self) -> dict:
+        """The descriptor's ``alpha`` and ``t_rule``, set on the operator unless ``operator_params`` sets them.
+
+        Whatever the operator: one without these parameters (any but ``graph``) is refused by
+        :meth:`request`.
+
+        Returns
+        -------
+        dict
+            ``{"alpha": float(alpha), "t_rule": t_rule}``.
+
+        Examples
+        --------
+        >>> DiffusionMap(alpha=0.5).operator_defaults()
+        {'alpha': 0.5, 't_rule': 'dmax'}
+        """
         return {"alpha": float(self.alpha), "t_rule": self.t_rule}
 
     def values_are_eigenvalues(self) -> bool:
+        """True without ``normalize`` (the values are the eigenvalues ``mu_i``), False with it.
+
+        Returns
+        -------
+        bool
+            ``not normalize``.
+
+        Examples
+        --------
+        >>> DiffusionMap().values_are_eigenvalues(), DiffusionMap(normalize=False).values_are_eigenvalues()
+        (False, True)
+        """
         return not self.normalize
 
     def compute(self, spectrum) -> np.ndarray:
+        """The first ``n_eigs`` nonzero eigenvalues ``mu_i`` of one spectrum, log-normalized with ``normalize``.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues (of the alpha-normalized graph:
+            :meth:`request`).
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            ``log(mu_i) - log(mu_1)`` (first entry 0) with ``normalize``, else a copy of the ``mu_i``.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, or (with ``normalize``) one that is not positive.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = DiffusionMap(n_eigs=5, normalize=False)
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=5, cache=False)
+        >>> s.params["alpha"]
+        1.0
+        >>> d.compute(s).round(4).tolist()
+        [0.0443, 0.0443, 0.0443, 0.1295, 0.1295]
+        """
         mu = spectrum.nonzero(self.n_eigs)
         return log_normalize(mu) if self.normalize else mu.copy()

@@ -67,6 +67,15 @@ class GPS(Descriptor):
     ----------
     Rustamov, R. M. "Laplace-Beltrami eigenfunctions for deformation invariant shape
     representation." Proc. Eurographics Symposium on Geometry Processing, 225-233 (2007).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> d = GPS(n_eigs=6, n_shells=2, n_bins=4, n_samples=64)
+    >>> x = describe(icosphere(2), d, cache=False)
+    >>> x.shape, round(float(x.sum()), 6)  # 3 pairs of shells, 4 bins each; the fractions of all pairs
+    ((12,), 1.0)
     """
 
     label = "GPS"
@@ -85,6 +94,24 @@ class GPS(Descriptor):
     seed: int = 0
 
     def check_params(self) -> None:
+        """Refuse a count out of its range, or an unknown ``sampling``.
+
+        ``n_shells`` and ``n_bins`` must be integers >= 1, ``n_samples`` >= 2 and ``seed`` >= 0.
+
+        Raises
+        ------
+        SpecdescError
+            A parameter that is not an integer in its range, or a ``sampling`` not in ``("area", "vertex")``.
+
+        Examples
+        --------
+        >>> GPS(n_shells=1, n_samples=2).check_params()
+        >>> try:
+        ...     GPS(n_samples=1)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        GPS: n_samples must be an integer >= 2, got 1
+        """
         for p in ("n_shells", "n_bins"):
             check_positive_int(self, p)
         check_positive_int(self, "n_samples", 2)
@@ -93,9 +120,52 @@ class GPS(Descriptor):
             raise SpecdescError(f"gps sampling must be one of {', '.join(SAMPLINGS)}, got {self.sampling!r}")
 
     def n_features(self) -> int:
+        """Length of the descriptor: ``n_shells (n_shells + 1) / 2 * n_bins``, a histogram per pair of shells.
+
+        Returns
+        -------
+        int
+            The number of unordered pairs of shells (a shell with itself included) times ``n_bins``.
+
+        Examples
+        --------
+        >>> GPS().n_features(), GPS(n_shells=2, n_bins=8).n_features()
+        (160, 24)
+        """
         return self.n_shells * (self.n_shells + 1) // 2 * self.n_bins
 
     def compute(self, spectrum) -> np.ndarray:
+        """The shell-pair distance histograms of one spectrum's GPS embedding, as fractions of all sample pairs.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenpairs (eigenvectors included) and the
+            mass of every vertex.
+
+        Returns
+        -------
+        (n_features,) float64 array
+            The histograms of the pairs of shells ``(0, 0), (0, 1), ..., (n_shells - 1, n_shells - 1)``,
+            ``n_bins`` values each; they sum to 1.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few eigenpairs, no eigenvectors, or an eigenvalue that is not positive.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = GPS(n_eigs=6, n_shells=2, n_bins=4, n_samples=64)
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=6, vectors=True, cache=False)
+        >>> x = d.compute(s)
+        >>> x.shape, round(float(x.sum()), 6)
+        ((12,), 1.0)
+        >>> bool((d.compute(s) == x).all())  # the same seed draws the same samples
+        True
+        """
         X = gps_embedding(spectrum.nonzero(self.n_eigs), spectrum.nonzero_vectors(self.n_eigs))
         r = np.linalg.norm(X, axis=1)
         order = np.argsort(r, kind="stable")

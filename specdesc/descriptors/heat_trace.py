@@ -43,6 +43,14 @@ class HeatTrace(Descriptor):
     ----------
     Tsitsulin, A., Mottin, D., Karras, P., Bronstein, A., Mueller, E. "NetLSD: hearing the shape of
     a graph." KDD (2018).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> x = describe(icosphere(2), HeatTrace(n_eigs=20, n_times=4), cache=False)
+    >>> x.round(4).tolist()  # decreasing in t
+    [7.0435, 1.1401, 0.0148, 0.0]
     """
 
     label = "heat trace"
@@ -58,15 +66,86 @@ class HeatTrace(Descriptor):
     normalization: Literal[NORMALIZATIONS] = "none"
 
     def check_params(self) -> None:
+        """Refuse a time grid other than ``0 < t_min < t_max`` with an integer ``n_times >= 2``.
+
+        Raises
+        ------
+        SpecdescError
+            The times are not numbers in that order, or ``n_times`` is not an integer >= 2.
+
+        Examples
+        --------
+        >>> from specdesc import SpecdescError
+        >>> HeatTrace(t_min=0.1, t_max=10.0).check_params()
+        >>> try:
+        ...     HeatTrace(t_min=0)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        HeatTrace: needs 0 < t_min < t_max, got t_min=0, t_max=1.0
+        """
         check_grid(self, "t_min", "t_max", "n_times")
 
     def n_features(self) -> int:
+        """Length of the descriptor: ``n_times``, one value per time.
+
+        Returns
+        -------
+        int
+            ``n_times``.
+
+        Examples
+        --------
+        >>> HeatTrace().n_features()
+        16
+        """
         return int(self.n_times)
 
     def times(self) -> np.ndarray:
+        """The time grid: ``n_times`` log-spaced values from ``t_min`` to ``t_max``, both included.
+
+        Returns
+        -------
+        (n_times,) float64 array
+            Increasing times.
+
+        Examples
+        --------
+        >>> [round(float(t), 4) for t in HeatTrace(n_times=5).times()]
+        [0.01, 0.0316, 0.1, 0.3162, 1.0]
+        """
         return np.geomspace(self.t_min, self.t_max, int(self.n_times))
 
     def compute(self, spectrum) -> np.ndarray:
+        """``Z(t)`` of one spectrum at every time of :meth:`times`, divided as ``normalization`` says.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues; its ``area`` scales them where
+            the operator's mass measures area, its ``n_verts`` is the ``n`` of the normalizations.
+
+        Returns
+        -------
+        (n_times,) float64 array
+            ``sum_i exp(-t A l_i)``; over ``n`` (``"empty"``) or ``1 + (n - 1) exp(-t)`` (``"complete"``).
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, or has no positive area on an area-mass operator.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = HeatTrace(n_eigs=20, n_times=4, normalization="empty")
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=20, cache=False)
+        >>> s.n_verts
+        162
+        >>> z = d.compute(s)
+        >>> round(float(z[0] * s.n_verts), 4)  # Z(0.01), which the "none" normalization gives
+        7.0435
+        """
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         t = self.times()
         z = np.exp(-np.outer(t, lam)).sum(axis=1)

@@ -51,6 +51,17 @@ class HKS(PointSignature):
     ----------
     Sun, J., Ovsjanikov, M., Guibas, L. "A concise and provably informative multi-scale signature
     based on heat diffusion." Computer Graphics Forum 28(5), 1383-1392 (SGP 2009).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import blob
+    >>> x = describe(blob(2), HKS(n_eigs=10, n_times=3), cache=False)
+    >>> x.shape  # 3 times, 5 quantiles each
+    (15,)
+    >>> q = x.reshape(3, 5)
+    >>> bool((q[:, 1:] >= q[:, :-1]).all())  # the quantiles of each time increase
+    True
     """
 
     label = "HKS"
@@ -68,13 +79,77 @@ class HKS(PointSignature):
     log: bool = False
 
     def check_params(self) -> None:
+        """Refuse a time grid other than ``0 < t_min < t_max``, ``n_times >= 2``, and quantiles outside [0, 1].
+
+        Raises
+        ------
+        SpecdescError
+            The times are not numbers in that order, ``n_times`` is not an integer >= 2, or ``quantiles``
+            is empty or holds a value that is not a number in [0, 1].
+
+        Examples
+        --------
+        >>> from specdesc import SpecdescError
+        >>> HKS(quantiles=(0.5,)).check_params()
+        >>> try:
+        ...     HKS(quantiles=(0.5, 1.5))
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        HKS: quantiles must be a non-empty list of numbers in [0, 1], got (0.5, 1.5)
+        """
         check_grid(self, "t_min", "t_max", "n_times")
         check_quantiles(self)
 
     def n_values(self) -> int:
+        """Columns of :meth:`pointwise`: ``n_times``.
+
+        Returns
+        -------
+        int
+            ``n_times``; the descriptor has ``n_times * len(quantiles)`` values.
+
+        Examples
+        --------
+        >>> d = HKS()
+        >>> d.n_values(), d.n_features()
+        (8, 40)
+        """
         return int(self.n_times)
 
     def pointwise(self, spectrum) -> np.ndarray:
+        """``HKS(x, t)`` at every vertex (point) ``x`` and every time ``t`` of the grid, area-normalized.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenpairs, eigenvectors included.
+
+        Returns
+        -------
+        (n_points, n_times) float64 array
+            One row per vertex of the cleaned shape; ``log HKS`` with ``log`` (a value that underflowed
+            to 0 taken as the smallest positive double).
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few eigenpairs or no eigenvectors, or has no positive area on an
+            area-mass operator.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.descriptors import HeatTrace
+        >>> from specdesc.mesh.shapes import blob
+        >>> d = HKS(n_eigs=10, n_times=3)
+        >>> s = compute_spectrum(blob(2), d.request().spec, n_nonzero=10, vectors=True, cache=False)
+        >>> h = d.pointwise(s)
+        >>> h.shape
+        (162, 3)
+        >>> mean = s.mass @ h / s.mass.sum()  # the mass-weighted mean is the heat trace
+        >>> bool(np.allclose(mean, HeatTrace(n_eigs=10, n_times=3).compute(s)))
+        True
+        """
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         h = heat_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
                                   np.geomspace(self.t_min, self.t_max, int(self.n_times)))

@@ -98,6 +98,18 @@ class Isomap(Descriptor):
     de Silva, V., Tenenbaum, J. B. "Global versus local methods in nonlinear dimensionality
     reduction." NIPS 15, 705-712 (2003). Tenenbaum, J. B., de Silva, V., Langford, J. C. "A global
     geometric framework for nonlinear dimensionality reduction." Science 290, 2319-2323 (2000).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import blob
+    >>> d = Isomap(n_eigs=4, n_landmarks=20)
+    >>> mesh = blob(2)
+    >>> x = describe(mesh, d, cache=False)
+    >>> x.round(4).tolist()
+    [1.0, 0.9245, 0.8618, 0.1085]
+    >>> bool(np.allclose(describe(mesh.with_verts(3.0 * mesh.verts), d, cache=False), x))  # scale invariant
+    True
     """
 
     label = "Isomap"
@@ -111,16 +123,91 @@ class Isomap(Descriptor):
     n_landmarks: int = 100
 
     def check_params(self) -> None:
+        """Refuse an ``n_landmarks`` that is not an integer >= 2 greater than ``n_eigs``.
+
+        (Whether the shape has that many vertices is known only when it is described:
+        :meth:`compute_shape`.)
+
+        Raises
+        ------
+        SpecdescError
+            ``n_landmarks`` is not an integer >= 2, or not greater than ``n_eigs``.
+
+        Examples
+        --------
+        >>> Isomap(n_eigs=10, n_landmarks=11).check_params()
+        >>> try:
+        ...     Isomap(n_eigs=10, n_landmarks=10)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        Isomap: n_landmarks=10 must exceed n_eigs=10
+        """
         m = check_positive_int(self, "n_landmarks", 2)
         if m <= int(self.n_eigs):
             raise SpecdescError(f"Isomap: n_landmarks={m} must exceed n_eigs={self.n_eigs}")
 
     def check_operator(self, op) -> None:
+        """Refuse every operator but ``graph``, whose neighbourhood (mesh edges or kNN) the geodesics follow.
+
+        Parameters
+        ----------
+        op : Operator
+            The registered operator (``specdesc.operators.get_operator(name)``).
+
+        Raises
+        ------
+        SpecdescError
+            ``op`` is not the ``graph`` operator.
+
+        Examples
+        --------
+        >>> from specdesc.operators import get_operator
+        >>> Isomap().check_operator(get_operator("graph"))
+        >>> try:
+        ...     Isomap().check_operator(get_operator("cotangent"))
+        ... except SpecdescError as exc:
+        ...     print(str(exc).split(": ")[0])
+        isomap on 'cotangent'
+        """
         if op.name != "graph":
             raise SpecdescError(f"isomap on {op.name!r}: Isomap's geodesics run over the graph operator's "
                                 f"neighbourhood (mesh edges or kNN), so it reads operator 'graph' only")
 
     def compute_shape(self, shape) -> np.ndarray:
+        """The ``n_eigs`` largest eigenvalues of the landmarks' MDS over the first, for one shape.
+
+        The shape is cleaned, its geodesic graph made (mesh edges, or the kNN graph with the
+        ``n_neighbors`` of :meth:`request`), reduced to its largest connected piece, and sampled by
+        geodesic farthest points; a shape's sampling is kept while it lives and extended by settings
+        with more landmarks.
+
+        Parameters
+        ----------
+        shape : Mesh or PointCloud
+            The shape, as given.
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            ``(k_1, ..., k_n_eigs) / k_1``, in decreasing order of the eigenvalues (first entry 1).
+
+        Raises
+        ------
+        SpecdescError
+            More landmarks than the vertices (points) of the largest piece, a point cloud with no more
+            points than ``n_neighbors``, or an MDS without a positive eigenvalue.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import blob
+        >>> Isomap(n_eigs=4, n_landmarks=20).compute_shape(blob(2)).round(4).tolist()
+        [1.0, 0.9245, 0.8618, 0.1085]
+        >>> try:
+        ...     Isomap(n_eigs=4, n_landmarks=200).compute_shape(blob(2))
+        ... except SpecdescError as exc:
+        ...     print(exc.fault)
+        Isomap: 200 landmarks asked (for 4 eigenvalues), the shape has 162 vertices
+        """
         cleaned, _ = clean_shape(shape)
         k = self.request().spec.parameters["n_neighbors"]  # the graph operator's, resolved when it was built
         G = geodesic_graph(cleaned, int(k))

@@ -43,6 +43,14 @@ class LESI(Descriptor):
     ----------
     Bashiri, F. S., Rostami, R., Peissig, P., D'Souza, R. M., Yu, Z. "An Application of Manifold
     Learning in Global Shape Descriptors." (Method, Sections 3.1-3.3; Algorithm 1.)
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> x = describe(icosphere(2), LESI(n_eigs=5), cache=False)
+    >>> x.round(4).tolist()  # log(l_i / l_1): the first eigenvalue of the sphere's graph is threefold
+    [0.0, 0.0, 0.0, 1.0729, 1.0729]
     """
 
     label = "LESI"
@@ -55,8 +63,46 @@ class LESI(Descriptor):
     normalize: bool = True
 
     def values_are_eigenvalues(self) -> bool:
+        """True without ``normalize`` (the values are the raw eigenvalues), False with it.
+
+        Returns
+        -------
+        bool
+            ``not normalize``.
+
+        Examples
+        --------
+        >>> LESI().values_are_eigenvalues(), LESI(normalize=False).values_are_eigenvalues()
+        (False, True)
+        """
         return not self.normalize
 
     def compute(self, spectrum) -> np.ndarray:
+        """The first ``n_eigs`` nonzero eigenvalues of one spectrum, log-normalized with ``normalize``.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues.
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            ``log(l_i) - log(l_1)`` (first entry 0) with ``normalize``, else a copy of the ``l_i``.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, or (with ``normalize``) one that is not positive.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = LESI(n_eigs=5, normalize=False)
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=5, cache=False)
+        >>> d.compute(s).round(4).tolist()
+        [0.0444, 0.0444, 0.0444, 0.1299, 0.1299]
+        """
         lam = spectrum.nonzero(self.n_eigs)
         return log_normalize(lam) if self.normalize else lam.copy()

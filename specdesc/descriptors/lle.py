@@ -36,6 +36,14 @@ class LLE(Descriptor):
     ----------
     Roweis, S. T., Saul, L. K. "Nonlinear dimensionality reduction by locally linear embedding."
     Science 290(5500), 2323-2326 (2000).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> x = describe(icosphere(2), LLE(n_eigs=5), cache=False)
+    >>> x.round(4).tolist()  # log(m_i / m_1)
+    [0.0, 0.0, 0.0, 2.1485, 2.1485]
     """
 
     label = "LLE"
@@ -52,11 +60,65 @@ class LLE(Descriptor):
     normalize: bool = True
 
     def operator_defaults(self) -> dict:
+        """``{"reg": 1.0}`` on the ``lle`` operator (unless ``operator_params`` sets ``reg``); nothing on others.
+
+        Returns
+        -------
+        dict
+            Operator parameter -> value.
+
+        Examples
+        --------
+        >>> LLE().operator_defaults(), LLE(operator="graph").operator_defaults()
+        ({'reg': 1.0}, {})
+        >>> LLE(operator_params={"reg": 1e-3}).request().operator_params["reg"]  # the given one wins
+        0.001
+        """
         return {"reg": 1.0} if self.operator == "lle" else {}
 
     def values_are_eigenvalues(self) -> bool:
+        """True without ``normalize`` (the values are the eigenvalues ``m_i``), False with it.
+
+        Returns
+        -------
+        bool
+            ``not normalize``.
+
+        Examples
+        --------
+        >>> LLE().values_are_eigenvalues(), LLE(normalize=False).values_are_eigenvalues()
+        (False, True)
+        """
         return not self.normalize
 
     def compute(self, spectrum) -> np.ndarray:
+        """The first ``n_eigs`` nonzero eigenvalues ``m_i`` of one spectrum, log-normalized with ``normalize``.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues.
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            ``log(m_i) - log(m_1)`` (first entry 0) with ``normalize``, else a copy of the ``m_i``.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, or (with ``normalize``) one that is not positive.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = LLE(n_eigs=5)
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=5, cache=False)
+        >>> s.params["reg"]
+        1.0
+        >>> d.compute(s).round(4).tolist()
+        [0.0, 0.0, 0.0, 2.1485, 2.1485]
+        """
         m = spectrum.nonzero(self.n_eigs)
         return log_normalize(m) if self.normalize else m.copy()

@@ -69,6 +69,16 @@ class ShapeDNA(Descriptor):
     ----------
     Reuter, M., Wolter, F.-E., Peinecke, N. "Laplace-Beltrami spectra as 'Shape-DNA' of surfaces
     and solids." Computer-Aided Design 38(4), 342-366 (2006).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> mesh = icosphere(2)
+    >>> describe(mesh, ShapeDNA(n_eigs=5, normalize="none"), cache=False).round(4).tolist()
+    [2.0, 2.0, 2.0, 5.8653, 5.8653]
+    >>> describe(mesh, ShapeDNA(n_eigs=5), cache=False).round(4).tolist()  # the default: l_i / i
+    [2.0, 1.0, 0.6667, 1.4663, 1.1731]
     """
 
     label = "Shape-DNA"
@@ -83,12 +93,60 @@ class ShapeDNA(Descriptor):
 
     @property
     def needs_area_mass(self) -> bool:
+        """Whether the normalization needs an operator whose mass measures area: ``"area"`` or ``"volume"``."""
         return self.normalize in ("area", "volume")
 
     def values_are_eigenvalues(self) -> bool:
+        """True: every normalization keeps positive multiples of the eigenvalues.
+
+        Returns
+        -------
+        bool
+            Always True.
+
+        Examples
+        --------
+        >>> ShapeDNA(normalize="first").values_are_eigenvalues()
+        True
+        """
         return True
 
     def compute(self, spectrum) -> np.ndarray:
+        """The first ``n_eigs`` nonzero eigenvalues of one spectrum, normalized by ``normalize``.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues; its ``area`` and ``volume``
+            serve the ``"area"`` and ``"volume"`` normalizations.
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            The eigenvalues as :func:`normalize_evals` makes them.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, a ``"first"`` eigenvalue that is not positive,
+            or (``"volume"``) no positive volume; the message names the spectrum's source.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = ShapeDNA(n_eigs=5, normalize="volume")
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=5, cache=False)
+        >>> d.compute(s).round(4).tolist()  # l_i V^(2/3)
+        [5.0791, 5.0791, 5.0791, 14.8952, 14.8952]
+        >>> mesh = icosphere(2)
+        >>> holed = mesh.select_faces(np.arange(mesh.n_faces) > 0)  # one triangle removed: no volume
+        >>> try:
+        ...     d.compute(compute_spectrum(holed, d.request().spec, n_nonzero=5, cache=False))
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        icosphere2: volume normalization needs a closed mesh with positive volume
+        """
         lam = spectrum.nonzero(self.n_eigs)
         try:
             return normalize_evals(lam, self.normalize, area=spectrum.area, volume=spectrum.volume)

@@ -31,6 +31,15 @@ class ShapeDNANormalized(Descriptor):
     ----------
     Bashiri, F. S., et al. "An Application of Manifold Learning in Global Shape Descriptors",
     Section 4.3 (multi-class classification); Reuter et al. (2006).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import icosphere, torus
+    >>> describe(icosphere(2), ShapeDNANormalized(n_eigs=5), cache=False).round(4).tolist()
+    [1.0, 1.0, 1.0, 2.9326, 2.9326]
+    >>> describe(torus(16, 8), ShapeDNANormalized(n_eigs=5), cache=False).round(4).tolist()
+    [1.0, 1.0, 3.508, 3.508, 6.6991]
     """
 
     label = "Shape-DNA (normalized)"
@@ -43,7 +52,45 @@ class ShapeDNANormalized(Descriptor):
     n_eigs: int = 10
 
     def values_are_eigenvalues(self) -> bool:
+        """True: the values are the eigenvalues times ``1 / l_1``.
+
+        Returns
+        -------
+        bool
+            Always True.
+
+        Examples
+        --------
+        >>> ShapeDNANormalized().values_are_eigenvalues()
+        True
+        """
         return True
 
     def compute(self, spectrum) -> np.ndarray:
+        """``(l_1, ..., l_n_eigs) / l_1`` of one spectrum.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenvalues.
+
+        Returns
+        -------
+        (n_eigs,) float64 array
+            The first entry is 1.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few nonzero eigenvalues, or a first one that is not positive.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> d = ShapeDNANormalized(n_eigs=5)
+        >>> s = compute_spectrum(icosphere(2), d.request().spec, n_nonzero=5, cache=False)
+        >>> d.compute(s).round(4).tolist()
+        [1.0, 1.0, 1.0, 2.9326, 2.9326]
+        """
         return normalize_evals(spectrum.nonzero(self.n_eigs), "first")

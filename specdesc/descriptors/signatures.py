@@ -36,7 +36,42 @@ class PointSignature(Descriptor):
         raise NotImplementedError
 
     def n_features(self) -> int:
+        """The global descriptor's length: ``n_values() * (len(quantiles) + summary_mean)``.
+
+        Returns
+        -------
+        int
+
+        Examples
+        --------
+        >>> from specdesc.descriptors import HKS
+        >>> d = HKS(n_times=4, quantiles=(0.25, 0.5, 0.75))
+        >>> d.n_features() == d.n_values() * 3
+        True
+        """
         return int(self.n_values()) * (len(self.quantiles) + int(self.summary_mean))
 
     def compute(self, spectrum) -> np.ndarray:
+        """The mass-weighted quantiles (and, with ``summary_mean``, the mean) of every column of
+        :meth:`pointwise` over the shape, column-major.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            With eigenvectors (this descriptor's request asks for them) and the operator's mass.
+
+        Returns
+        -------
+        (n_features(),) float64 array
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.descriptors import HKS
+        >>> from specdesc.mesh.shapes import blob
+        >>> d = HKS(n_times=4, quantiles=(0.5,), n_eigs=20)
+        >>> spec = compute_spectrum(blob(2), "cotangent", k=21, vectors=True, cache=False)
+        >>> d.compute(spec).shape
+        (4,)
+        """
         return surface_summary(self.pointwise(spectrum), spectrum.mass, self.quantiles, mean=self.summary_mean)

@@ -54,6 +54,18 @@ class SIHKS(PointSignature):
     ----------
     Bronstein, M. M., Kokkinos, I. "Scale-invariant heat kernel signatures for non-rigid shape
     recognition." CVPR, 1704-1711 (2010).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import blob
+    >>> d = SIHKS(n_eigs=10, n_tau=9, n_freqs=2)
+    >>> mesh = blob(2)
+    >>> x = describe(mesh, d, cache=False)
+    >>> x.shape  # 2 frequencies: the mean and 5 quantiles of each
+    (12,)
+    >>> bool(np.allclose(describe(mesh.with_verts(2.0 * mesh.verts), d, cache=False), x))  # scale invariant
+    True
     """
 
     label = "SI-HKS"
@@ -72,6 +84,25 @@ class SIHKS(PointSignature):
     quantiles: tuple = QUANTILES
 
     def check_params(self) -> None:
+        """Refuse a ``tau`` grid out of order, ``alpha <= 1``, ``n_freqs`` out of range, or bad ``quantiles``.
+
+        ``tau_min < tau_max`` (of any sign) with an integer ``n_tau >= 2``; ``n_freqs`` an integer from 1
+        to ``n_tau // 2``; ``quantiles`` a non-empty list of numbers in [0, 1].
+
+        Raises
+        ------
+        SpecdescError
+            A parameter that breaks one of these rules.
+
+        Examples
+        --------
+        >>> SIHKS(n_tau=9, n_freqs=4).check_params()
+        >>> try:
+        ...     SIHKS(n_tau=9, n_freqs=5)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        SIHKS: n_freqs=5 exceeds the 4 distinct Fourier terms of 9 samples
+        """
         check_grid(self, "tau_min", "tau_max", "n_tau", positive=False)
         if not (isinstance(self.alpha, (int, float)) and self.alpha > 1):
             raise SpecdescError(f"SIHKS: alpha must be a number > 1, got {self.alpha!r}")
@@ -82,9 +113,53 @@ class SIHKS(PointSignature):
         check_quantiles(self)
 
     def n_values(self) -> int:
+        """Columns of :meth:`pointwise`: ``n_freqs``.
+
+        Returns
+        -------
+        int
+            ``n_freqs``; the descriptor has ``n_freqs * (1 + len(quantiles))`` values.
+
+        Examples
+        --------
+        >>> d = SIHKS()
+        >>> d.n_values(), d.n_features()
+        (3, 18)
+        """
         return int(self.n_freqs)
 
     def pointwise(self, spectrum) -> np.ndarray:
+        """The first ``n_freqs`` Fourier magnitudes of ``d/dtau log HKS(x, alpha^tau)`` at every vertex (point).
+
+        The HKS is sampled at ``t = alpha^tau`` for ``n_tau`` values of ``tau`` from ``tau_min`` to
+        ``tau_max``; the derivative is the difference of successive samples.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenpairs, eigenvectors included.
+
+        Returns
+        -------
+        (n_points, n_freqs) float64 array
+            Nonnegative magnitudes, frequency 0 first; one row per vertex of the cleaned shape.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few eigenpairs or no eigenvectors, or has no positive area on an
+            area-mass operator.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import blob
+        >>> d = SIHKS(n_eigs=10, n_tau=9, n_freqs=2)
+        >>> s = compute_spectrum(blob(2), d.request().spec, n_nonzero=10, vectors=True, cache=False)
+        >>> p = d.pointwise(s)
+        >>> p.shape, bool((p >= 0).all())
+        ((162, 2), True)
+        """
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         taus = np.linspace(self.tau_min, self.tau_max, int(self.n_tau))
         return si_hks(lam, scale_free_squares(spectrum, self.n_eigs), float(self.alpha), taus, int(self.n_freqs))

@@ -56,6 +56,14 @@ class WKS(PointSignature):
     ----------
     Aubry, M., Schlickewei, U., Cremers, D. "The wave kernel signature: a quantum mechanical
     approach to shape analysis." ICCV Workshops, 1626-1633 (2011).
+
+    Examples
+    --------
+    >>> from specdesc import describe
+    >>> from specdesc.mesh.shapes import blob
+    >>> x = describe(blob(2), WKS(n_eigs=20, n_energies=4), cache=False)
+    >>> x.shape  # 4 energies, 5 quantiles each
+    (20,)
     """
 
     label = "WKS"
@@ -74,15 +82,77 @@ class WKS(PointSignature):
     log: bool = False
 
     def check_params(self) -> None:
+        """Refuse an energy grid out of order, a ``sigma`` that is not positive, or bad ``quantiles``.
+
+        ``e_min < e_max`` (of any sign) with an integer ``n_energies >= 2``; ``sigma > 0``; ``quantiles``
+        a non-empty list of numbers in [0, 1].
+
+        Raises
+        ------
+        SpecdescError
+            A parameter that breaks one of these rules.
+
+        Examples
+        --------
+        >>> WKS(sigma=0.4).check_params()
+        >>> try:
+        ...     WKS(sigma=0)
+        ... except SpecdescError as exc:
+        ...     print(exc)
+        WKS: sigma must be a positive number, got 0
+        """
         check_grid(self, "e_min", "e_max", "n_energies", positive=False)
         if not (isinstance(self.sigma, (int, float)) and self.sigma > 0):
             raise SpecdescError(f"WKS: sigma must be a positive number, got {self.sigma!r}")
         check_quantiles(self)
 
     def n_values(self) -> int:
+        """Columns of :meth:`pointwise`: ``n_energies``.
+
+        Returns
+        -------
+        int
+            ``n_energies``; the descriptor has ``n_energies * len(quantiles)`` values.
+
+        Examples
+        --------
+        >>> d = WKS()
+        >>> d.n_values(), d.n_features()
+        (8, 40)
+        """
         return int(self.n_energies)
 
     def pointwise(self, spectrum) -> np.ndarray:
+        """``WKS(x, e)`` at every vertex (point) ``x`` and every energy ``e`` of the grid, area-normalized.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A spectrum holding at least ``n_eigs`` nonzero eigenpairs, eigenvectors included.
+
+        Returns
+        -------
+        (n_points, n_energies) float64 array
+            One row per vertex of the cleaned shape; ``log WKS`` with ``log``.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds too few eigenpairs, no eigenvectors or an eigenvalue that is not positive,
+            or has no positive area on an area-mass operator.
+
+        Examples
+        --------
+        >>> from specdesc import compute_spectrum
+        >>> from specdesc.mesh.shapes import blob
+        >>> d = WKS(n_eigs=20, n_energies=4)
+        >>> s = compute_spectrum(blob(2), d.request().spec, n_nonzero=20, vectors=True, cache=False)
+        >>> w = d.pointwise(s)
+        >>> w.shape
+        (162, 4)
+        >>> bool(np.allclose(s.mass @ w / s.mass.sum(), 1.0))  # a probability density: mean 1 at every energy
+        True
+        """
         lam = scale_free_eigenvalues(spectrum, self.n_eigs)
         w = wave_kernel_signature(lam, scale_free_squares(spectrum, self.n_eigs),
                                   np.linspace(self.e_min, self.e_max, int(self.n_energies)), float(self.sigma))

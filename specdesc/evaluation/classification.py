@@ -45,7 +45,42 @@ MAX_ITER = 100_000
 
 def make_classifier(*, scale: bool = True, C: float = 1.0, max_iter: int | None = None):
     """A linear SVM (libsvm, one-vs-one; at most ``max_iter`` iterations per class pair, default
-    :data:`MAX_ITER`, -1: no cap), after per-feature standardization when ``scale``."""
+    :data:`MAX_ITER`, -1: no cap), after per-feature standardization when ``scale``.
+
+    Parameters
+    ----------
+    scale : bool, default True
+        Put a :class:`~sklearn.preprocessing.StandardScaler` before the SVM (zero mean, unit variance
+        per feature, learnt on the training rows).
+    C : float, default 1.0
+        The SVM's regularization parameter (larger: less regularization).
+    max_iter : int, optional
+        libsvm's iteration cap per class pair; default :data:`MAX_ITER`, -1 for none.
+
+    Returns
+    -------
+    sklearn.pipeline.Pipeline or sklearn.svm.SVC
+        The unfitted classifier: ``StandardScaler`` then ``SVC(kernel="linear")`` with ``scale``, else
+        the ``SVC`` alone.
+
+    See Also
+    --------
+    cross_validate : its repeated stratified cross-validated accuracy.
+
+    References
+    ----------
+    .. [1] C. Cortes, V. Vapnik, "Support-vector networks", Machine Learning 20, 273-297 (1995).
+    .. [2] C.-C. Chang, C.-J. Lin, "LIBSVM: A library for support vector machines", ACM Transactions on
+       Intelligent Systems and Technology 2(3), 2011.
+
+    Examples
+    --------
+    >>> [name for name, _ in make_classifier().steps]
+    ['standardscaler', 'svc']
+    >>> svm = make_classifier(scale=False, C=10.0)
+    >>> type(svm).__name__, svm.kernel, svm.C, svm.max_iter
+    ('SVC', 'linear', 10.0, 100000)
+    """
     svm = SVC(kernel="linear", C=C, max_iter=MAX_ITER if max_iter is None else max_iter)
     return make_pipeline(StandardScaler(), svm) if scale else svm
 
@@ -81,12 +116,58 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
                    C: float = 1.0) -> dict:
     """Repeated stratified k-fold accuracy of a linear SVM.
 
+    The folds are scikit-learn's :class:`~sklearn.model_selection.RepeatedStratifiedKFold` of ``seed``;
+    each training fold is fitted by :func:`make_classifier` (with ``scale`` and ``C``) and scored by
+    its accuracy on the test fold. A class smaller than ``n_splits`` is allowed (its shapes spread over
+    fewer folds) as long as some class fills every fold.
+
+    Parameters
+    ----------
+    X : (n, d) array_like of float
+        The feature matrix, one row per shape.
+    y : (n,) array_like
+        The class of each row.
+    n_splits : int, default 10
+        Folds per repeat.
+    n_repeats : int, default 3
+        Repeats of the k-fold split, each shuffled anew.
+    seed : int, default 0
+        The seed of the splits (the same seed gives the same folds for any features of the same ``y``).
+    scale : bool, default True
+        Standardize each feature on the training fold first.
+    C : float, default 1.0
+        The SVM's regularization parameter.
+
     Returns
     -------
-    dict with ``accuracy_mean``, ``accuracy_std`` (over all folds of all repeats),
-    ``fold_accuracies`` (n_repeats * n_splits, repeat-major), ``confusion`` (summed over all
-    repeats, rows = true class), ``classes`` and ``n_capped`` (the fits that stopped at
-    :data:`MAX_ITER`).
+    dict
+        ``accuracy_mean``, ``accuracy_std`` (over all folds of all repeats, ``ddof=1``),
+        ``fold_accuracies`` (n_repeats * n_splits, repeat-major), ``confusion`` (summed over all
+        repeats, rows = true class), ``classes`` (as strings, in sorted order), ``n_splits``,
+        ``n_repeats`` and ``n_capped`` (the fits that stopped at :data:`MAX_ITER`).
+
+    Raises
+    ------
+    SpecdescError
+        ``X`` is not 2-D or has not one row per label, ``y`` has fewer than two classes, or no class
+        has ``n_splits`` rows.
+
+    See Also
+    --------
+    classify : the same on a FeatureSet.
+    paired_ttest : two feature matrices compared on the same folds.
+
+    Examples
+    --------
+    Two well separated classes of six points in the plane:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (6, 2)), rng.normal(4.0, 1.0, (6, 2))])
+    >>> y = ["a"] * 6 + ["b"] * 6
+    >>> r = cross_validate(X, y, n_splits=3, n_repeats=2)
+    >>> r["accuracy_mean"], len(r["fold_accuracies"]), r["confusion"], r["classes"]
+    (1.0, 6, [[12, 0], [0, 12]], ['a', 'b'])
     """
     X = np.asarray(X, dtype=np.float64)
     y = np.asarray(y)
@@ -112,12 +193,65 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
     """Two-tailed corrected resampled t-test of two feature matrices (same shapes, same order) on one
     set of repeated stratified folds (Nadeau and Bengio 2003; see the module docstring).
 
+    Both matrices are scored as by :func:`cross_validate` on the same folds, and the per-fold accuracy
+    differences go to :func:`corrected_resampled_t` with ``n_test / n_train`` the mean test fold size
+    over the rest of the shapes.
+
+    Parameters
+    ----------
+    X1 : (n, d1) array_like of float
+        The first descriptor's features.
+    X2 : (n, d2) array_like of float
+        The second's, rows of the same shapes in the same order.
+    y : (n,) array_like
+        The class of each row.
+    n_splits : int, default 10
+        Folds per repeat.
+    n_repeats : int, default 3
+        Repeats of the k-fold split.
+    seed : int, default 0
+        The seed of the splits.
+    scale : bool, default True
+        Standardize each feature on the training fold first.
+    C : float, default 1.0
+        The SVM's regularization parameter, the same for both.
+
     Returns
     -------
-    dict with ``t``, ``p``, ``mean_difference`` (accuracy of ``X1`` minus that of ``X2``), both
-    per-fold accuracy lists (repeat-major), ``n_splits``, ``n_repeats``, ``n_capped`` (fits of either
-    side that stopped at :data:`MAX_ITER`) and ``test``. A ``p`` of NaN
-    means the two accuracy vectors are identical on every fold (the test is undefined).
+    dict
+        ``t``, ``p``, ``mean_difference`` (accuracy of ``X1`` minus that of ``X2``), both
+        per-fold accuracy lists (``accuracies_a``, ``accuracies_b``, repeat-major), ``n_splits``,
+        ``n_repeats``, ``n_capped`` (fits of either side that stopped at :data:`MAX_ITER`) and
+        ``test`` (the test's name). A ``p`` of NaN means the per-fold differences do not vary (for
+        instance, the two accuracy vectors are identical on every fold): the test is undefined.
+
+    Raises
+    ------
+    SpecdescError
+        ``X1``, ``X2`` and ``y`` differ in length, or the checks of :func:`cross_validate` fail on
+        ``X1``.
+
+    See Also
+    --------
+    compare : the same on two FeatureSets.
+    holm : the adjustment of several such p-values.
+
+    References
+    ----------
+    .. [1] C. Nadeau, Y. Bengio, "Inference for the generalization error", Machine Learning 52, 239-281
+       (2003).
+
+    Examples
+    --------
+    Informative features against noise, on the same three-fold splits repeated twice:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (6, 2)), rng.normal(4.0, 1.0, (6, 2))])
+    >>> noise = rng.normal(0.0, 1.0, (12, 2))
+    >>> tt = paired_ttest(X, noise, ["a"] * 6 + ["b"] * 6, n_splits=3, n_repeats=2)
+    >>> tt["accuracies_a"], round(tt["mean_difference"], 4), round(tt["t"], 4), round(tt["p"], 4)
+    ([1.0, 1.0, 1.0, 1.0, 1.0, 1.0], 0.4583, 2.9828, 0.0307)
     """
     X1, X2, y = np.asarray(X1, float), np.asarray(X2, float), np.asarray(y)
     if len(X1) != len(X2) or len(X1) != len(y):
@@ -139,7 +273,42 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
 def corrected_resampled_t(d, test_over_train: float) -> tuple[float, float]:
     """(t, two-sided p) of the per-fold differences ``d`` by Nadeau and Bengio's corrected resampled
     t-test: ``t = mean(d) / sqrt((1/J + test_over_train) var(d))`` with ``J - 1`` degrees of freedom.
-    NaN, NaN when the differences do not vary (equal on every fold)."""
+    NaN, NaN when the differences do not vary (equal on every fold).
+
+    Parameters
+    ----------
+    d : (J,) array_like of float
+        The differences of two methods' scores on the same ``J`` folds (all repeats).
+    test_over_train : float
+        ``n_test / n_train``, the ratio of a test fold's size to its training set's (``1 / (k - 1)``
+        for k-fold cross-validation); 0 gives the plain paired t-test.
+
+    Returns
+    -------
+    t : float
+        The statistic (``var`` with ``ddof=1``); NaN when the computed variance is not positive (``J < 2``,
+        or no difference between the folds; equal non-zero differences such as ``0.1`` on every fold can
+        keep a rounding-error variance, and then a huge ``t``).
+    p : float
+        Its two-sided p-value under Student's t with ``J - 1`` degrees of freedom; NaN with ``t``.
+
+    See Also
+    --------
+    paired_ttest : the folds and differences of two feature matrices.
+
+    References
+    ----------
+    .. [1] C. Nadeau, Y. Bengio, "Inference for the generalization error", Machine Learning 52, 239-281
+       (2003).
+
+    Examples
+    --------
+    >>> t, p = corrected_resampled_t([0.1, 0.0, 0.05, 0.1, 0.0], 0.5)
+    >>> round(t, 4), round(p, 4)
+    (1.1952, 0.298)
+    >>> corrected_resampled_t([0.0, 0.0, 0.0], 0.5)  # identical accuracies on every fold: undefined
+    (nan, nan)
+    """
     d = np.asarray(d, dtype=np.float64)
     J = len(d)
     var = float(np.var(d, ddof=1)) if J > 1 else 0.0
@@ -151,7 +320,35 @@ def corrected_resampled_t(d, test_over_train: float) -> tuple[float, float]:
 
 def holm(pvalues) -> list[float]:
     """Holm's step-down adjusted p-values, in the order given (NaN stays NaN and is not counted):
-    the i-th smallest of m is multiplied by ``m - i + 1``, made monotone, capped at 1."""
+    the i-th smallest of m is multiplied by ``m - i + 1``, made monotone, capped at 1.
+
+    Rejecting every hypothesis whose adjusted p-value is at most ``alpha`` controls the family-wise
+    error rate at ``alpha``.
+
+    Parameters
+    ----------
+    pvalues : (m,) array_like of float
+        The raw p-values of the comparisons of one family (NaN: an undefined test).
+
+    Returns
+    -------
+    list of float
+        The adjusted p-values, one per input, in its order.
+
+    See Also
+    --------
+    paired_ttest : where the p-values come from.
+
+    References
+    ----------
+    .. [1] S. Holm, "A simple sequentially rejective multiple test procedure", Scandinavian Journal of
+       Statistics 6(2), 65-70 (1979).
+
+    Examples
+    --------
+    >>> holm([0.01, 0.04, 0.03, float("nan")])  # 3 * 0.01; 2 * 0.03; 1 * 0.04, raised to 0.06
+    [0.03, 0.06, 0.06, nan]
+    """
     p = np.asarray(pvalues, dtype=np.float64)
     out = np.full(len(p), np.nan)
     ok = np.flatnonzero(np.isfinite(p))
@@ -175,13 +372,112 @@ def _check(X, y, n_splits):
 
 
 def classify(fs, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
-    """:func:`cross_validate` of a :class:`~specdesc.features.FeatureSet` (its rows and labels)."""
+    """:func:`cross_validate` of a :class:`~specdesc.features.FeatureSet` (its rows and labels).
+
+    Parameters
+    ----------
+    fs : FeatureSet
+        One descriptor's features over a dataset (:func:`specdesc.pipeline.compute_features`).
+    n_splits : int, default 10
+        Folds per repeat.
+    n_repeats : int, default 3
+        Repeats of the k-fold split.
+    seed : int, default 0
+        The seed of the splits.
+    scale : bool, default True
+        Standardize each feature on the training fold first.
+    C : float, default 1.0
+        The SVM's regularization parameter.
+
+    Returns
+    -------
+    dict
+        What :func:`cross_validate` returns: ``accuracy_mean``, ``accuracy_std``, ``fold_accuracies``,
+        ``confusion``, ``classes``, ``n_splits``, ``n_repeats``, ``n_capped``.
+
+    Raises
+    ------
+    SpecdescError
+        As :func:`cross_validate`: fewer than two classes, or no class with ``n_splits`` shapes.
+
+    See Also
+    --------
+    compare : two FeatureSets on the same folds.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (6, 2)), rng.normal(4.0, 1.0, (6, 2))])
+    >>> fs = FeatureSet("toy", {}, X, np.array([f"s{i}" for i in range(12)]), np.array(["a"] * 6 + ["b"] * 6))
+    >>> r = classify(fs, n_splits=3, n_repeats=1)
+    >>> r["accuracy_mean"], r["fold_accuracies"], r["n_capped"]
+    (1.0, [1.0, 1.0, 1.0], 0)
+    """
     return cross_validate(fs.X, fs.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
 
 
 def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
     """:func:`paired_ttest` of FeatureSet ``a`` against ``b`` on the shapes both hold, in one order
-    (``against``: ``b``'s descriptor; ``n_shapes``: how many)."""
+    (``against``: ``b``'s descriptor; ``n_shapes``: how many).
+
+    The shapes are matched by name (:func:`specdesc.features.align`), in ``a``'s order, so a shape that
+    failed for one descriptor is left out of both.
+
+    Parameters
+    ----------
+    a : FeatureSet
+        The first descriptor's features (the labels are taken from it).
+    b : FeatureSet
+        The second's, over the same dataset.
+    n_splits : int, default 10
+        Folds per repeat.
+    n_repeats : int, default 3
+        Repeats of the k-fold split.
+    seed : int, default 0
+        The seed of the splits.
+    scale : bool, default True
+        Standardize each feature on the training fold first.
+    C : float, default 1.0
+        The SVM's regularization parameter.
+
+    Returns
+    -------
+    dict
+        ``against``, ``n_shapes`` and the entries of :func:`paired_ttest` (``t``, ``p``,
+        ``mean_difference``: ``a``'s accuracy minus ``b``'s, the per-fold accuracies, ...).
+
+    Raises
+    ------
+    SpecdescError
+        As :func:`paired_ttest`, on the shared shapes.
+
+    See Also
+    --------
+    classify : one FeatureSet's accuracy.
+    holm : the adjustment of several comparisons.
+
+    References
+    ----------
+    .. [1] C. Nadeau, Y. Bengio, "Inference for the generalization error", Machine Learning 52, 239-281
+       (2003).
+
+    Examples
+    --------
+    ``b`` holds the same shapes in the reverse order; they are aligned before the test:
+
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (6, 2)), rng.normal(4.0, 1.0, (6, 2))])
+    >>> names, labels = np.array([f"s{i}" for i in range(12)]), np.array(["a"] * 6 + ["b"] * 6)
+    >>> a = FeatureSet("good", {}, X, names, labels)
+    >>> b = FeatureSet("noise", {}, rng.normal(0.0, 1.0, (12, 2)), names[::-1], labels[::-1])
+    >>> r = compare(a, b, n_splits=3, n_repeats=1)
+    >>> r["against"], r["n_shapes"], r["accuracies_a"], round(r["mean_difference"], 4)
+    ('noise', 12, [1.0, 1.0, 1.0], 0.25)
+    """
     from ..features import align
 
     a, b = align(a, b)
@@ -190,7 +486,40 @@ def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scal
 
 
 def check_folds(labels, n_splits: int, what: str = "the dataset") -> None:
-    """Refuse, before anything is computed, a fold count the classes of ``labels`` cannot fill."""
+    """Refuse, before anything is computed, a fold count the classes of ``labels`` cannot fill.
+
+    The rule is :func:`cross_validate`'s: at least two classes, and one of at least ``n_splits`` shapes.
+
+    Parameters
+    ----------
+    labels : iterable
+        The class of every shape.
+    n_splits : int
+        The number of folds asked for.
+    what : str, default "the dataset"
+        What the labels are of, for the message.
+
+    Raises
+    ------
+    SpecdescError
+        The labels have fewer than two classes, or none with ``n_splits`` shapes; the message names
+        the largest class's size and a fold count that would do.
+
+    See Also
+    --------
+    cross_validate : the cross-validation these folds are for.
+
+    Examples
+    --------
+    >>> labels = ["a"] * 6 + ["b"] * 4
+    >>> check_folds(labels, 5)  # fine: nothing returned
+    >>> try:
+    ...     check_folds(labels, 10, "toy")
+    ... except SpecdescError as e:
+    ...     print(e)
+    10-fold cross-validation needs two classes and one with at least 10 shapes; the largest class of toy has 6
+    (2 classes): set task.n_splits=6 or use more shapes per class
+    """
     from collections import Counter
 
     sizes = Counter(labels)

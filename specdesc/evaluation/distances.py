@@ -33,6 +33,47 @@ def check_distance(metric: str, *, eigenvalues: bool | None = None, what: str = 
     ``eigenvalues=False`` says that the features to be compared are not positive eigenvalues
     (:meth:`specdesc.Descriptor.values_are_eigenvalues`): a spectral distance is then refused
     before any work, naming ``what``.
+
+    Parameters
+    ----------
+    metric : str
+        A distance name: ``euclidean`` (or ``l2``), ``l1`` (or ``cityblock``), ``cosine``, ``chi2``,
+        ``wesd`` or ``nwesd``.
+    eigenvalues : bool or None, default None
+        Whether the features are positive eigenvalues; only ``False`` refuses ``wesd`` and ``nwesd``
+        (None: not known, nothing refused).
+    what : str, default "the descriptor"
+        What the features are of, for the message.
+
+    Returns
+    -------
+    str
+        ``metric``, unchanged.
+
+    Raises
+    ------
+    SpecdescError
+        ``metric`` is not a known distance (the message suggests the closest name), or it is a
+        spectral distance and ``eigenvalues`` is False.
+
+    See Also
+    --------
+    pairwise_distances : computes the distances.
+
+    Examples
+    --------
+    >>> check_distance("l1")
+    'l1'
+    >>> try:
+    ...     check_distance("euclid")
+    ... except SpecdescError as e:
+    ...     print(e)
+    unknown distance 'euclid'; choose one of euclidean, l1, cosine, chi2, wesd, nwesd. Did you mean 'euclidean'?
+    >>> try:
+    ...     check_distance("wesd", eigenvalues=False, what="lesi")
+    ... except SpecdescError as e:
+    ...     print(str(e)[:60])
+    wesd is a distance between spectra (positive eigenvalues); l
     """
     if metric not in METRICS:
         import difflib
@@ -50,12 +91,52 @@ def check_distance(metric: str, *, eigenvalues: bool | None = None, what: str = 
 def pairwise_distances(X: np.ndarray, metric: str = "euclidean", Y: np.ndarray | None = None) -> np.ndarray:
     """(n, n) distances between the rows of ``X`` (or (n, m) from them to those of ``Y``).
 
+    ``euclidean``, ``l1`` and ``cosine`` are scipy's (:func:`scipy.spatial.distance.cdist`); ``chi2``,
+    ``wesd`` and ``nwesd`` are computed here, in chunks of 64 rows.
+
     Parameters
     ----------
-    metric : {"euclidean", "l1", "cosine", "chi2", "wesd", "nwesd"}
+    X : (n, d) array_like of float
+        One descriptor vector per row.
+    metric : {"euclidean", "l1", "cosine", "chi2", "wesd", "nwesd"}, default "euclidean"
+        ``l2`` and ``cityblock`` are accepted as the names of ``euclidean`` and ``l1``.
         ``chi2``: ``1/2 sum (x - y)^2 / (x + y)`` (terms with ``x + y = 0`` count 0), for
         non-negative histograms. ``wesd``: :func:`wesd` with ``p = 2``, for positive eigenvalues;
         ``nwesd`` its normalized form, in [0, 1).
+    Y : (m, d) array_like of float, optional
+        The rows to measure the distances to; default: ``X`` itself.
+
+    Returns
+    -------
+    (n, n) or (n, m) ndarray of float64
+        ``D[i, j]``, the distance from row ``i`` of ``X`` to row ``j`` of ``Y`` (or of ``X``, then with
+        the diagonal set to exactly 0).
+
+    Raises
+    ------
+    SpecdescError
+        An unknown ``metric``; ``X`` or ``Y`` not 2-D, or with different numbers of columns; negative
+        values under ``chi2``; values <= 0 under ``wesd`` or ``nwesd``.
+
+    See Also
+    --------
+    check_distance : the names, checked before any work.
+
+    References
+    ----------
+    .. [1] E. Konukoglu, B. Glocker, A. Criminisi, K. M. Pohl, "WESD -- Weighted Spectral Distance for
+       Measuring Shape Dissimilarity", IEEE Transactions on Pattern Analysis and Machine Intelligence
+       35(9), 2013 (``wesd``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> X = np.array([[1.0, 2.0], [2.0, 4.0], [4.0, 4.0]])
+    >>> pairwise_distances(X, "l1").tolist()
+    [[0.0, 3.0, 5.0], [3.0, 0.0, 2.0], [5.0, 2.0, 0.0]]
+    >>> D = pairwise_distances(X[:1], "wesd", Y=X)  # |1/2 - 1/1| and |1/4 - 1/2| for the second row
+    >>> D.shape, [round(float(x), 4) for x in D[0]]
+    ((1, 3), [0.0, 0.559, 0.7906])
     """
     check_distance(metric)
     X = np.asarray(X, dtype=np.float64)

@@ -142,19 +142,63 @@ def cross_retrieval_metrics(D: np.ndarray, query_labels, db_labels, *, own=None,
                             e_count: int = 32) -> dict[str, float]:
     """NN, FT, ST, E and DCG of queries against a separate database.
 
+    The definitions are those of :func:`retrieval_metrics` (the module's docstring), except that
+    nothing is excluded: every database shape is ranked (the query's own counts as relevant), ``r`` is
+    the number of database shapes of the query's class, and the E-measure reads the first
+    ``min(e_count, n_db)`` results. Queries of a class the database lacks are left out.
+
     Parameters
     ----------
-    D : (n_queries, n_db) distances
-    query_labels : (n_queries,) classes; db_labels : (n_db,) classes
-    own : (n_queries,) int, optional
+    D : (n_queries, n_db) array_like of float
+        Distances from each query to each database shape, finite.
+    query_labels : (n_queries,) array_like
+        The class of each query.
+    db_labels : (n_db,) array_like
+        The class of each database shape.
+    own : (n_queries,) sequence of int, optional
         The database row of each query's own shape (-1: none); adds ``self_match``, the fraction
         of queries whose nearest database shape is their own.
+    e_count : int, default 32
+        How many results the E-measure reads (at most ``n_db``).
 
     Returns
     -------
-    dict with the metric names, ``n_queries`` and, with ``own``, ``self_match``. Every database
-    shape is ranked (the query's own counts as relevant); ``r`` is the number of database shapes
-    of the query's class; queries of a class the database lacks are left out.
+    dict
+        ``NN``, ``FT``, ``ST``, ``E``, ``DCG``, ``mAP`` (floats in [0, 1], averaged over the queries
+        kept), ``n_queries`` (how many were kept), ``ci`` (bootstrap intervals, :func:`bootstrap_ci`),
+        ``pr`` (the mean interpolated precision at :data:`RECALL_LEVELS`), ``per_class`` (class -> NN,
+        FT and the number of queries) and, with ``own``, ``self_match`` (over the kept queries with an
+        own shape; NaN when there is none).
+
+    Raises
+    ------
+    SpecdescError
+        ``D`` is not (n_queries, n_db) for the labels, has non-finite entries, there is no query or no
+        database shape, or no query's class is in the database.
+
+    See Also
+    --------
+    retrieval_metrics : every shape a query against the others.
+    retrieve_across : the same from two FeatureSets.
+
+    References
+    ----------
+    .. [1] P. Shilane, P. Min, M. Kazhdan, T. Funkhouser, "The Princeton Shape Benchmark", Shape
+       Modeling International, 2004.
+
+    Examples
+    --------
+    Three queries on a line against four database shapes; the third query's class ``c`` is not in the
+    database, so it is left out:
+
+    >>> import numpy as np
+    >>> db, q = np.array([0.0, 1.0, 10.0, 11.0]), np.array([0.4, 10.3, 5.0])
+    >>> D = np.abs(q[:, None] - db[None, :])
+    >>> m = cross_retrieval_metrics(D, ["a", "b", "c"], ["a", "a", "b", "b"], own=[0, 3, -1])
+    >>> m["n_queries"], m["NN"], m["mAP"]
+    (2, 1.0, 1.0)
+    >>> m["self_match"]  # the second query's nearest shape (at 10) is not its own (at 11)
+    0.5
     """
     D = np.asarray(D, dtype=np.float64)
     ql, dl = np.asarray(query_labels), np.asarray(db_labels)
@@ -224,7 +268,36 @@ def _averages(per: dict, ci: bool = True) -> dict:
 
 def bootstrap_ci(values, *, level: float = 0.95, n_boot: int = BOOTSTRAP, seed: int = 0) -> list[float]:
     """``[low, high]``: the percentile bootstrap interval of the mean of ``values`` (per-query
-    scores), from ``n_boot`` resamples with replacement (seeded, so a report is repeatable)."""
+    scores), from ``n_boot`` resamples with replacement (seeded, so a report is repeatable).
+
+    Parameters
+    ----------
+    values : (n,) array_like of float
+        One score per query.
+    level : float, default 0.95
+        The interval's coverage: the quantiles ``(1 - level) / 2`` and ``(1 + level) / 2`` of the
+        resampled means.
+    n_boot : int, default :data:`BOOTSTRAP`
+        How many resamples (1000).
+    seed : int, default 0
+        The seed of :func:`numpy.random.default_rng`.
+
+    Returns
+    -------
+    list of float
+        ``[low, high]``; ``[v, v]`` for a single value ``v`` and ``[nan, nan]`` for none.
+
+    References
+    ----------
+    .. [1] B. Efron, R. J. Tibshirani, *An Introduction to the Bootstrap*, Chapman & Hall, 1993.
+
+    Examples
+    --------
+    >>> bootstrap_ci([0.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0])  # the NN of eight queries, mean 0.75
+    [0.5, 1.0]
+    >>> bootstrap_ci([0.5]), bootstrap_ci([])
+    ([0.5, 0.5], [nan, nan])
+    """
     v = np.asarray(values, dtype=np.float64)
     if len(v) < 2:
         return [float(v.mean()), float(v.mean())] if len(v) else [float("nan")] * 2
@@ -236,14 +309,91 @@ def bootstrap_ci(values, *, level: float = 0.95, n_boot: int = BOOTSTRAP, seed: 
 
 
 def evaluate_retrieval(X: np.ndarray, labels, distance: str = "euclidean") -> tuple[dict[str, float], np.ndarray]:
-    """Distances between the rows of ``X``, then :func:`retrieval_metrics`: ``(metrics, D)``."""
+    """Distances between the rows of ``X``, then :func:`retrieval_metrics`: ``(metrics, D)``.
+
+    Parameters
+    ----------
+    X : (n, d) array_like of float
+        One descriptor vector per shape.
+    labels : (n,) array_like
+        The class of each shape.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+
+    Returns
+    -------
+    metrics : dict
+        :func:`retrieval_metrics` of ``D`` (with bootstrap intervals, ``ci``).
+    D : (n, n) ndarray of float64
+        The distances.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance or features it cannot compare, or what :func:`retrieval_metrics` refuses
+        (fewer than two shapes, a label count that is not ``n``, non-finite distances).
+
+    See Also
+    --------
+    retrieve : the same from a FeatureSet.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> X = np.array([[0.0], [1.0], [10.0], [11.0]])
+    >>> m, D = evaluate_retrieval(X, ["a", "a", "b", "b"])
+    >>> D.shape, m["NN"], m["mAP"], m["n_classes"]
+    ((4, 4), 1.0, 1.0, 2)
+    """
     D = pairwise_distances(X, distance)
     return retrieval_metrics(D, labels), D
 
 
 def evaluate_cross_retrieval(Xq: np.ndarray, query_labels, Xdb: np.ndarray, db_labels, distance: str = "euclidean",
                              own=None) -> tuple[dict[str, float], np.ndarray]:
-    """Distances from the rows of ``Xq`` to those of ``Xdb``, then :func:`cross_retrieval_metrics`."""
+    """Distances from the rows of ``Xq`` to those of ``Xdb``, then :func:`cross_retrieval_metrics`.
+
+    Parameters
+    ----------
+    Xq : (n_queries, d) array_like of float
+        The queries' descriptor vectors.
+    query_labels : (n_queries,) array_like
+        The class of each query.
+    Xdb : (n_db, d) array_like of float
+        The database's descriptor vectors.
+    db_labels : (n_db,) array_like
+        The class of each database shape.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+    own : (n_queries,) sequence of int, optional
+        The database row of each query's own shape (-1: none), for ``self_match``.
+
+    Returns
+    -------
+    metrics : dict
+        :func:`cross_retrieval_metrics` of ``D``.
+    D : (n_queries, n_db) ndarray of float64
+        The distances.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance, features it cannot compare or with different widths, or what
+        :func:`cross_retrieval_metrics` refuses.
+
+    See Also
+    --------
+    retrieve_across : the same from two FeatureSets, ``own`` matched by name.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> Xdb = np.array([[0.0], [1.0], [10.0], [11.0]])
+    >>> m, D = evaluate_cross_retrieval(np.array([[0.4], [10.3]]), ["a", "b"], Xdb, ["a", "a", "b", "b"],
+    ...                                 own=[0, 3])
+    >>> D.shape, m["NN"], m["self_match"]
+    ((2, 4), 1.0, 0.5)
+    """
     D = pairwise_distances(Xq, distance, Y=Xdb)
     return cross_retrieval_metrics(D, query_labels, db_labels, own=own), D
 
@@ -305,7 +455,48 @@ def retrieve_across(queries, database, distance: str = "euclidean") -> tuple[dic
     """PSB metrics of the shapes of ``queries`` ranked against those of ``database`` (two FeatureSets:
     point clouds against meshes, transformed shapes against clean ones): class-level relevance, every
     database shape ranked, the query's own among them, and ``self_match``, how often the nearest
-    database shape is the query's own (matched by name)."""
+    database shape is the query's own (matched by name).
+
+    Parameters
+    ----------
+    queries : FeatureSet
+        The query shapes' features (a transformed or sampled copy of the database's dataset).
+    database : FeatureSet
+        The database's features, of the same descriptor.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+
+    Returns
+    -------
+    entry : dict
+        ``n_queries``, ``n_database``, ``n_failed`` (the shapes either set failed on) and the metrics
+        of :func:`cross_retrieval_metrics`: ``NN``, ``FT``, ``ST``, ``E``, ``DCG``, ``mAP``, ``pr``,
+        ``per_class``, ``ci`` and ``self_match`` (NaN when no query's name is in the database).
+    D : (n_queries, n_database) ndarray of float64
+        The distances.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance or features it cannot compare, an empty set, or no query of a class the
+        database holds.
+
+    See Also
+    --------
+    retrieve : each shape of one FeatureSet against the others.
+    specdesc.evaluation.against_clean : the SHREC'10 scores built on this.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> db = FeatureSet("toy", {}, np.array([[0.0], [1.0], [10.0], [11.0]]), np.array(["a0", "a1", "b0", "b1"]),
+    ...                 np.array(["a", "a", "b", "b"]))
+    >>> moved = FeatureSet("toy", {}, np.array([[0.9], [10.2]]), np.array(["a1", "b0"]), np.array(["a", "b"]))
+    >>> entry, D = retrieve_across(moved, db)
+    >>> entry["n_queries"], entry["n_database"], D.shape, entry["NN"], entry["self_match"]
+    (2, 4, (2, 4), 1.0, 1.0)
+    """
     row = {n: j for j, n in enumerate(database.names)}
     own = np.array([row.get(n, -1) for n in queries.names], dtype=np.int64)
     m, D = evaluate_cross_retrieval(queries.X, queries.labels, database.X, database.labels, distance, own=own)

@@ -39,7 +39,51 @@ def within_class_scale(clean, distance: str = "euclidean") -> float:
 
 
 def displacement(clean, moved, distance: str = "euclidean", scale: float | None = None) -> np.ndarray:
-    """Per shape described in both, ``d(x', x)`` over the clean set's median within-class distance."""
+    """Per shape described in both, ``d(x', x)`` over the clean set's median within-class distance.
+
+    A transformed shape is matched to its clean original by name; a distance of 1 is as far as two
+    clean shapes of one class are apart (in the median), so displacements compare across descriptors.
+
+    Parameters
+    ----------
+    clean : FeatureSet
+        The clean shapes' features.
+    moved : FeatureSet
+        The transformed shapes' features, of the same descriptor (any subset of the names, any order).
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+    scale : float, optional
+        What to divide by; default :func:`within_class_scale` of ``clean`` (NaN when no class of it has
+        two shapes, and then every displacement is NaN).
+
+    Returns
+    -------
+    (n_pairs,) ndarray of float
+        One normalized displacement per shape of ``moved`` whose name ``clean`` holds, in ``moved``'s
+        order; empty when there is none.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance, or features that it cannot compare.
+
+    See Also
+    --------
+    against_clean : the displacement's summary beside the retrieval scores.
+
+    Examples
+    --------
+    The clean pairs of one class are 1 and 3 apart (scale 2):
+
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> clean = FeatureSet("toy", {}, np.array([[0.0], [1.0], [10.0], [13.0]]), np.array(["a0", "a1", "b0", "b1"]),
+    ...                    np.array(["a", "a", "b", "b"]))
+    >>> moved = FeatureSet("toy", {}, np.array([[13.5], [0.5], [9.0]]), np.array(["b1", "a0", "b0"]),
+    ...                    np.array(["b", "a", "b"]))
+    >>> displacement(clean, moved).tolist(), displacement(clean, moved, scale=1.0).tolist()
+    ([0.25, 0.25, 0.5], [0.5, 0.5, 1.0])
+    """
     row = {n: i for i, n in enumerate(clean.names)}
     pairs = [(row[n], j) for j, n in enumerate(moved.names) if n in row]
     if not pairs:
@@ -52,7 +96,57 @@ def displacement(clean, moved, distance: str = "euclidean", scale: float | None 
 def against_clean(clean, moved, distance: str = "euclidean", scale: float | None = None) -> dict:
     """The SHREC'10 scores of one transformed set: its shapes queried against the clean database
     (NN, FT, ST, E, DCG, mAP, own first) and their normalized displacement (mean, median, max);
-    NaN scores when no transformed shape was described."""
+    NaN scores when no transformed shape was described.
+
+    Parameters
+    ----------
+    clean : FeatureSet
+        The clean database's features.
+    moved : FeatureSet
+        The features of one transformation at one strength, of the same descriptor.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+    scale : float, optional
+        What displacements are divided by (:func:`displacement`); default: the clean set's
+        :func:`within_class_scale`.
+
+    Returns
+    -------
+    dict
+        ``n_queries`` and ``n_failed`` (``moved``'s shapes described and failed); then
+        :func:`~specdesc.evaluation.retrieve_across`'s ``NN``, ``FT``, ``ST``, ``E``, ``DCG``, ``mAP``,
+        ``self_match`` (own first) and ``per_class``, and ``displacement`` (mean),
+        ``displacement_median`` and ``displacement_max``. When either set is empty: only ``n_queries``,
+        ``n_failed`` and NaN ``NN``, ``FT``, ``mAP``, ``self_match`` and ``displacement``.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance, features it cannot compare, or no transformed shape of a class the
+        clean set holds.
+
+    See Also
+    --------
+    retrieve_across : the retrieval half.
+    displacement : the displacement half.
+
+    References
+    ----------
+    .. [1] A. M. Bronstein, M. M. Bronstein et al., "SHREC 2010: robust large-scale shape retrieval
+       benchmark", Eurographics Workshop on 3D Object Retrieval, 2010.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> clean = FeatureSet("toy", {}, np.array([[0.0], [1.0], [10.0], [13.0]]), np.array(["a0", "a1", "b0", "b1"]),
+    ...                    np.array(["a", "a", "b", "b"]))
+    >>> moved = FeatureSet("toy", {}, np.array([[13.5], [0.5], [9.0]]), np.array(["b1", "a0", "b0"]),
+    ...                    np.array(["b", "a", "b"]))
+    >>> cell = against_clean(clean, moved)
+    >>> cell["n_queries"], cell["mAP"], cell["self_match"], cell["displacement_median"], cell["displacement_max"]
+    (3, 1.0, 1.0, 0.25, 0.5)
+    """
     out = {"n_queries": moved.n_shapes, "n_failed": moved.n_failed}
     if moved.n_shapes == 0 or clean.n_shapes == 0:
         return {**out, **{k: float("nan") for k in ("NN", "FT", "mAP", "self_match", "displacement")}}
@@ -105,6 +199,25 @@ def mean_over(cells, key: str = "mAP") -> tuple[float | None, str]:
     """The mean of ``key`` over ``cells`` and its state: no mean (None, :data:`FAILED`) when any cell has
     no value, for a mean over fewer cells than asked is not that mean; :data:`PARTIAL` when any has
     failures.
+
+    Parameters
+    ----------
+    cells : sequence of mapping or None
+        The cells (``mAP``, ``n_queries``, ``n_failed`` and ``key``); None stands for a missing cell.
+        Whether a cell has a value is judged by :func:`cell_state`, on its ``mAP``.
+    key : str, default "mAP"
+        The entry averaged.
+
+    Returns
+    -------
+    mean : float or None
+        The mean of ``key``; None when ``cells`` is empty or any cell is :data:`FAILED`.
+    state : str
+        :data:`COMPLETE`, :data:`PARTIAL` or :data:`FAILED`.
+
+    See Also
+    --------
+    benchmark_summary : the means of a descriptor's row.
 
     Examples
     --------
@@ -276,12 +389,32 @@ def point_cloud_claim(mesh_FT, cloud_FT, others_cloud_FT, tolerance: float = 0.0
     ``{size: FT}``), beside the other descriptors' on the same clouds (``others_cloud_FT``: ``{name:
     {size: FT}}``).
 
+    Parameters
+    ----------
+    mesh_FT : float or None
+        The descriptor's first tier on the meshes (None: missing).
+    cloud_FT : mapping
+        ``{size: FT or None}``: its first tier on point clouds of each size.
+    others_cloud_FT : mapping
+        ``{name: {size: FT or None}}``: the other descriptors' on the same clouds.
+    tolerance : float, default 0.05
+        How far below the mesh FT a cloud FT may be and still keep it.
+
     Returns
     -------
     dict
         ``keeps``: the cloud FT is at most ``tolerance`` below the mesh FT at every size; ``best_other``:
-        ``{size: (name, FT)}`` of the best other descriptor; ``beats``: the descriptor's cloud FT is at
-        least the best other's at every size. A missing FT (None) neither keeps nor beats.
+        ``{size: (name, FT)}`` of the best other descriptor (``(None, None)`` when there are no others:
+        then nothing beats);
+        ``beats``: the descriptor's cloud FT is at least the best other's at every size. A missing cloud FT
+        (None) of the descriptor neither keeps nor beats, and a missing ``mesh_FT`` does not keep; an
+        other descriptor's missing FT counts as 0.0. With no sizes at all, ``keeps`` and ``beats`` are
+        both True.
+
+    References
+    ----------
+    .. [1] F. S. Bashiri, R. Rostami, P. Peissig, R. M. D'Souza, Z. Yu, "An Application of Manifold
+       Learning in Global Shape Descriptors", Algorithms 12(8), 2019.
 
     Examples
     --------

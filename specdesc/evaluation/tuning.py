@@ -53,16 +53,34 @@ C_GRID = (1.0, 0.1, 10.0)
 class Setting:
     """One point of a descriptor's search space.
 
-    Attributes
+    A frozen dataclass: its fields are also its attributes. :func:`grid` makes the settings of a space,
+    :func:`default_setting` the default one.
+
+    Parameters
     ----------
     descriptor : str
         The registry name.
     values : tuple of (axis, value)
         The value of every axis of the space, in the space's order (coupled axes give a tuple).
-    distance : str
-        The retrieval distance.
-    default : bool
-        Whether every axis is at the descriptor's default.
+    distance : str, default "euclidean"
+        The retrieval distance (the value of the ``distance`` axis when there is one).
+    default : bool, default False
+        Whether every axis is at the descriptor's default: True for the setting
+        :func:`default_setting` makes, the first of a grid.
+
+    See Also
+    --------
+    grid : the settings of a search space.
+
+    Examples
+    --------
+    >>> s = Setting("lesi", (("n_eigs", 50), ("operator_params.t_rule", "median")))
+    >>> s.label
+    'n_eigs=50, operator_params.t_rule=median'
+    >>> s.kwargs()
+    {'n_eigs': 50, 'operator_params': {'t_rule': 'median'}}
+    >>> s.features, s.distance, s.default
+    ('lesi[n_eigs=50, operator_params.t_rule=median]', 'euclidean', False)
     """
 
     descriptor: str
@@ -72,7 +90,21 @@ class Setting:
 
     def kwargs(self) -> dict[str, Any]:
         """The descriptor's constructor keywords of this setting (operator parameters merged into
-        ``operator_params``)."""
+        ``operator_params``).
+
+        The ``distance`` axis gives no keyword, and a coupled axis (``"t_min+t_max"``) gives one per
+        parameter it joins.
+
+        Returns
+        -------
+        dict
+            Parameter name -> value, for :meth:`build`.
+
+        Examples
+        --------
+        >>> Setting("heat_trace", (("t_min+t_max", (0.003, 0.3)), ("distance", "l1"))).kwargs()
+        {'t_min': 0.003, 't_max': 0.3}
+        """
         out: dict[str, Any] = {}
         ops: dict[str, Any] = {}
         for axis, value in self.values:
@@ -88,7 +120,24 @@ class Setting:
         return out
 
     def build(self):
-        """The Descriptor of this setting."""
+        """The Descriptor of this setting.
+
+        Returns
+        -------
+        Descriptor
+            The registry's descriptor built with :meth:`kwargs` (its other parameters at their defaults).
+
+        Raises
+        ------
+        SpecdescError
+            The descriptor refuses these parameters.
+
+        Examples
+        --------
+        >>> d = Setting("heat_trace", (("t_min+t_max", (0.003, 0.3)),)).build()
+        >>> type(d).__name__, d.t_min, d.t_max, d.n_eigs
+        ('HeatTrace', 0.003, 0.3, 100)
+        """
         from ..descriptors import DESCRIPTORS
 
         return DESCRIPTORS.build(self.descriptor, **self.kwargs())
@@ -104,13 +153,52 @@ class Setting:
         return f"{self.descriptor}[" + ", ".join(f"{a}={format_value(v)}" for a, v in self.values if a != DISTANCE) + "]"
 
     def changed(self) -> str:
-        """The axes where this setting leaves the descriptor's default, ``axis=value`` (``defaults``: none)."""
+        """The axes where this setting leaves the descriptor's default, ``axis=value`` (``defaults``: none).
+
+        The defaults are :func:`default_setting`'s, and values are compared by :func:`same_value`.
+
+        Returns
+        -------
+        str
+            ``axis=value`` of every axis moved, comma-separated, or ``"defaults"``.
+
+        Examples
+        --------
+        >>> Setting("lesi", (("n_eigs", 50), ("operator_params.t_rule", "dmax"))).changed()
+        'n_eigs=50'
+        >>> Setting("lesi", (("n_eigs", 33),)).changed()
+        'defaults'
+        """
         base = dict(default_setting(self.descriptor, [a for a, _ in self.values]).values)
         moved = [f"{a}={format_value(v)}" for a, v in self.values if not same_value(base.get(a), v)]
         return ", ".join(moved) or "defaults"
 
 
 def format_value(v) -> str:
+    """A value as reports show it: floats in ``%g`` form, tuples and lists in parentheses.
+
+    Parameters
+    ----------
+    v : object
+        A value of a search axis (a number, a string, a bool, or a tuple or list of them).
+
+    Returns
+    -------
+    str
+        ``f"{v:g}"`` for a float, ``"(a, b, ...)"`` (each formatted alike) for a tuple or list,
+        ``str(v)`` otherwise.
+
+    See Also
+    --------
+    same_value : equality by this form.
+
+    Examples
+    --------
+    >>> format_value(0.01), format_value(1e-5), format_value(100.0), format_value(True)
+    ('0.01', '1e-05', '100', 'True')
+    >>> format_value((0.003, 0.3))
+    '(0.003, 0.3)'
+    """
     if isinstance(v, (tuple, list)):
         return "(" + ", ".join(format_value(x) for x in v) + ")"
     if isinstance(v, float):
@@ -119,7 +207,23 @@ def format_value(v) -> str:
 
 
 def same_value(a, b) -> bool:
-    """Equal as a report shows them (0.01 and 1e-2 alike, True and 1 not)."""
+    """Equal as a report shows them (0.01 and 1e-2 alike, True and 1 not).
+
+    Parameters
+    ----------
+    a, b : object
+        Two values of a search axis.
+
+    Returns
+    -------
+    bool
+        Whether :func:`format_value` writes them alike (so 1 and 1.0 are equal too).
+
+    Examples
+    --------
+    >>> same_value(0.01, 1e-2), same_value(True, 1), same_value(50, 50.0)
+    (True, False, True)
+    """
     return format_value(a) == format_value(b)
 
 
@@ -134,7 +238,46 @@ def search_space(descriptor, override: Mapping[str, Any] | None = None, *,
     """The search space of ``descriptor`` (a registry name or class): its declared
     ``search_space`` (or ``declared``), with the axes of ``override`` replacing (or adding) axes; an
     axis set to None or an empty list is removed. Every axis name is checked against the
-    descriptor's parameters."""
+    descriptor's parameters.
+
+    Parameters
+    ----------
+    descriptor : str or Descriptor class
+        A registry name, or the class.
+    override : mapping, optional
+        axis -> list of values (None or ``[]``: remove the axis).
+    declared : mapping, optional
+        The space to start from instead of the class's ``search_space``.
+
+    Returns
+    -------
+    dict
+        axis -> list of values, the declared axes first, in their order.
+
+    Raises
+    ------
+    SpecdescError
+        An axis of ``override`` set to a single value (a string or a non-sequence) rather than a list;
+        an axis that names neither a parameter of the descriptor, an operator parameter
+        (``operator_params.NAME``, not checked further) nor ``distance``; a value of a coupled axis that
+        does not list one value per parameter.
+
+    See Also
+    --------
+    grid : the settings of the space.
+
+    Examples
+    --------
+    >>> search_space("lesi")
+    {'n_eigs': [10, 20, 33, 50, 66, 100], 'operator_params.t_rule': ['dmax', 'median']}
+    >>> search_space("lesi", {"n_eigs": [20, 50], "operator_params.t_rule": None})
+    {'n_eigs': [20, 50]}
+    >>> try:
+    ...     search_space("lesi", {"n_eig": [20]})
+    ... except SpecdescError as e:
+    ...     print(str(e)[:57])
+    lesi: search axis 'n_eig' names 'n_eig', which is not one
+    """
     cls = _cls(descriptor)
     base = getattr(cls, "search_space", {}) if declared is None else declared
     space = {k: list(v) for k, v in dict(base or {}).items()}
@@ -165,7 +308,31 @@ def search_space(descriptor, override: Mapping[str, Any] | None = None, *,
 
 def default_setting(descriptor, axes: Sequence[str]) -> Setting:
     """The setting of ``descriptor`` with every one of ``axes`` at its default (distance: euclidean;
-    an operator parameter: the operator's default, as the descriptor sets it)."""
+    an operator parameter: the operator's default, as the descriptor sets it).
+
+    Parameters
+    ----------
+    descriptor : str or Descriptor class
+        A registry name, or the class.
+    axes : sequence of str
+        The axes of the space (as :func:`search_space` names them).
+
+    Returns
+    -------
+    Setting
+        The default setting, ``default=True``.
+
+    Raises
+    ------
+    AttributeError
+        An axis names no attribute of the descriptor (check it with :func:`search_space` first).
+
+    Examples
+    --------
+    >>> s = default_setting("lesi", ["n_eigs", "operator_params.t_rule", "distance"])
+    >>> s.label, s.default
+    ('n_eigs=33, operator_params.t_rule=dmax, distance=euclidean', True)
+    """
     cls = _cls(descriptor)
     d = cls()
     ops = d.request().operator_params
@@ -185,9 +352,14 @@ def grid(descriptor, space: Mapping[str, Any] | None = None, *, override: Mappin
          ) -> tuple[list[Setting], list[tuple[Setting, str]]]:
     """The settings of a search space, the default first, and the settings the descriptor refuses.
 
+    A point is refused when building the descriptor or its spectrum request fails, or when its
+    distance cannot compare the descriptor's values (:func:`~specdesc.evaluation.check_distance`:
+    ``wesd`` on features that are not eigenvalues). Points are told apart by :attr:`Setting.label`.
+
     Parameters
     ----------
     descriptor : str or Descriptor class
+        A registry name, or the class.
     space : mapping, optional
         The space to take instead of the declared one (then ``override`` applies to it).
     override : mapping, optional
@@ -195,8 +367,30 @@ def grid(descriptor, space: Mapping[str, Any] | None = None, *, override: Mappin
 
     Returns
     -------
-    (settings, refused): the settings (each built and checked, the default first, each once) and
-    ``(setting, reason)`` for every point of the product that the descriptor refuses.
+    settings : list of Setting
+        The settings, each built and checked, the default first (even when its values are not among
+        the space's), each once.
+    refused : list of (Setting, str)
+        ``(setting, reason)`` for every point of the product that the descriptor refuses.
+
+    Raises
+    ------
+    SpecdescError
+        The space is wrong (:func:`search_space`), or the descriptor refuses its own defaults.
+
+    See Also
+    --------
+    search_space : the axes.
+    choose : the setting of highest score.
+
+    Examples
+    --------
+    >>> settings, refused = grid("lesi", override={"n_eigs": [20], "operator_params.t_rule": None,
+    ...                                            "distance": ["euclidean", "wesd"]})
+    >>> [s.label for s in settings]  # the default (33 eigenvalues) first
+    ['n_eigs=33, distance=euclidean', 'n_eigs=20, distance=euclidean']
+    >>> [(s.label, reason[:50]) for s, reason in refused]
+    [('n_eigs=20, distance=wesd', 'wesd is a distance between spectra (positive eigen')]
     """
     cls = _cls(descriptor)
     axes = search_space(cls, override, declared=space)
@@ -227,7 +421,36 @@ def grid(descriptor, space: Mapping[str, Any] | None = None, *, override: Mappin
 
 def score(fs, distance: str = "euclidean") -> dict[str, float]:
     """The retrieval scores (:data:`SCORES`) of a FeatureSet under ``distance`` (each shape a query;
-    no bootstrap intervals: a grid's hundreds of scores report none)."""
+    no bootstrap intervals: a grid's hundreds of scores report none).
+
+    Parameters
+    ----------
+    fs : FeatureSet
+        The features of one setting over a dataset.
+    distance : str, default "euclidean"
+        A distance :func:`~specdesc.evaluation.pairwise_distances` knows.
+
+    Returns
+    -------
+    dict
+        ``mAP``, ``FT``, ``NN``, ``ST``, ``E``, ``DCG`` (floats) of
+        :func:`~specdesc.evaluation.retrieval_metrics`.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown distance or features it cannot compare, fewer than two shapes, or every class of a
+        single shape.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.features import FeatureSet
+    >>> fs = FeatureSet("toy", {}, np.array([[0.0], [1.0], [10.0], [13.0], [0.5], [12.0]]), np.array(list("uvwxyz")),
+    ...                 np.array(["a", "a", "b", "b", "b", "a"]))
+    >>> {k: round(v, 4) for k, v in score(fs).items()}
+    {'mAP': 0.4556, 'FT': 0.3333, 'NN': 0.0, 'ST': 0.8333, 'E': 0.5714, 'DCG': 0.6769}
+    """
     from .distances import pairwise_distances
     from .retrieval import retrieval_metrics
 
@@ -237,7 +460,39 @@ def score(fs, distance: str = "euclidean") -> dict[str, float]:
 
 def choose(scores: Sequence[Mapping[str, float] | None], metric: str = "mAP") -> int:
     """The index of the best of ``scores`` by ``metric`` (None or a missing metric: never chosen);
-    the earliest of equals, so that with the default first a tie keeps the default."""
+    the earliest of equals, so that with the default first a tie keeps the default.
+
+    Parameters
+    ----------
+    scores : sequence of mapping or None
+        One score per setting (:func:`score`), in the grid's order; a NaN score is not chosen either.
+    metric : str, default "mAP"
+        The score to choose by (higher is better).
+
+    Returns
+    -------
+    int
+        The index of the chosen setting.
+
+    Raises
+    ------
+    SpecdescError
+        No setting has a finite ``metric``.
+
+    See Also
+    --------
+    choose_complete : the same among the settings that fail on the fewest shapes.
+
+    Examples
+    --------
+    >>> choose([{"mAP": 0.5}, None, {"mAP": 0.7}, {"mAP": 0.7}, {"FT": 0.9}])
+    2
+    >>> try:
+    ...     choose([None, {"FT": 0.9}])
+    ... except SpecdescError as e:
+    ...     print(e)
+    no setting has a mAP score to choose by
+    """
     best, top = -1, -np.inf
     for i, s in enumerate(scores):
         v = None if s is None else s.get(metric)
@@ -379,8 +634,25 @@ def moved_alike(settings: Sequence[Setting], i: int, j: int) -> int | None:
 
 @dataclass(frozen=True)
 class DefaultVerdict:
-    """What :func:`propose_default` decided: ``setting`` (the index of the proposed default in the grid, None to
-    keep the default) and ``reason`` ("change: ...", "keep (...)" or "no score")."""
+    """What :func:`propose_default` decided.
+
+    Parameters
+    ----------
+    setting : int or None
+        The index of the proposed default in the grid; None to keep the default.
+    reason : str
+        Why: ``"change: ..."`` (the axes moved), ``"keep (...)"`` or ``"no score"``.
+
+    See Also
+    --------
+    propose_default : the rule.
+
+    Examples
+    --------
+    >>> v = DefaultVerdict(None, "keep (both chose the default)")
+    >>> v.setting is None, v.reason
+    (True, 'keep (both chose the default)')
+    """
 
     setting: int | None
     reason: str
@@ -444,7 +716,47 @@ def profile(settings: Sequence[Setting], scores: Sequence[Mapping[str, float] | 
     """Sensitivity along one axis: for each of its values, the best ``metric`` over the settings with
     that value (the other axes at their best). ``(values, best scores)``, the values as reports show
     them, in the order of ``order`` (the space's values of the axis; a value not in it comes after),
-    else in the order they first appear in ``settings``."""
+    else in the order they first appear in ``settings``.
+
+    Parameters
+    ----------
+    settings : sequence of Setting
+        A grid (:func:`grid`); every setting must have ``axis``.
+    scores : sequence of mapping or None
+        One score per setting, in the same order (None, a missing or a NaN ``metric``: not counted).
+    axis : str
+        The axis profiled.
+    metric : str, default "mAP"
+        The score maximized.
+    order : sequence, optional
+        The order of the axis's values (compared as :func:`format_value` writes them); values of
+        ``order`` that no setting has are left out.
+
+    Returns
+    -------
+    values : list of str
+        The axis's values, as :func:`format_value` writes them.
+    best : list of float or None
+        The best ``metric`` at each value; None where no setting of that value has one.
+
+    Raises
+    ------
+    KeyError
+        A setting has no ``axis``.
+
+    See Also
+    --------
+    specdesc.plotting.sensitivity : draws these profiles.
+
+    Examples
+    --------
+    >>> settings, _ = grid("shapedna", {"n_eigs": [33, 50], "normalize": ["reweight", "none"]})
+    >>> sc = [{"mAP": 0.6}, {"mAP": 0.7}, {"mAP": 0.65}, None]
+    >>> profile(settings, sc, "n_eigs")
+    (['33', '50'], [0.7, 0.65])
+    >>> profile(settings, sc, "normalize", order=["none", "reweight"])
+    (['none', 'reweight'], [0.7, 0.65])
+    """
     seen = list(dict.fromkeys(format_value(dict(s.values)[axis]) for s in settings))
     keys = [format_value(v) for v in (order or [])]
     order = [k for k in keys if k in seen] + [k for k in seen if k not in keys]
@@ -503,16 +815,62 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
 
     Parameters
     ----------
-    Xs : sequence of (n, d_i) arrays
-        The features of every setting, rows in the same order as ``y``.
-    y : (n,) labels
+    Xs : sequence of (n, d_i) array_like of float
+        The features of every setting, rows in the same order as ``y`` (the default setting first, so
+        that ties keep it).
+    y : (n,) array_like
+        The class of each row.
+    Cs : sequence of float, default :data:`C_GRID`
+        The SVM's C values tried, ``(1.0, 0.1, 10.0)`` (ties keep the earlier).
+    n_splits : int, default 10
+        Outer folds per repeat.
+    n_repeats : int, default 3
+        Repeats of the outer split.
+    inner_splits : int, default 3
+        Folds of the inner cross-validation (shuffled with seed ``seed + j`` in the ``j``-th outer fold).
+    seed : int, default 0
+        The seed of the outer splits.
+    scale : bool, default True
+        Standardize each feature on the training rows first.
+    n_jobs : int, default 1
+        Outer folds run in parallel by joblib (1: in this process).
 
     Returns
     -------
-    dict with ``accuracy_mean``, ``accuracy_std``, ``fold_accuracies`` (repeat-major), ``chosen``
-    (the setting index and C of every outer fold), ``inner_accuracies``, the fold counts, ``n_fits``
-    and ``n_capped`` (the SVM fits that stopped at libsvm's iteration cap,
-    :data:`~specdesc.evaluation.classification.MAX_ITER`).
+    dict
+        ``accuracy_mean``, ``accuracy_std`` (``ddof=1``), ``fold_accuracies`` (repeat-major),
+        ``chosen`` (the setting index and C of every outer fold), ``inner_accuracies`` (the chosen
+        pair's inner mean accuracy per outer fold), the fold counts (``n_splits``, ``n_repeats``,
+        ``inner_splits``), ``n_fits`` and ``n_capped`` (the SVM fits that stopped at libsvm's iteration
+        cap, :data:`~specdesc.evaluation.classification.MAX_ITER`), and ``test_over_train`` (the mean
+        outer test size over the rest, for :func:`~specdesc.evaluation.corrected_resampled_t`).
+
+    Raises
+    ------
+    SpecdescError
+        ``Xs`` is empty; a matrix is not 2-D or has not one row per label; ``y`` has fewer than two
+        classes or none with ``n_splits`` rows; ``inner_splits`` is below 2.
+
+    See Also
+    --------
+    specdesc.evaluation.cross_validate : the same outer folds, one matrix and C.
+
+    References
+    ----------
+    .. [1] S. Varma, R. Simon, "Bias in error estimation when using cross-validation for model
+       selection", BMC Bioinformatics 7, 91 (2006).
+
+    Examples
+    --------
+    Noise and informative features as two "settings": every outer fold chooses the second:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (6, 2)), rng.normal(4.0, 1.0, (6, 2))])
+    >>> noise = rng.normal(0.0, 1.0, (12, 2))
+    >>> r = nested_cv([noise, X], ["a"] * 6 + ["b"] * 6, Cs=(1.0, 10.0), n_splits=3, n_repeats=1, inner_splits=2)
+    >>> r["accuracy_mean"], r["chosen"], r["n_fits"]
+    (1.0, [(1, 1.0), (1, 1.0), (1, 1.0)], 27)
     """
     from sklearn.model_selection import RepeatedStratifiedKFold
 

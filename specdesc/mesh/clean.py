@@ -39,9 +39,12 @@ SUSPICIOUS_MIN_COMPONENTS = 4
 
 @dataclass(frozen=True)
 class CleanReport:
-    """What :func:`clean_mesh` did to a mesh.
+    """What :func:`clean_mesh` did to a mesh (or :func:`clean_points` to a point cloud).
 
-    Attributes
+    Made by the cleaning functions; its fields are its attributes. Frozen: two reports compare
+    equal when every field but ``vertex_map`` does.
+
+    Parameters
     ----------
     source : str or None
         The mesh's name.
@@ -58,11 +61,27 @@ class CleanReport:
     n_components : int
         Connected components of the cleaned mesh's edge graph (of a point cloud: of the operator's
         neighbourhood graph, filled in when the operator is built).
-    kind : {"mesh", "pointcloud"}
+    kind : {"mesh", "pointcloud"}, default "mesh"
+        What was cleaned.
     duplicate_points : int
         Points of a point cloud merged into an earlier one at exactly the same position.
-    vertex_map : (n_verts_in,) int array
-        New index of each input vertex, -1 where removed.
+    vertex_map : (n_verts_in,) int array, optional
+        New index of each input vertex: -1 where removed, a welded vertex's (or duplicate point's)
+        the index of the vertex it was merged into.
+
+    Examples
+    --------
+    >>> from specdesc import Mesh, clean_mesh
+    >>> dirty = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [9, 9, 9]], [[0, 1, 2], [2, 1, 0]], name="dirty")
+    >>> _, report = clean_mesh(dirty)
+    >>> report
+    CleanReport(source='dirty', n_verts_in=4, n_faces_in=2, n_verts=3, n_faces=1, welded_verts=0,
+                repeated_index_faces=0, duplicate_faces=1, zero_area_faces=0, unreferenced_verts=1,
+                n_components=1, kind='mesh', duplicate_points=0)
+    >>> print(report)
+    dirty: dropped 1 duplicate faces; removed 1 unreferenced (isolated) vertices
+    >>> report.vertex_map.tolist()
+    [0, 1, 2, -1]
     """
 
     source: str | None
@@ -82,6 +101,7 @@ class CleanReport:
 
     @property
     def changed(self) -> bool:
+        """True when cleaning changed anything: merged vertices or points, or dropped faces or vertices."""
         return bool(self.welded_verts or self.repeated_index_faces or self.duplicate_faces or self.zero_area_faces
                     or self.unreferenced_verts or self.duplicate_points)
 
@@ -93,7 +113,27 @@ class CleanReport:
                 and self.n_components * SUSPICIOUS_FACES_PER_COMPONENT > self.n_faces)
 
     def messages(self) -> list[str]:
-        """One line per step that changed something, plus the component count when above one."""
+        """One line per step that changed something, plus the component count when above one.
+
+        Returns
+        -------
+        list of str
+            The lines, in the order of the steps (empty for a clean mesh of one component); with
+            :attr:`suspicious_components`, the last one asks whether the mesh is a triangle soup.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from specdesc import Mesh, clean_mesh
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> sphere = icosphere(1)
+        >>> corners = sphere.verts[sphere.faces].reshape(-1, 3)  # every face with its own three corners
+        >>> soup = Mesh(corners, np.arange(len(corners)).reshape(-1, 3))
+        >>> clean_mesh(soup)[1].messages()
+        ['welded 198 vertices at the position of another']
+        >>> clean_mesh(sphere)[1].messages()
+        []
+        """
         out = []
         if self.duplicate_points:
             out.append(f"merged {self.duplicate_points} duplicate points")
@@ -115,6 +155,21 @@ class CleanReport:
         return out
 
     def as_dict(self) -> dict:
+        """Every field but ``vertex_map`` as a plain dict, in field order (for JSON reports).
+
+        Returns
+        -------
+        dict
+            ``{field name: value}``: ``source``, the counts and ``kind``.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> from specdesc import clean_mesh
+        >>> d = clean_mesh(icosphere(1))[1].as_dict()
+        >>> d["n_verts"], d["n_faces"], d["n_components"], "vertex_map" in d
+        (42, 80, 1, False)
+        """
         return {
             "source": self.source,
             "n_verts_in": self.n_verts_in,
@@ -143,23 +198,47 @@ def clean_mesh(mesh: Mesh, *, drop_zero_area: bool = False, zero_area_rtol: floa
     Parameters
     ----------
     mesh : Mesh
+        The mesh to clean (not modified: meshes are immutable).
     drop_zero_area : bool, default False
-        Also drop faces whose (triangulated) area is at most ``zero_area_rtol`` times the mean
-        triangle area. The cotangent operators need it; the graph operator does not.
+        Also drop faces whose (fan-triangulated) area is at most ``zero_area_rtol`` times the mean
+        area of the faces the first steps kept. The cotangent operators need it; the graph operator
+        does not.
     zero_area_rtol : float, default 1e-12
+        The relative area threshold of ``drop_zero_area`` (:data:`ZERO_AREA_RTOL`).
     weld_tolerance : float, default 0.0
         Vertices at most this far apart (absolute, in the mesh's units) are welded into one, the
-        lowest index keeping its position; 0 welds exactly coincident vertices only.
+        lowest index keeping its position; 0 welds exactly coincident vertices only. Welding is
+        transitive: a chain of vertices each within the tolerance of the next becomes one vertex,
+        however far apart its ends are.
 
     Returns
     -------
-    (Mesh, CleanReport)
-        The cleaned mesh (the input object itself when nothing changed) and the report.
+    mesh : Mesh
+        The cleaned mesh (the input object itself when nothing changed), with the input's name.
+    report : CleanReport
+        What each step did; its ``vertex_map`` maps the input's vertices to the output's.
 
     Raises
     ------
     SpecdescError
         When no face survives cleaning.
+
+    Examples
+    --------
+    >>> from specdesc import Mesh, SpecdescError, clean_mesh
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> dirty = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [9, 9, 9]], [[0, 1, 2], [0, 0, 1]], name="dirty")
+    >>> mesh, report = clean_mesh(dirty)
+    >>> mesh, report.repeated_index_faces, report.unreferenced_verts
+    (Mesh(n_verts=3, n_faces=1 triangles, name='dirty'), 1, 1)
+    >>> sphere = icosphere(1)
+    >>> clean_mesh(sphere)[0] is sphere  # nothing to do
+    True
+    >>> try:
+    ...     clean_mesh(Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 0, 1]], name="bad.off"))
+    ... except SpecdescError as e:
+    ...     print(e)
+    bad.off: no valid face left after cleaning (all faces are degenerate)
     """
     n_v0, n_f0 = mesh.n_verts, mesh.n_faces
     src = mesh.name
@@ -245,6 +324,29 @@ def largest_component(mesh: Mesh) -> Mesh:
 
     For a mesh of many pieces (a scan with loose fragments) whose zero modes would be too many
     to solve for; a soup of unwelded faces wants :func:`clean_mesh` with ``weld_tolerance``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh; its components are those of :meth:`Mesh.components` (of the edge graph), and a
+        component's area is that of its faces' fan triangulation.
+
+    Returns
+    -------
+    Mesh
+        The faces of the largest-area component (ties: the lowest component label) on the vertices
+        they use, renumbered in their order; the name is kept.
+
+    Examples
+    --------
+    >>> from specdesc import largest_component
+    >>> from specdesc.mesh.shapes import disjoint_union, icosphere
+    >>> two = disjoint_union(icosphere(1), icosphere(0))  # 42 + 12 vertices, 80 + 20 faces
+    >>> largest_component(two)
+    Mesh(n_verts=42, n_faces=80 triangles, name='icosphere1+icosphere0')
+    >>> sphere = icosphere(1)
+    >>> largest_component(sphere) is sphere
+    True
     """
     n, label = mesh.components()
     if n > 1:
@@ -301,11 +403,27 @@ def clean_points(cloud: PointCloud) -> tuple[PointCloud, CleanReport]:
     surface, and a zero-area cell in the robust Laplacian. NaN/inf points never get here (a
     :class:`PointCloud` refuses them, naming its file).
 
+    Parameters
+    ----------
+    cloud : PointCloud
+        The cloud to clean (not modified: point clouds are immutable).
+
     Returns
     -------
-    (PointCloud, CleanReport)
-        The cleaned cloud (the input object itself when nothing changed) and the report; its
-        ``n_components`` is 1 until an operator's graph counts them.
+    cloud : PointCloud
+        The cleaned cloud (the input object itself when nothing changed), with the input's name.
+    report : CleanReport
+        Of ``kind="pointcloud"``, counting ``duplicate_points``; its ``n_components`` is 1 until an
+        operator's graph counts them, and its ``vertex_map`` sends a duplicate to the point kept for it.
+
+    Examples
+    --------
+    >>> from specdesc import PointCloud, clean_points
+    >>> cloud, report = clean_points(PointCloud([[0, 0, 0], [1, 0, 0], [0, 0, 0]], name="scan.xyz"))
+    >>> cloud.n_points, report.duplicate_points, report.vertex_map.tolist()
+    (2, 1, [0, 1, 0])
+    >>> print(report)
+    scan.xyz: merged 1 duplicate points
     """
     n0 = cloud.n_points
     target = weld_targets(cloud.points)

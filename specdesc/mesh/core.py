@@ -36,8 +36,22 @@ class Mesh:
     Raises
     ------
     SpecdescError
-        On a wrong shape, NaN/inf coordinates, no faces, a face with fewer than 3 vertices or an
-        index out of range; the message names ``name`` and the fault.
+        On a wrong shape, NaN/inf coordinates, no vertices, no faces, a face with fewer than 3
+        vertices, non-integer or out-of-range indices; the message names ``name`` and the fault.
+
+    Examples
+    --------
+    >>> from specdesc import Mesh, SpecdescError
+    >>> square = Mesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 1, 2, 3]], name="square")
+    >>> square
+    Mesh(n_verts=4, n_faces=1 polygons, name='square')
+    >>> square.triangles.tolist()  # the fan triangulation of the quad
+    [[0, 1, 2], [0, 2, 3]]
+    >>> try:
+    ...     Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 3]], name="bad.off")
+    ... except SpecdescError as e:
+    ...     print(e)
+    bad.off: face 0 has vertex index 3 out of range [0, 2]
     """
 
     kind = "mesh"
@@ -83,7 +97,32 @@ class Mesh:
         return m
 
     def with_verts(self, verts: np.ndarray) -> "Mesh":
-        """A new Mesh with the same faces and new vertex positions (validated)."""
+        """A new Mesh with the same faces and name and new vertex positions (validated).
+
+        Parameters
+        ----------
+        verts : (n_verts, 3) array_like of float
+            The new positions, one row per vertex of this mesh; converted to float64.
+
+        Returns
+        -------
+        Mesh
+            The same faces at the new positions; this mesh is unchanged.
+
+        Raises
+        ------
+        SpecdescError
+            When ``verts`` does not have this mesh's shape ``(n_verts, 3)``, or holds NaN or
+            infinite values.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> sphere = icosphere(1)
+        >>> big = sphere.with_verts(2 * sphere.verts)
+        >>> big.n_faces == sphere.n_faces, round(big.area / sphere.area, 4)
+        (True, 4.0)
+        """
         v = np.array(verts, dtype=np.float64)
         if v.shape != self._verts.shape:
             raise SpecdescError(f"new verts have shape {v.shape}, expected {self._verts.shape}", self.name)
@@ -92,10 +131,54 @@ class Mesh:
         return Mesh._from_csr(v, self._face_data, self._face_offsets, self.name)
 
     def renamed(self, name: str | None) -> "Mesh":
+        """The same mesh under another name (the arrays are shared, not copied).
+
+        Parameters
+        ----------
+        name : str or None
+            The new name (None for no name).
+
+        Returns
+        -------
+        Mesh
+            A mesh equal to this one (``==``, same :meth:`fingerprint`) named ``name``.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> sphere = icosphere(1)
+        >>> other = sphere.renamed("ball.off")
+        >>> other.name, other == sphere
+        ('ball.off', True)
+        """
         return Mesh._from_csr(self._verts, self._face_data, self._face_offsets, name)
 
     def select_faces(self, keep: np.ndarray) -> "Mesh":
-        """A new Mesh holding only the faces where the boolean mask ``keep`` is True."""
+        """A new Mesh holding only the faces where the boolean mask ``keep`` is True.
+
+        The vertices are all kept (those no kept face uses become unreferenced: see
+        :meth:`submesh_vertices`), and the faces keep their order.
+
+        Parameters
+        ----------
+        keep : (n_faces,) array_like of bool
+            True for each face to keep.
+
+        Returns
+        -------
+        Mesh
+            The kept faces on the same vertices, with the same name. An all-False mask gives a mesh
+            without faces (which the constructor would refuse).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> sphere = icosphere(1)
+        >>> half = sphere.select_faces(np.arange(sphere.n_faces) < 40)
+        >>> half.n_faces, half.n_verts, half.is_closed()
+        (40, 42, False)
+        """
         keep = np.asarray(keep, dtype=bool)
         sizes = self.face_sizes
         new_sizes = sizes[keep]
@@ -107,7 +190,30 @@ class Mesh:
     def submesh_vertices(self, keep: np.ndarray) -> tuple["Mesh", np.ndarray]:
         """Keep only the vertices in mask ``keep`` (faces must not use removed ones).
 
-        Returns the new Mesh and the map old index -> new index (-1 for removed vertices).
+        Parameters
+        ----------
+        keep : (n_verts,) array_like of bool
+            True for each vertex to keep; every vertex a face uses must be kept.
+
+        Returns
+        -------
+        mesh : Mesh
+            The kept vertices (in their order) with the faces reindexed, and the same name.
+        remap : (n_verts,) int64 array
+            The new index of each old vertex, -1 for a removed one.
+
+        Raises
+        ------
+        SpecdescError
+            When a face uses a vertex that ``keep`` removes.
+
+        Examples
+        --------
+        >>> from specdesc import Mesh
+        >>> m = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], [[0, 1, 2]])  # vertex 3 is unused
+        >>> sub, remap = m.submesh_vertices(m.referenced())
+        >>> sub.n_verts, remap.tolist()
+        (3, [0, 1, 2, -1])
         """
         keep = np.asarray(keep, dtype=bool)
         remap = np.full(self.n_verts, -1, dtype=np.int64)
@@ -125,10 +231,12 @@ class Mesh:
 
     @property
     def n_verts(self) -> int:
+        """Number of vertices (referenced by a face or not)."""
         return int(self._verts.shape[0])
 
     @property
     def n_faces(self) -> int:
+        """Number of faces (polygons count once, however many triangles they make)."""
         return int(len(self._face_offsets) - 1)
 
     @cached_property
@@ -138,6 +246,7 @@ class Mesh:
 
     @property
     def is_triangular(self) -> bool:
+        """True when every face is a triangle (also for a mesh without faces)."""
         return bool(self.n_faces == 0 or (self.face_sizes == 3).all())
 
     @property
@@ -190,7 +299,20 @@ class Mesh:
         return _readonly(unique_rows(e, self.n_verts))
 
     def adjacency(self) -> sp.csr_matrix:
-        """(n_verts, n_verts) symmetric 0/1 vertex adjacency of :attr:`edges`."""
+        """The symmetric 0/1 vertex adjacency matrix of :attr:`edges` (polygon sides, no diagonals).
+
+        Returns
+        -------
+        (n_verts, n_verts) scipy.sparse.csr_matrix of int8
+            1 at ``(i, j)`` and ``(j, i)`` for every edge ``(i, j)``, 0 elsewhere (the diagonal too).
+
+        Examples
+        --------
+        >>> from specdesc import Mesh
+        >>> square = Mesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 1, 2, 3]])
+        >>> square.adjacency().toarray().tolist()  # the quad's four sides; its fan diagonal is no edge
+        [[0, 1, 0, 1], [1, 0, 1, 0], [0, 1, 0, 1], [1, 0, 1, 0]]
+        """
         e = self.edges
         n = self.n_verts
         ones = np.ones(len(e), dtype=np.int8)
@@ -198,7 +320,23 @@ class Mesh:
         return (a + a.T).tocsr()
 
     def components(self) -> tuple[int, np.ndarray]:
-        """(n_components, label per vertex) of the edge graph; an isolated vertex is its own component."""
+        """The connected components of the edge graph; an isolated vertex is its own component.
+
+        Returns
+        -------
+        n_components : int
+            How many components there are.
+        labels : (n_verts,) int array
+            The component of each vertex, from 0 to ``n_components - 1``.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import disjoint_union, icosphere
+        >>> two = disjoint_union(icosphere(1), icosphere(0))  # 42 + 12 vertices
+        >>> n, labels = two.components()
+        >>> n, labels.tolist().count(0), labels.tolist().count(1)
+        (2, 42, 12)
+        """
         if "edges" in self.__dict__:  # already made: its graph is the smaller one
             g = self.adjacency()
         else:  # each polygon's vertices linked to its first (the same components), without sorting edges
@@ -209,14 +347,40 @@ class Mesh:
         return int(n), labels
 
     def referenced(self) -> np.ndarray:
-        """(n_verts,) bool, True for vertices used by at least one face."""
+        """Which vertices at least one face uses.
+
+        Returns
+        -------
+        (n_verts,) bool array
+            True for each vertex some face uses, False for an unreferenced (isolated) one.
+
+        Examples
+        --------
+        >>> from specdesc import Mesh
+        >>> m = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], [[0, 1, 2]])
+        >>> m.referenced().tolist()
+        [True, True, True, False]
+        """
         used = np.zeros(self.n_verts, dtype=bool)
         used[self._face_data] = True
         return used
 
     # --- geometry -------------------------------------------------------------------------------
     def triangle_areas(self) -> np.ndarray:
-        """(n_tris,) area of each triangle of :attr:`triangles` (read-only, computed once)."""
+        """The area of each triangle of :attr:`triangles` (read-only, computed once).
+
+        Returns
+        -------
+        (n_tris,) float64 array
+            Half the norm of each triangle's edge cross product, in the order of :attr:`triangles`.
+
+        Examples
+        --------
+        >>> from specdesc import Mesh
+        >>> square = Mesh([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 1, 2, 3]])
+        >>> square.triangle_areas().tolist()  # the two triangles of the quad's fan
+        [0.5, 0.5]
+        """
         return self._triangle_areas
 
     @cached_property
@@ -232,10 +396,29 @@ class Mesh:
 
     @property
     def bbox_diagonal(self) -> float:
+        """Length of the diagonal of the axis-aligned bounding box of all vertices (unreferenced ones too)."""
         return float(np.linalg.norm(self._verts.max(axis=0) - self._verts.min(axis=0)))
 
     def is_closed(self) -> bool:
-        """True when every edge of the triangulation is shared by exactly two faces (no boundary)."""
+        """Whether the mesh has no boundary: every edge of the triangulation is shared by exactly two
+        triangles (computed once).
+
+        The orientation of the triangles is not checked, nor is it required that the mesh be one piece.
+
+        Returns
+        -------
+        bool
+            True when every edge of :attr:`triangles` is used by exactly two triangles; False when
+            one is used once (a boundary) or more than twice (non-manifold), or there are no faces.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> sphere = icosphere(1)
+        >>> sphere.is_closed(), sphere.select_faces(np.arange(sphere.n_faces) > 0).is_closed()
+        (True, False)
+        """
         return self._closed
 
     @cached_property
@@ -250,7 +433,24 @@ class Mesh:
         return bool((uses.data == 2).all())
 
     def volume(self) -> float:
-        """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed."""
+        """Enclosed volume (absolute value of the signed volume) of a closed mesh; NaN if not closed.
+
+        The signed volume is the sum of the signed volumes of the tetrahedra joining each triangle
+        of :attr:`triangles` to the vertices' centroid, which is the enclosed volume only when the
+        triangles are consistently oriented (this is not checked).
+
+        Returns
+        -------
+        float
+            The volume in the mesh's units cubed, or NaN when :meth:`is_closed` is False.
+
+        Examples
+        --------
+        >>> import math
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> round(icosphere(1).volume(), 4), round(icosphere(3).volume() / (4 * math.pi / 3), 3)
+        (3.6587, 0.991)
+        """
         return self._volume
 
     @cached_property
@@ -264,7 +464,22 @@ class Mesh:
 
     # --- identity -------------------------------------------------------------------------------
     def fingerprint(self) -> str:
-        """SHA-256 of the vertex and face arrays; equal meshes have equal fingerprints."""
+        """SHA-256 of the vertex and face arrays; equal meshes have equal fingerprints.
+
+        The name is not part of it (as it is not of ``==``).
+
+        Returns
+        -------
+        str
+            The 64-character hexadecimal digest.
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> fp = icosphere(1).fingerprint()
+        >>> len(fp), fp == icosphere(1).renamed("copy").fingerprint(), fp == icosphere(2).fingerprint()
+        (64, True, False)
+        """
         h = hashlib.sha256()
         h.update(np.asarray(self._verts.shape, dtype=np.int64).tobytes())
         h.update(self._verts.tobytes())

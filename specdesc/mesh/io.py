@@ -66,6 +66,29 @@ def read_mesh(path: PathLike) -> Mesh:
         The file is missing, of an unknown format, malformed (truncated, non-numeric, a face index
         out of range), has NaN/inf coordinates or no faces (the message then says that
         :func:`read_shape` reads it as a point cloud). The message names the file.
+
+    See Also
+    --------
+    read_shape : The same formats, and a point cloud for a file without faces.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from specdesc import SpecdescError, read_mesh
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "quad.off"
+    ...     _ = path.write_text("OFF\\n4 1 0\\n0 0 0\\n1 0 0\\n1 1 0\\n0 1 0\\n4 0 1 2 3\\n")
+    ...     mesh = read_mesh(path)
+    ...     try:
+    ...         read_mesh(Path(folder) / "missing.off")
+    ...     except SpecdescError as e:
+    ...         print(e.fault)
+    file not found
+    >>> mesh
+    Mesh(n_verts=4, n_faces=1 polygons, name='...quad.off')
+    >>> mesh.faces.tolist()  # the quad is kept
+    [[0, 1, 2, 3]]
     """
     p, raw, ext = _format(path, SUPPORTED)
     if ext in POINT_FORMATS:
@@ -83,12 +106,39 @@ def read_shape(path: PathLike) -> Mesh | PointCloud:
     read as normals), OFF/NOFF or OBJ without faces (OBJ's ``vn`` lines are the normals when there
     is one per vertex), and XYZ / PTS / TXT text columns ``x y z [nx ny nz]``, separated by
     whitespace or commas, ``#`` or ``//`` comments, an optional first line holding the point count
-    (a PTS's ``x y z intensity [r g b]`` columns keep the points only).
+    (a PTS's ``x y z intensity [r g b]`` columns keep the points only). Any of them may be gzipped.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        The file; its first bytes pick the format where they name it (PLY, OFF), else its suffix.
+
+    Returns
+    -------
+    Mesh or PointCloud
+        A :class:`Mesh` when the file has faces, else a :class:`PointCloud` (with normals when the
+        file has them); ``name`` is set to the path.
 
     Raises
     ------
     SpecdescError
-        As :func:`read_mesh`; the message names the file and the fault.
+        As :func:`read_mesh` (but for a file without faces); also a PLY with edges but no faces, or
+        an OBJ with polylines but no faces (a wireframe). The message names the file and the fault.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from specdesc import read_shape
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "scan.xyz"
+    ...     _ = path.write_text("0 0 0\\n1 0 0\\n0 1 0\\n")
+    ...     cloud = read_shape(path)
+    ...     off = Path(folder) / "tri.off"
+    ...     _ = off.write_text("OFF\\n3 1 0\\n0 0 0\\n1 0 0\\n0 1 0\\n3 0 1 2\\n")
+    ...     mesh = read_shape(off)
+    >>> cloud, mesh.n_faces
+    (PointCloud(n_points=3, name='...scan.xyz'), 1)
     """
     p, raw, ext = _format(path, SHAPE_FORMATS)
     verts, faces, normals = _READERS[ext](str(p), raw)
@@ -147,7 +197,41 @@ def _text(raw: bytes, src: str, what: str) -> str:
 
 
 def write_mesh(mesh: Mesh, path: PathLike) -> Path:
-    """Write ``mesh`` as OFF (ASCII, polygons kept), PLY or OBJ (through meshio). Returns the path."""
+    """Write ``mesh`` as OFF (ASCII), PLY (binary, through plyfile) or OBJ (ASCII), polygons kept.
+
+    The format is the suffix's; coordinates are written in full precision (OFF and OBJ: 17
+    significant digits; PLY: float64), so :func:`read_mesh` gives the same mesh back.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh to write (its name is not written).
+    path : str or PathLike
+        The file to write (replaced if it exists); its folder must exist.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SpecdescError
+        A suffix other than ``.off``, ``.ply`` or ``.obj``, or a folder that does not exist.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from specdesc import read_mesh, write_mesh
+    >>> from specdesc.mesh.shapes import torus
+    >>> quads = torus(8, 4, quads=True)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     paths = [write_mesh(quads, Path(folder) / f"t{ext}") for ext in (".off", ".ply", ".obj")]
+    ...     same = [read_mesh(p) == quads for p in paths]
+    >>> same
+    [True, True, True]
+    """
     p = Path(path)
     ext = p.suffix.lower()
     if ext not in WRITABLE:
@@ -499,7 +583,42 @@ _READERS = {".off": _read_off, ".ply": _read_ply, ".obj": _read_obj, ".stl": _re
 
 def write_points(cloud: PointCloud, path: PathLike) -> Path:
     """Write a point cloud as XYZ (``x y z [nx ny nz]`` lines), PLY (binary, vertex element only) or
-    OFF (no faces). Returns the path."""
+    OFF (no faces; ``NOFF`` with the normals). Returns the path.
+
+    The normals are written when the cloud has them (PLY: as ``nx ny nz``), so :func:`read_shape`
+    reads the same cloud back; coordinates are in full precision.
+
+    Parameters
+    ----------
+    cloud : PointCloud
+        The cloud to write (its name is not written).
+    path : str or PathLike
+        The file to write (replaced if it exists); its suffix picks the format (``.xyz``, ``.ply``
+        or ``.off``) and its folder must exist.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SpecdescError
+        Another suffix, or a folder that does not exist.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from specdesc import PointCloud, read_shape
+    >>> from specdesc.mesh import write_points
+    >>> cloud = PointCloud([[0, 0, 0], [1, 0, 0], [0, 1, 0]], normals=[[0, 0, 1]] * 3)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     paths = [write_points(cloud, Path(folder) / f"c{ext}") for ext in (".xyz", ".ply", ".off")]
+    ...     same = [read_shape(p) == cloud for p in paths]
+    >>> same
+    [True, True, True]
+    """
     p = Path(path)
     ext = p.suffix.lower()
     if ext not in WRITABLE_POINTS:
@@ -529,7 +648,39 @@ def _check_folder(p: Path) -> None:
 
 
 def write_shape(shape: Mesh | PointCloud, path: PathLike) -> Path:
-    """:func:`write_mesh` or :func:`write_points`, by the kind of shape."""
+    """:func:`write_mesh` or :func:`write_points`, by the kind of shape.
+
+    Parameters
+    ----------
+    shape : Mesh or PointCloud
+        The shape to write.
+    path : str or PathLike
+        The file; its suffix picks the format (a mesh: ``.off``, ``.ply``, ``.obj``; a point cloud:
+        ``.xyz``, ``.ply``, ``.off``) and its folder must exist.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SpecdescError
+        As :func:`write_mesh` or :func:`write_points`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from specdesc import read_shape, sample_points, write_shape
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> cloud = sample_points(icosphere(1), 50, seed=0)
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = write_shape(cloud, Path(folder) / "cloud.xyz")
+    ...     back = read_shape(path)
+    >>> path.name, back == cloud
+    ('cloud.xyz', True)
+    """
     return write_points(shape, path) if isinstance(shape, PointCloud) else write_mesh(shape, path)
 
 

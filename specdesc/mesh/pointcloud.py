@@ -47,7 +47,20 @@ class PointCloud:
     Raises
     ------
     SpecdescError
-        On a wrong shape, no points, NaN/inf coordinates or normals; the message names ``name``.
+        On a wrong shape, no points, NaN/inf coordinates or normals, or not one normal per point;
+        the message names ``name``.
+
+    Examples
+    --------
+    >>> from specdesc import PointCloud, SpecdescError
+    >>> square = PointCloud([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], name="square")
+    >>> square, square.n_points, square.normals is None
+    (PointCloud(n_points=4, name='square'), 4, True)
+    >>> try:
+    ...     PointCloud([[0, 0, 0], [0, 0, float("nan")]], name="scan.xyz")
+    ... except SpecdescError as e:
+    ...     print(e)
+    scan.xyz: 1 points have NaN or infinite coordinates (first: point 1 = [0.0, 0.0, nan])
     """
 
     kind = "pointcloud"
@@ -93,16 +106,39 @@ class PointCloud:
 
     @property
     def n_points(self) -> int:
+        """Number of points (also readable as ``n_verts``, the name the mesh code reads)."""
         return int(self._points.shape[0])
 
     n_verts = n_points
 
     @property
     def bbox_diagonal(self) -> float:
+        """Length of the diagonal of the points' axis-aligned bounding box."""
         return float(np.linalg.norm(self._points.max(axis=0) - self._points.min(axis=0)))
 
     def affine_rank(self, rtol: float = 1e-9) -> int:
-        """Dimension of the affine hull: 0 (one position), 1 (collinear), 2 (coplanar) or 3."""
+        """Dimension of the affine hull: 0 (one position), 1 (collinear), 2 (coplanar) or 3.
+
+        Counted as the singular values of the centred points above ``rtol`` times the largest one.
+
+        Parameters
+        ----------
+        rtol : float, default 1e-9
+            Singular values at most this fraction of the largest are taken as zero.
+
+        Returns
+        -------
+        int
+            0, 1, 2 or 3 (0 for a single point, or points all at one position).
+
+        Examples
+        --------
+        >>> from specdesc import PointCloud
+        >>> PointCloud([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]).affine_rank()  # a flat square
+        2
+        >>> PointCloud([[0, 0, 0], [1, 1, 1], [2, 2, 2]]).affine_rank()  # on a line
+        1
+        """
         if self.n_points < 2:
             return 0
         c = self._points - self._points.mean(axis=0)
@@ -111,12 +147,59 @@ class PointCloud:
 
     # --- derived clouds -------------------------------------------------------------------------
     def select(self, keep) -> PointCloud:
-        """The points where the boolean mask (or the index array) ``keep`` selects."""
+        """The points where the boolean mask (or the index array) ``keep`` selects, normals with them.
+
+        Parameters
+        ----------
+        keep : (n_points,) array_like of bool, or array_like of int
+            A mask of the points to keep, or their indices (in the order wanted; repeats allowed).
+
+        Returns
+        -------
+        PointCloud
+            The selected points (and normals), with the same name. Nothing is checked: a mask
+            selecting nothing gives a cloud without points (which the constructor would refuse).
+
+        Examples
+        --------
+        >>> from specdesc import PointCloud
+        >>> square = PointCloud([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]])
+        >>> square.select([True, False, False, True]).points.tolist()
+        [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]
+        >>> square.select([2, 0]).n_points
+        2
+        """
         n = None if self._normals is None else self._normals[keep]
         return PointCloud._from_arrays(self._points[keep], n, self.name)
 
     def with_points(self, points) -> PointCloud:
-        """The same cloud (normals kept) at new positions (validated)."""
+        """The same cloud (normals and name kept) at new positions (validated).
+
+        Also available as ``with_verts``, the name the mesh code calls.
+
+        Parameters
+        ----------
+        points : (n_points, 3) array_like of float
+            The new positions, one row per point of this cloud; converted to float64.
+
+        Returns
+        -------
+        PointCloud
+            A new cloud; this one is unchanged.
+
+        Raises
+        ------
+        SpecdescError
+            When ``points`` is not numeric, holds NaN or infinite values, or does not have this
+            cloud's shape ``(n_points, 3)``.
+
+        Examples
+        --------
+        >>> from specdesc import PointCloud
+        >>> square = PointCloud([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]])
+        >>> round(square.with_points(3 * square.points).bbox_diagonal, 4)
+        4.2426
+        """
         p = _coords(points, "points", self.name or "point cloud")
         if p.shape != self._points.shape:
             raise SpecdescError(f"new points have shape {p.shape}, expected {self._points.shape}", self.name)
@@ -125,11 +208,45 @@ class PointCloud:
     with_verts = with_points
 
     def renamed(self, name: str | None) -> PointCloud:
+        """The same cloud under another name (the arrays are shared, not copied).
+
+        Parameters
+        ----------
+        name : str or None
+            The new name (None for no name).
+
+        Returns
+        -------
+        PointCloud
+            A cloud equal to this one (``==``, same :meth:`fingerprint`) named ``name``.
+
+        Examples
+        --------
+        >>> from specdesc import PointCloud
+        >>> PointCloud([[0, 0, 0], [1, 0, 0]]).renamed("pair.xyz")
+        PointCloud(n_points=2, name='pair.xyz')
+        """
         return PointCloud._from_arrays(self._points, self._normals, name)
 
     # --- identity -------------------------------------------------------------------------------
     def fingerprint(self) -> str:
-        """SHA-256 of the arrays (a point cloud never shares one with a mesh)."""
+        """SHA-256 of the points and normals (a point cloud never shares one with a mesh).
+
+        The name is not part of it (as it is not of ``==``); the normals are, when there are any.
+
+        Returns
+        -------
+        str
+            The 64-character hexadecimal digest.
+
+        Examples
+        --------
+        >>> from specdesc import PointCloud
+        >>> pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+        >>> fp = PointCloud(pts).fingerprint()
+        >>> len(fp), fp == PointCloud(pts, name="copy").fingerprint(), fp == PointCloud(pts, pts).fingerprint()
+        (64, True, False)
+        """
         h = hashlib.sha256(b"pointcloud")
         h.update(np.asarray(self._points.shape, dtype=np.int64).tobytes())
         h.update(self._points.tobytes())

@@ -27,15 +27,16 @@ def sample_points(mesh: Mesh | PointCloud, n: int | None = None, seed: int = 0,
         Polygons are fan-triangulated. A point cloud has no surface to sample: it gives a seeded
         random subset of ``n`` of its points (all of them for ``n=None`` or ``n`` at least its
         size) for ``uniform`` and ``vertices``; ``poisson`` needs a mesh.
-    n : int
-        Number of points (``method="vertices"``: None keeps every vertex a face uses; a number
-        below that keeps a seeded random subset of them).
+    n : int, optional
+        Number of points; required for ``uniform`` and ``poisson`` on a mesh (``method="vertices"``:
+        None keeps every vertex a face uses; a number up to that keeps a seeded random subset of them).
     seed : int, default 0
+        Seed of the random generator (``numpy.random.default_rng``): one seed, one sample.
     method : {"uniform", "poisson", "vertices"}, default "uniform"
         ``uniform``: triangles drawn with probability proportional to their area, points uniform
-        in each (so every patch of surface gets points in proportion to its area), normals the
+        in each [1]_ (so every patch of surface gets points in proportion to its area), normals the
         triangles' own. ``poisson``: Poisson-disk samples (no two closer than a radius), MeshLab's
-        algorithm (Corsini, Cignoni, Scopigno 2012: dart throwing over a uniform Monte Carlo pool
+        algorithm [2]_ (Corsini, Cignoni, Scopigno 2012: dart throwing over a uniform Monte Carlo pool
         :data:`POISSON_POOL` times larger) with the pool and the throwing order seeded, the radius
         searched until at least ``n`` samples are kept, the surplus (under 1%) dropped at random.
         MeshLab's own filter (pymeshlab ``generate_sampling_poisson_disk``) is not used: it draws
@@ -46,12 +47,44 @@ def sample_points(mesh: Mesh | PointCloud, n: int | None = None, seed: int = 0,
     Returns
     -------
     PointCloud
-        Named ``"<mesh name> (<n> <method> samples)"`` (``"(<n> vertices)"``), with normals.
+        Of a mesh: named ``"<mesh name> (<n> <method> samples)"`` (``"(<n> vertices)"``), with
+        normals. Of a point cloud: the subset keeps the cloud's name and normals (the cloud itself
+        when every point is kept).
 
     Raises
     ------
     SpecdescError
-        An unknown method, a bad ``n``, or a mesh without area.
+        An unknown method; an ``n`` that is not a positive integer, missing (``uniform``,
+        ``poisson`` on a mesh) or above the number of used vertices (``vertices``); ``poisson``
+        on a point cloud; a mesh of zero area (``uniform``, ``poisson``), or one on which no
+        radius gives ``n`` Poisson-disk samples.
+
+    References
+    ----------
+    .. [1] R. Osada, T. Funkhouser, B. Chazelle and D. Dobkin, "Shape distributions", ACM
+       Transactions on Graphics 21(4), 2002 (the uniform point in a triangle from two random numbers).
+    .. [2] M. Corsini, P. Cignoni and R. Scopigno, "Efficient and flexible sampling with blue noise
+       properties of triangular meshes", IEEE Transactions on Visualization and Computer Graphics
+       18(6), 2012.
+
+    Examples
+    --------
+    >>> from specdesc import sample_points
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> sphere = icosphere(1)
+    >>> cloud = sample_points(sphere, 200, seed=0)
+    >>> cloud
+    PointCloud(n_points=200, with normals, name='icosphere1 (200 uniform samples)')
+    >>> bool((abs((cloud.points ** 2).sum(axis=1) - 1) < 0.2).all())  # on the (inscribed) sphere
+    True
+    >>> sample_points(sphere, 200, seed=0) == cloud, sample_points(sphere, 200, seed=1) == cloud
+    (True, False)
+    >>> sample_points(sphere, 50, method="poisson").n_points
+    50
+    >>> sample_points(sphere, method="vertices")
+    PointCloud(n_points=42, with normals, name='icosphere1 (42 vertices)')
+    >>> sample_points(cloud, 20, seed=0).n_points  # a point cloud: a random subset of its points
+    20
     """
     if method not in METHODS:
         raise SpecdescError(f"unknown sampling method {method!r}; choose one of {', '.join(METHODS)}", mesh.name)

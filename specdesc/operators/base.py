@@ -50,6 +50,16 @@ class Operator:
     length_params : dict name -> int
         Parameters given in units of a power of length (the graph's absolute ``t``: 2), so that a
         shape solved at another scale (see :mod:`specdesc.spectrum.compute`) gets them rescaled.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> op = get_operator("graph")
+    >>> op.kinds, op.area_mass, op.length_params
+    (('mesh', 'pointcloud'), False, {'t': 2})
+    >>> A, B = op(icosphere(1), t_rule="median")  # parameters checked and completed, then assembled
+    >>> A.shape, B.shape, type(A).__name__
+    ((42, 42), (42, 42), 'csc_matrix')
     """
 
     name: str
@@ -80,7 +90,34 @@ class Operator:
         return inspect.Signature([shape, *params.values()])
 
     def parameters(self, kind: str | None = None) -> dict[str, Any]:
-        """``{parameter: default}``, of one kind of shape or (None) of all."""
+        """``{parameter: default}``, of one kind of shape or (None) of all.
+
+        :meth:`defaults` is the same method.
+
+        Parameters
+        ----------
+        kind : {"mesh", "pointcloud"}, optional
+            The kind of shape whose function's parameters are wanted; None (default): the union over
+            every kind, in the order of the operator's signature.
+
+        Returns
+        -------
+        dict
+            Parameter name -> default.
+
+        Raises
+        ------
+        KeyError
+            The operator has no function for ``kind`` (a ``KeyError``, not a ``SpecdescError``).
+
+        Examples
+        --------
+        >>> op = get_operator("graph")
+        >>> op.parameters("mesh")
+        {'t': None, 't_rule': 'dmax', 'alpha': 0.0}
+        >>> op.parameters()  # the point cloud's kNN graph adds n_neighbors
+        {'t': None, 't_rule': 'dmax', 'alpha': 0.0, 'n_neighbors': 10}
+        """
         if kind is None:
             return OPERATORS.parameters(self.name)
         return {p.name: p.default for p in _keywords(self.funcs[kind])}
@@ -94,6 +131,37 @@ class Operator:
         that does not have it), so that one configuration can switch operators. A parameter of
         another kind of shape (``n_neighbors``, the kNN graph's, for a mesh) is checked but not passed: the
         same settings serve meshes and point clouds alike.
+
+        Parameters
+        ----------
+        params : dict or None
+            Parameter name -> value; None or ``{}`` takes every default.
+        kind : {"mesh", "pointcloud"}, optional
+            Keep only the parameters of that kind's function. None (default): every parameter of every kind.
+
+        Returns
+        -------
+        dict
+            Parameter name -> value, every parameter present.
+
+        Raises
+        ------
+        SpecdescError
+            An unknown parameter (the message lists the known ones), a value of the wrong type or out of
+            its range, or a ``kind`` the operator does not take.
+
+        Examples
+        --------
+        >>> op = get_operator("graph")
+        >>> op.resolve({"t_rule": "median", "n_neighbors": None})
+        {'t': None, 't_rule': 'median', 'alpha': 0.0, 'n_neighbors': 10}
+        >>> op.resolve({"n_neighbors": 6}, "mesh")  # checked, but not a mesh's parameter
+        {'t': None, 't_rule': 'dmax', 'alpha': 0.0}
+        >>> try:
+        ...     op.resolve({"alpha": 2.0})
+        ... except SpecdescError as e:
+        ...     print(e)
+        operator 'graph': alpha must be a number in [0, 1], got 2.0
         """
         given = {k: v for k, v in (params or {}).items() if v is not None}
         full = OPERATORS.resolve(self.name, given)
@@ -104,10 +172,55 @@ class Operator:
         return {k: full[k] for k in own}
 
     def accepts(self, shape) -> bool:
+        """Whether the operator has a function for ``shape``'s kind.
+
+        Parameters
+        ----------
+        shape : Mesh or PointCloud
+            The shape; one without a ``kind`` attribute counts as a mesh.
+
+        Returns
+        -------
+        bool
+            True when ``shape.kind`` is among :attr:`kinds`.
+
+        Examples
+        --------
+        >>> import specdesc
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> cloud = specdesc.sample_points(icosphere(1), 50, seed=0)
+        >>> get_operator("cotangent").accepts(icosphere(1)), get_operator("cotangent").accepts(cloud)
+        (True, False)
+        >>> get_operator("robust").accepts(cloud)
+        True
+        """
         return getattr(shape, "kind", "mesh") in self.funcs
 
     def check_kind(self, kind: str, source: str | None = None) -> None:
-        """Refuse a kind of shape the operator has no function for, naming what to use instead."""
+        """Refuse a kind of shape the operator has no function for, naming what to use instead.
+
+        Parameters
+        ----------
+        kind : str
+            The kind of shape, ``"mesh"`` or ``"pointcloud"``.
+        source : str, optional
+            The shape's name, for the message.
+
+        Raises
+        ------
+        SpecdescError
+            The operator has no function for ``kind``; the message names the operator given in
+            :attr:`instead`, or else the registered operators that accept that kind.
+
+        Examples
+        --------
+        >>> get_operator("robust").check_kind("pointcloud")  # accepted: nothing happens
+        >>> try:
+        ...     get_operator("cotangent").check_kind("pointcloud", "scan.xyz")
+        ... except SpecdescError as e:
+        ...     print(e)
+        scan.xyz: the cotangent operator needs a mesh, not a point cloud: use operator 'robust'
+        """
         if kind in self.funcs:
             return
         alt = self.instead.get(kind)
@@ -123,7 +236,38 @@ class Operator:
         return self.assemble(shape, self.resolve(params, kind))
 
     def assemble(self, shape, params: dict[str, Any]) -> tuple[sp.csc_matrix, sp.csc_matrix]:
-        """``(A, B)`` of ``shape`` with ``params`` resolved already (an :meth:`OperatorSpec.for_kind`)."""
+        """``(A, B)`` of ``shape`` with ``params`` resolved already (an :meth:`OperatorSpec.for_kind`).
+
+        ``params`` are passed to the kind's function as they are, unchecked: calling the operator
+        (``op(shape, **params)``) checks and completes them first.
+
+        Parameters
+        ----------
+        shape : Mesh or PointCloud
+            The (cleaned) shape; its ``kind`` picks the function.
+        params : dict
+            Every parameter of that kind's function, resolved.
+
+        Returns
+        -------
+        A : (n, n) scipy.sparse.csc_matrix of float64
+            The stiffness matrix (symmetric positive semidefinite).
+        B : (n, n) scipy.sparse.csc_matrix of float64
+            The mass matrix (symmetric positive definite); ``n`` is the shape's number of vertices or points.
+
+        Raises
+        ------
+        SpecdescError
+            A matrix has non-finite entries (degenerate faces or coincident vertices).
+
+        Examples
+        --------
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> op = get_operator("cotangent")
+        >>> A, B = op.assemble(icosphere(1), op.resolve({}, "mesh"))
+        >>> A.shape, A.dtype, round(float(B.sum()), 4)  # a Voronoi mass sums to the area
+        ((42, 42), dtype('float64'), 11.6659)
+        """
         kind = getattr(shape, "kind", "mesh")
         A, B = self.funcs[kind](shape, **params)
         A, B = sp.csc_matrix(A, dtype=np.float64), sp.csc_matrix(B, dtype=np.float64)
@@ -151,13 +295,25 @@ class OperatorSpec:
     """An operator and its fully resolved parameters: made once (:meth:`make`), frozen and hashable; what a
     spectrum request holds, the cache key hashes and a Spectrum records.
 
-    Attributes
+    The constructor takes the parameters as they are; :meth:`make` checks and completes them.
+
+    Parameters
     ----------
     name : str
+        The registered operator's name.
     params : tuple of (name, value)
-        Every parameter of every kind of shape the operator takes, defaults filled in, sorted by name.
-    area_mass : bool
+        Every parameter of every kind of shape the operator takes, defaults filled in, sorted by name
+        (list and dict values made hashable tuples).
+    area_mass : bool, default True
         Whether the operator's mass measures area (see :class:`Operator`).
+
+    Examples
+    --------
+    >>> spec = OperatorSpec.make("graph", {"t_rule": "median"})
+    >>> print(spec)
+    graph(alpha=0.0, n_neighbors=10, t=None, t_rule='median')
+    >>> spec.area_mass, spec == OperatorSpec.make("graph", {"t_rule": "median", "alpha": None})
+    (False, True)
     """
 
     name: str
@@ -167,7 +323,40 @@ class OperatorSpec:
     @classmethod
     def make(cls, name: "str | OperatorSpec", params: dict[str, Any] | None = None) -> "OperatorSpec":
         """The spec of registered operator ``name`` with ``params`` checked by its signature (None takes
-        the operator's default); an OperatorSpec is returned as it is."""
+        the operator's default); an OperatorSpec is returned as it is.
+
+        Parameters
+        ----------
+        name : str or OperatorSpec
+            A registered operator's name, or a spec (returned unchanged).
+        params : dict, optional
+            The operator's parameters (of any kind of shape it takes); a value None takes the default.
+            Must be empty or None when ``name`` is a spec.
+
+        Returns
+        -------
+        OperatorSpec
+            With every parameter of the operator, sorted by name.
+
+        Raises
+        ------
+        SpecdescError
+            An unknown operator or parameter, a value of the wrong type or range, or a spec given with
+            parameters.
+
+        Examples
+        --------
+        >>> spec = OperatorSpec.make("cotangent", {"mass": "barycentric"})
+        >>> spec
+        OperatorSpec(name='cotangent', params=(('mass', 'barycentric'),), area_mass=True)
+        >>> OperatorSpec.make(spec) is spec
+        True
+        >>> try:
+        ...     OperatorSpec.make("cotangent", {"mass": "lumped"})
+        ... except SpecdescError as e:
+        ...     print(e)
+        operator 'cotangent': mass must be one of 'voronoi', 'barycentric', 'full', got 'lumped'
+        """
         if isinstance(name, OperatorSpec):
             if params:
                 raise SpecdescError("give an OperatorSpec or an operator name with parameters, not both")
@@ -178,11 +367,36 @@ class OperatorSpec:
 
     @property
     def parameters(self) -> dict[str, Any]:
+        """The resolved parameters as a dict (a new one at each access)."""
         return dict(self.params)
 
     def for_kind(self, kind: str) -> dict[str, Any]:
         """The parameters the operator's function for ``kind`` of shape takes (a mesh's graph has no
-        ``n_neighbors``); refuses a kind the operator does not take."""
+        ``n_neighbors``); refuses a kind the operator does not take.
+
+        Parameters
+        ----------
+        kind : str
+            ``"mesh"`` or ``"pointcloud"``.
+
+        Returns
+        -------
+        dict
+            Parameter name -> value, ready for :meth:`Operator.assemble`.
+
+        Raises
+        ------
+        SpecdescError
+            The operator has no function for ``kind``.
+
+        Examples
+        --------
+        >>> spec = OperatorSpec.make("graph", {"n_neighbors": 6})
+        >>> spec.for_kind("mesh")
+        {'alpha': 0.0, 't': None, 't_rule': 'dmax'}
+        >>> spec.for_kind("pointcloud")
+        {'alpha': 0.0, 'n_neighbors': 6, 't': None, 't_rule': 'dmax'}
+        """
         op = get_operator(self.name)
         op.check_kind(kind)
         own = op.parameters(kind)
@@ -197,7 +411,59 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
     """Decorator registering ``func(shape, *, **params) -> (A, B)`` as operator ``name`` for ``kind``.
 
     Registering a second kind under a registered name adds its function to that operator; the two
-    must agree on ``area_mass``, and a parameter both have must have one default.
+    must agree on ``area_mass``, and a parameter both have must have one default. The second
+    registration's ``instead`` and ``length_params`` are merged into the operator's;
+    its ``drop_zero_area`` is not read (the first registration's stays).
+
+    Parameters
+    ----------
+    name : str
+        The operator's registry name (lowercase).
+    kind : {"mesh", "pointcloud"}, default "mesh"
+        The kind of shape ``func`` takes.
+    drop_zero_area : bool, default False
+        Whether zero-area faces must be removed before ``func`` sees a mesh.
+    area_mass : bool, default True
+        Whether ``B`` measures surface area (see :class:`Operator`).
+    instead : dict kind -> str, optional
+        For a kind the operator refuses, the operator to name instead in the refusal.
+    length_params : dict name -> int, optional
+        Parameters in units of a power of length, rescaled with the shape (see :class:`Operator`).
+
+    Returns
+    -------
+    callable
+        The decorator. It registers ``func`` and returns a wrapper of it that, called directly, holds
+        the parameters to their annotated types first; the registry keeps ``func`` itself.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown ``kind`` (when called). When decorating: a name that is not lowercase, a kind already
+        registered under ``name``, or a second kind that disagrees on ``area_mass`` or on a shared
+        parameter's default.
+
+    Examples
+    --------
+    >>> import specdesc
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> @register_operator("umbrella_demo", area_mass=False)
+    ... def umbrella_demo(mesh, *, weight: float = 1.0):
+    ...     W = weight * mesh.adjacency().astype(float)
+    ...     D = sp.diags(np.asarray(W.sum(axis=1)).ravel())
+    ...     return D - W, D
+    >>> try:
+    ...     print(get_operator("umbrella_demo").kinds, OPERATORS.parameters("umbrella_demo"))
+    ...     s = specdesc.compute_spectrum(icosphere(1), "umbrella_demo", k=3, cache=False)
+    ...     print([round(float(x), 4) for x in s.evals])
+    ...     umbrella_demo(icosphere(1), weight="heavy")  # a direct call checks the types too
+    ... except SpecdescError as e:
+    ...     print(e)
+    ... finally:
+    ...     _ = OPERATORS._items.pop("umbrella_demo")  # unregistered: the example leaves no trace
+    ('mesh',) {'weight': 1.0}
+    [0.0, 0.17, 0.17]
+    operator 'umbrella_demo': weight must be a number, got 'heavy'
     """
     if kind not in KINDS:
         raise SpecdescError(f"unknown kind of shape {kind!r}; kinds: {', '.join(KINDS)}")
@@ -251,4 +517,31 @@ def _keywords(func) -> list[inspect.Parameter]:
 
 
 def get_operator(name: str) -> Operator:
+    """The registered operator ``name`` (plugins loaded on the first look-up).
+
+    Parameters
+    ----------
+    name : str
+        A registered operator's name.
+
+    Returns
+    -------
+    Operator
+        Its :class:`Operator`.
+
+    Raises
+    ------
+    SpecdescError
+        An unknown name; the message lists the known ones and suggests a close one.
+
+    Examples
+    --------
+    >>> get_operator("cotangent").kinds
+    ('mesh',)
+    >>> try:
+    ...     get_operator("grph")
+    ... except SpecdescError as e:
+    ...     print(e)
+    unknown operator 'grph'; known: cotangent, graph, ... Did you mean 'graph'?...
+    """
     return OPERATORS.get(name)

@@ -41,13 +41,61 @@ MARKERS = "osD^vP<>Xph*"
 
 
 def class_colors(classes):
+    """A colour per class, in the classes' order: matplotlib's ``tab10``, or ``tab20`` for more than ten
+    classes (cycled: past 20 classes the colours repeat, and the markers of :func:`class_markers` tell
+    them apart).
+
+    Parameters
+    ----------
+    classes : sequence
+        The classes, in the order they are drawn.
+
+    Returns
+    -------
+    dict
+        class -> RGBA tuple of four floats in [0, 1].
+
+    See Also
+    --------
+    class_markers : the marker of each class.
+
+    Examples
+    --------
+    >>> colors = class_colors(["a", "b"])
+    >>> [round(float(x), 3) for x in colors["a"]]  # tab10's first colour, blue
+    [0.122, 0.467, 0.706, 1.0]
+    >>> len(set(class_colors([str(i) for i in range(25)]).values()))
+    20
+    """
     plt = _plt()
     cmap = plt.get_cmap("tab10" if len(classes) <= 10 else "tab20")
     return {c: cmap(i % cmap.N) for i, c in enumerate(classes)}
 
 
 def class_markers(classes):
-    """A marker per class, in the classes' order (two neighbouring classes never share one)."""
+    """A marker per class, in the classes' order (two neighbouring classes never share one).
+
+    The markers are :data:`MARKERS`, cycled (the 13th class gets the first's).
+
+    Parameters
+    ----------
+    classes : sequence
+        The classes, in the order they are drawn.
+
+    Returns
+    -------
+    dict
+        class -> matplotlib marker string.
+
+    See Also
+    --------
+    class_colors : the colour of each class.
+
+    Examples
+    --------
+    >>> class_markers(["a", "b", "c"])
+    {'a': 'o', 'b': 's', 'c': 'D'}
+    """
     return {c: MARKERS[i % len(MARKERS)] for i, c in enumerate(classes)}
 
 
@@ -63,7 +111,42 @@ def _pca(X):
 
 
 def pca_scatter(X, labels, *, title: str = "", classes=None):
-    """2-D PCA projection of the rows of ``X``, a colour and a marker per class, with a legend."""
+    """2-D PCA projection of the rows of ``X``, a colour and a marker per class, with a legend.
+
+    The axes say the share of the variance they hold; the legend gives each class's count. With fewer
+    than two rows or two columns, or constant columns, every point is drawn at the origin.
+
+    Parameters
+    ----------
+    X : (n, d) array_like of float
+        One descriptor vector per shape.
+    labels : (n,) array_like
+        The class of each shape.
+    title : str, default ""
+        The axes' title.
+    classes : sequence, optional
+        The classes drawn, in this order (colours and markers follow it); default: the labels' order
+        of first appearance. A label not among them is not drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes.
+
+    See Also
+    --------
+    pca_grid : one panel per descriptor.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (5, 3)), rng.normal(3.0, 1.0, (5, 3))])
+    >>> fig = pca_scatter(X, ["a"] * 5 + ["b"] * 5, title="toy")
+    >>> ax = fig.axes[0]
+    >>> ax.get_xlabel(), [t.get_text() for t in ax.get_legend().get_texts()]
+    ('PC 1 (90.7% of variance)', ['a (5)', 'b (5)'])
+    """
     plt = _plt()
     labels = np.asarray(labels)
     classes = list(dict.fromkeys(labels)) if classes is None else list(classes)
@@ -83,7 +166,45 @@ def pca_scatter(X, labels, *, title: str = "", classes=None):
 
 
 def distance_matrix(D, labels, *, title: str = "", classes=None):
-    """The pairwise distance matrix, rows and columns ordered by class, with class ticks and a colour bar."""
+    """The pairwise distance matrix, rows and columns ordered by class, with class ticks and a colour bar.
+
+    Within a class the shapes keep their order; white lines separate the classes, and the colour map is
+    :data:`DISTANCE_CMAP`.
+
+    Parameters
+    ----------
+    D : (n, n) array_like of float
+        The distances (:func:`~specdesc.evaluation.pairwise_distances`).
+    labels : (n,) array_like
+        The class of each shape.
+    title : str, default ""
+        The axes' title.
+    classes : sequence, optional
+        The order of the classes; default: the labels' order of first appearance. Every label must be
+        among them.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The matrix's axes and its colour bar's.
+
+    Raises
+    ------
+    KeyError
+        A label is not in ``classes``.
+
+    See Also
+    --------
+    distance_grid : one panel per descriptor.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.array([0.0, 1.0, 10.0, 11.0])
+    >>> fig = distance_matrix(np.abs(x[:, None] - x[None, :]), ["b", "a", "b", "a"], classes=["a", "b"])
+    >>> len(fig.axes), [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    (2, ['a', 'b'])
+    """
     plt = _plt()
     D = np.asarray(D, dtype=np.float64)
     labels = np.asarray(labels)
@@ -111,7 +232,39 @@ def distance_matrix(D, labels, *, title: str = "", classes=None):
 
 
 def confusion(cm, classes, *, title: str = "", normalize: bool = True):
-    """A confusion matrix (rows: true class), as fractions of each row when ``normalize``."""
+    """A confusion matrix (rows: true class), as fractions of each row when ``normalize``.
+
+    Each non-zero cell is written in (a fraction to two decimals, or the count).
+
+    Parameters
+    ----------
+    cm : (k, k) array_like of int
+        Counts, rows the true class and columns the predicted one
+        (:func:`~specdesc.evaluation.cross_validate`'s ``confusion``).
+    classes : sequence of str
+        The ``k`` class names, in the rows' order.
+    title : str, default ""
+        The axes' title.
+    normalize : bool, default True
+        Divide each row by its total (the colour scale then runs from 0 to 1).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The matrix's axes and its colour bar's.
+
+    See Also
+    --------
+    specdesc.evaluation.classify : where the counts come from.
+
+    Examples
+    --------
+    >>> fig = confusion([[5, 1], [0, 6]], ["a", "b"])
+    >>> [t.get_text() for t in fig.axes[0].texts], fig.axes[1].get_ylabel()
+    (['0.83', '0.17', '1.00'], 'fraction of the true class')
+    >>> [t.get_text() for t in confusion([[5, 1], [0, 6]], ["a", "b"], normalize=False).axes[0].texts]
+    ['5', '1', '6']
+    """
     plt = _plt()
     cm = np.asarray(cm, dtype=np.float64)
     M = cm / np.maximum(cm.sum(axis=1, keepdims=True), 1) if normalize else cm
@@ -137,7 +290,33 @@ def save(fig, path: str | Path, dpi: int = 120) -> Path:
     """Save ``fig`` to ``path`` and close it.
 
     A figure laid out by its own engine (constrained or tight) is saved as it is laid out; the others are
-    cropped to what they draw (``bbox_inches="tight"``, which costs a second drawing of the figure)."""
+    cropped to what they draw (``bbox_inches="tight"``, which costs a second drawing of the figure).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or Path
+        Where to write it; the format follows the suffix (``.png``, ``.pdf``, ``.svg``, ...). Missing
+        parent directories are made.
+    dpi : int, default 120
+        Resolution of a raster format.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> fig = confusion([[5, 1], [0, 6]], ["a", "b"])
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     out = save(fig, Path(tmp) / "figures" / "confusion.png")
+    ...     print(out.name, out.is_file())
+    confusion.png True
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, bbox_inches=None if fig.get_layout_engine() is not None else "tight")
@@ -160,7 +339,38 @@ def _grid(n: int, ncols: int | None = None, size=(3.6, 3.3)):
 
 def pca_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None = None):
     """One 2-D PCA panel per entry ``title -> (X, labels)``, a colour and a marker per class, one
-    shared class legend; ``ncols`` per row; each axis labelled with its share of the variance."""
+    shared class legend; ``ncols`` per row; each axis labelled with its share of the variance.
+
+    Parameters
+    ----------
+    panels : dict
+        Panel title -> ``(X, labels)``: an (n, d) feature matrix and its (n,) classes.
+    title : str, default ""
+        The figure's title.
+    classes : sequence, optional
+        The classes drawn, in this order; default: every panel's labels in order of first appearance.
+    ncols : int, optional
+        Panels per row; default: up to 5.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per panel (and blank ones filling the last row), constrained layout.
+
+    See Also
+    --------
+    pca_scatter : one panel.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> X = np.vstack([rng.normal(0.0, 1.0, (5, 3)), rng.normal(3.0, 1.0, (5, 3))])
+    >>> y = ["a"] * 5 + ["b"] * 5
+    >>> fig = pca_grid({"one": (X, y), "two": (X ** 2, y)}, title="two descriptors")
+    >>> [ax.get_title() for ax in fig.axes], [t.get_text() for t in fig.legends[0].get_texts()]
+    (['one', 'two'], ['a', 'b'])
+    """
     fig, axes = _grid(len(panels), ncols)
     all_labels = np.concatenate([np.asarray(l) for _, l in panels.values()]) if panels else np.array([])
     classes = list(dict.fromkeys(all_labels)) if classes is None else list(classes)
@@ -184,7 +394,43 @@ def pca_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None =
 
 
 def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | None = None):
-    """One class-ordered distance matrix per entry ``title -> (D, labels)``, each with its colour bar."""
+    """One class-ordered distance matrix per entry ``title -> (D, labels)``, each with its colour bar.
+
+    Parameters
+    ----------
+    panels : dict
+        Panel title -> ``(D, labels)``: an (n, n) distance matrix and its (n,) classes.
+    title : str, default ""
+        The figure's title.
+    classes : sequence, optional
+        The order of the classes (those a panel lacks are skipped; every label must be among them);
+        default: each panel's labels in order of first appearance.
+    ncols : int, optional
+        Panels per row; default: up to 5.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A matrix and a colour bar per panel, constrained layout.
+
+    Raises
+    ------
+    KeyError
+        A label is not in ``classes``.
+
+    See Also
+    --------
+    distance_matrix : one panel, with its class boundaries.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.array([0.0, 1.0, 10.0, 11.0])
+    >>> D = np.abs(x[:, None] - x[None, :])
+    >>> fig = distance_grid({"one": (D, ["a", "a", "b", "b"]), "two": (D ** 2, ["a", "a", "b", "b"])}, ncols=1)
+    >>> [ax.get_title() for ax in fig.axes]  # two matrices, then their colour bars
+    ['one', 'two', '', '']
+    """
     fig, axes = _grid(len(panels), ncols)
     for ax, (name, (D, labels)) in zip(axes, panels.items()):
         D, labels = np.asarray(D, dtype=np.float64), np.asarray(labels)
@@ -204,22 +450,66 @@ def distance_grid(panels: dict, *, title: str = "", classes=None, ncols: int | N
     return fig
 
 
+#: the line styles :func:`curves` cycles through (with ten colours: no two of 20 lines alike)
+LINE_STYLES = ("-", "--", "-.", ":")
+
+
 def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: bool = False,
            references: dict | None = None, ncols: int | None = None, failed: dict | None = None):
     """One panel per entry ``title -> {line: (x, y)}``; ``references`` (``title -> {line: y}``) draws
     each line's reference value as a dashed horizontal line of the same colour; ``failed``
     (``title -> {line: [x, ...]}``) marks the x where a line has no value because the computation
-    failed, as a cross of its colour on the x axis (a missing point is never left unexplained)."""
+    failed, as a cross of its colour on the x axis (a missing point is never left unexplained).
+
+    Every line keeps one colour, line style and (hollow) marker across the panels, and one legend names
+    them all; colour and style together tell up to 20 lines apart.
+
+    Parameters
+    ----------
+    panels : dict
+        Panel title -> ``{line: (x, y)}``; a None in ``y`` leaves a gap.
+    xlabel : str
+        Every panel's x label.
+    ylabel : str
+        Every panel's y label.
+    title : str, default ""
+        The figure's title.
+    logx : bool, default False
+        A logarithmic x axis.
+    references : dict, optional
+        Panel title -> ``{line: y}``: dashed horizontal lines (None or NaN: none).
+    ncols : int, optional
+        Panels per row; default: up to 5.
+    failed : dict, optional
+        Panel title -> ``{line: [x, ...]}``: the x where the line failed, marked with crosses (the legend
+        then says "every shape failed").
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per panel, constrained layout.
+
+    Examples
+    --------
+    >>> fig = curves({"noise": {"lesi": ([1, 2, 3], [0.9, 0.8, None]), "gps": ([1, 2, 3], [0.7, 0.6, 0.5])}},
+    ...              xlabel="strength", ylabel="mAP", references={"noise": {"lesi": 0.95}},
+    ...              failed={"noise": {"lesi": [3]}})
+    >>> [t.get_text() for t in fig.legends[0].get_texts()]
+    ['lesi', 'gps', 'every shape failed']
+    """
     plt = _plt()
     fig, axes = _grid(len(panels), ncols, size=(4.6, 3.6))
     names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
-    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
-    color = {k: cmap(i % cmap.N) for i, k in enumerate(names)}
+    # ten distinct colours (tab20's paired shades were hard to tell apart), and a line style and marker
+    # of each line's own, so that a line drawn over another (equal values) still shows both
+    cmap = plt.get_cmap("tab10")
+    color = {k: cmap(i % 10) for i, k in enumerate(names)}
+    style = {k: LINE_STYLES[i % len(LINE_STYLES)] for i, k in enumerate(names)}
     marker = {k: "osD^v<>px*hH"[i % 12] for i, k in enumerate(names)}  # no two lines alike in print either
     for ax, (name, lines) in zip(axes, panels.items()):
         for k, (x, y) in lines.items():
             y = np.array([np.nan if v is None else v for v in y], dtype=float)
-            ax.plot(x, y, marker=marker[k], ms=4, color=color[k], label=k)
+            ax.plot(x, y, marker=marker[k], ms=4, color=color[k], ls=style[k], label=k, mfc="none")
             bad = (failed or {}).get(name, {}).get(k) or []
             if bad:  # at the foot of the axes, whatever the y range
                 ax.plot(bad, [0.02] * len(bad), "x", ms=7, mew=1.6, color=color[k], clip_on=False,
@@ -234,7 +524,7 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
         ax.set_ylabel(ylabel, fontsize=9)
         ax.tick_params(labelsize=8)
         ax.grid(alpha=0.3)
-    handles = [plt.Line2D([], [], marker=marker[k], color=color[k], label=k) for k in names]
+    handles = [plt.Line2D([], [], marker=marker[k], color=color[k], ls=style[k], mfc="none", label=k) for k in names]
     if any(xs for lines in (failed or {}).values() for xs in lines.values()):
         handles.append(plt.Line2D([], [], marker="x", ls="", mew=1.6, color="0.3", label="every shape failed"))
     fig.suptitle(title)
@@ -245,7 +535,43 @@ def curves(panels: dict, *, xlabel: str, ylabel: str, title: str = "", logx: boo
 def sensitivity(panels: dict, *, ylabel: str = "mAP", title: str = "", marks: dict | None = None):
     """One panel per search axis ``axis -> {line: (values, y)}``: the values as evenly spaced
     categories in their order (a number, a rule or a pair alike), one line per dataset; ``marks``
-    (``axis -> value``) draws a dashed vertical line at the default's value."""
+    (``axis -> value``) draws a dashed vertical line at the default's value.
+
+    Parameters
+    ----------
+    panels : dict
+        Search axis -> ``{line: (values, y)}`` (:func:`~specdesc.evaluation.tuning.profile`'s output
+        per line); the first line's values are the panel's categories, and every other line's values
+        must be among them. A None in ``y`` leaves a gap.
+    ylabel : str, default "mAP"
+        Every panel's y label.
+    title : str, default ""
+        The figure's title.
+    marks : dict, optional
+        Search axis -> the default's value (compared as strings; a value not among the categories is
+        not drawn).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per axis, up to 4 per row, constrained layout.
+
+    Raises
+    ------
+    ValueError
+        A line has a value that the panel's first line lacks.
+
+    See Also
+    --------
+    specdesc.evaluation.tuning.profile : the values and best scores of one axis.
+
+    Examples
+    --------
+    >>> fig = sensitivity({"n_eigs": {"A": ([10, 33, 50], [0.5, 0.6, 0.55]), "B": ([10, 33, 50], [0.4, None, 0.45])},
+    ...                    "t_rule": {"A": (["dmax", "median"], [0.6, 0.58])}}, marks={"n_eigs": 33})
+    >>> [t.get_text() for t in fig.axes[0].get_xticklabels()], [t.get_text() for t in fig.legends[0].get_texts()]
+    (['10', '33', '50'], ['A', 'B', 'default'])
+    """
     plt = _plt()
     fig, axes = _grid(len(panels), min(len(panels), 4), size=(3.4, 2.9))
     names = list(dict.fromkeys(k for lines in panels.values() for k in lines))
@@ -399,7 +725,35 @@ def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
     their logarithms, and the normalized spectra ``log l_i - log l_1``.
 
-    ``rows``: name -> (evals_original, evals_scaled), nonzero eigenvalues.
+    Parameters
+    ----------
+    rows : dict
+        Name -> ``(evals_original, evals_scaled)``: two (k,) arrays of positive (nonzero) eigenvalues.
+    factor : float
+        The scale factor, for the legend.
+    title : str, default ""
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three axes per row (spectrum, log spectrum, normalized spectrum), constrained layout.
+
+    References
+    ----------
+    .. [1] F. S. Bashiri, R. Rostami, P. Peissig, R. M. D'Souza, Z. Yu, "An Application of Manifold
+       Learning in Global Shape Descriptors", Algorithms 12(8), 2019 (Figure 2).
+
+    Examples
+    --------
+    Scaling a surface by 2 divides its Laplace-Beltrami eigenvalues by 4, which the normalized spectrum
+    does not see:
+
+    >>> import numpy as np
+    >>> lam = np.array([2.0, 6.0, 6.0, 12.0])
+    >>> fig = scale_spectra({"sphere": (lam, lam / 4.0)}, factor=2.0)
+    >>> [ax.get_title() for ax in fig.axes]
+    ['sphere: spectrum', 'sphere: log spectrum', 'sphere: normalized spectrum']
     """
     plt = _plt()
     fig, axes = plt.subplots(len(rows), 3, figsize=(12, 3.2 * len(rows)), squeeze=False, layout="constrained")

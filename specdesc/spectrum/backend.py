@@ -99,6 +99,45 @@ class SolveInfo:
     ``n_solves`` counts right-hand sides solved with the factor; ``block`` is how many were
     solved per call (1 for ARPACK), so ``n_solves / block`` factor calls were made. ``fallback``
     says that the block Lanczos gave up and ARPACK finished the solve.
+
+    Made empty and passed to :func:`eigensolve` (``info=``), which fills it in; the parameters are
+    its fields.
+
+    Parameters
+    ----------
+    method : str, default ""
+        The solver used: ``"dense"`` (LAPACK), ``"block-lanczos"`` or ``"arpack"``.
+    factorization : str, default ""
+        The sparse factorization used (``"supernodal"``, ``"simplicial"``, ``"cholmod"``, ``"superlu"``,
+        ...); empty for a dense solve.
+    ordering : str, default ""
+        The factorization's fill-reducing ordering (``"amd"``, ``"nested-dissection"``), where it says.
+    sigma : float, default 0.0
+        The shift of the shift-invert solve (0 for a dense solve).
+    n_solves : int, default 0
+        Right-hand sides solved with the factor.
+    block : int, default 1
+        Block size of the block Lanczos (1 for ARPACK).
+    locked : int, default 0
+        Zero modes locked out of the block Lanczos basis.
+    margin : int, default 0
+        Extra eigenpairs computed and discarded (of the last attempt).
+    retries : int, default 0
+        Retries after an inertia-check mismatch.
+    inertia_checked : bool, default False
+        Whether a count by Sylvester's law of inertia was made.
+    fallback : bool, default False
+        Whether ARPACK finished a solve the block Lanczos gave up on.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import torus
+    >>> from specdesc.operators import get_operator
+    >>> A, B = get_operator("cotangent").assemble(torus(40, 20), {"mass": "voronoi"})  # 800 vertices
+    >>> info = SolveInfo()
+    >>> _ = eigensolve(A, B, 8, info=info)
+    >>> info.method, info.locked, info.sigma < 0, info.n_solves > 0
+    ('block-lanczos', 1, True, True)
     """
 
     method: str = ""
@@ -256,8 +295,45 @@ def eigensolve(A, B, k: int, *, vectors: bool | int = False, n_zero: int | None 
 
     Returns
     -------
-    evals : (k,) float64, ascending, the first ``n_zero`` exactly 0
-    evecs : (n, k) float64 or None
+    evals : (k,) float64 array
+        Ascending, the first ``n_zero`` exactly 0 (and round-off negatives after them set to 0).
+    evecs : (n, n_vec) float64 array or None
+        B-orthonormal eigenvectors of the first ``n_vec`` eigenvalues (``n_vec = k`` for
+        ``vectors=True``, else ``min(vectors, k)``); None when none were asked for.
+
+    Raises
+    ------
+    SpecdescError
+        Matrices not square or not of one size, ``k`` out of range (the sparse path gives at most
+        ``n - 2``), ``coords`` of the wrong shape, an unknown solver option, factorization or method,
+        ``method="block"`` with a non-diagonal ``B``, a solver failure, eigenvalues still missing after
+        the inertia check's retries, or an eigenvalue negative beyond round-off.
+
+    References
+    ----------
+    .. [1] R. B. Lehoucq, D. C. Sorensen, C. Yang, *ARPACK Users' Guide: Solution of Large-Scale
+       Eigenvalue Problems with Implicitly Restarted Arnoldi Methods*, SIAM, 1998.
+    .. [2] G. H. Golub, R. Underwood, "The block Lanczos method for computing eigenvalues", in
+       *Mathematical Software III* (J. R. Rice, ed.), Academic Press, 361-377, 1977.
+    .. [3] Y. Chen, T. A. Davis, W. W. Hager, S. Rajamanickam, "Algorithm 887: CHOLMOD, supernodal
+       sparse Cholesky factorization and update/downdate", ACM Transactions on Mathematical Software
+       35(3), 2008.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> from specdesc.operators import get_operator
+    >>> A, B = get_operator("cotangent").assemble(icosphere(1), {"mass": "voronoi"})
+    >>> evals, evecs = eigensolve(A, B, 6, vectors=3)
+    >>> [round(float(x), 4) for x in evals], evecs.shape
+    ([0.0, 2.0, 2.0, 2.0, 5.488, 5.488], (42, 3))
+    >>> bool(np.allclose(evecs.T @ B @ evecs, np.eye(3)))  # B-orthonormal
+    True
+    >>> try:
+    ...     eigensolve(A, B, 50)
+    ... except SpecdescError as e:
+    ...     print(e)
+    asked for 50 eigenvalues of a problem of size 42; at most 42 exist
     """
     opts = SolverOptions.of(options, **overrides)
     info = info if info is not None else SolveInfo()

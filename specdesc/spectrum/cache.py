@@ -24,7 +24,24 @@ CACHE_VERSION = 3  # 3: cleaning welds coincident vertices
 
 
 def default_cache_dir() -> Path:
-    """``$SPECDESC_CACHE/spectra`` if set, else ``~/.cache/specdesc/spectra``."""
+    """``$SPECDESC_CACHE/spectra`` if set, else ``~/.cache/specdesc/spectra``.
+
+    That is ``spectra/`` under :func:`specdesc.store.cache_root` (so ``$XDG_CACHE_HOME/specdesc/spectra``
+    where ``XDG_CACHE_HOME`` is set); the folder is not created here.
+
+    Returns
+    -------
+    pathlib.Path
+        The default folder of the spectrum cache (``cache=True``).
+
+    Examples
+    --------
+    >>> import os
+    >>> from unittest import mock
+    >>> with mock.patch.dict(os.environ, {"SPECDESC_CACHE": "/data/specdesc-cache"}):
+    ...     print(default_cache_dir().as_posix())
+    /data/specdesc-cache/spectra
+    """
     return cache_root() / "spectra"
 
 
@@ -37,13 +54,28 @@ class SpectrumCache:
 
     Parameters
     ----------
-    root : path, optional
-        Default :func:`default_cache_dir`.
+    root : str or os.PathLike, optional
+        The cache's folder. Default :func:`default_cache_dir`.
     keep_vectors : bool, default True
         Store eigenvectors (and the mass) with the eigenvalues. False keeps eigenvalues only (what the
         batch pipeline does for transformed shapes, whose features are cached instead): a spectrum read
         back from such an entry has ``mass=None``, and a later request for eigenvectors of that shape is
         a miss, and solves again.
+    dataset : str, optional
+        A dataset name recorded in the entries this cache writes (``specdesc cache`` lists entries by
+        dataset); it is not part of the key.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import specdesc
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     cache = SpectrumCache(d)
+    ...     first = specdesc.compute_spectrum(icosphere(1), k=6, cache=cache)   # solved, then stored
+    ...     again = specdesc.compute_spectrum(icosphere(1), k=4, cache=cache)   # served from the entry
+    ...     print(again.k, np.array_equal(again.evals, first.evals[:4]), len(list(Path(d).rglob("*.npz"))))
+    4 True 1
     """
 
     def __init__(self, root: str | os.PathLike | None = None, *, keep_vectors: bool = True,
@@ -54,6 +86,23 @@ class SpectrumCache:
         self._store = NpzStore(self.root, "spectrum")
 
     def path(self, key: str) -> Path:
+        """The file of the entry ``key`` (whether or not it exists).
+
+        Parameters
+        ----------
+        key : str
+            A spectrum key (the SHA-256 of the mesh, operator, parameters and cleaning settings).
+
+        Returns
+        -------
+        pathlib.Path
+            ``root / key[:2] / f"{key}.npz"``.
+
+        Examples
+        --------
+        >>> SpectrumCache("/tmp/spectra").path("ab12cd").as_posix()
+        '/tmp/spectra/ab/ab12cd.npz'
+        """
         return self._store.path(key)
 
     def load(self, key: str, n_nonzero: int | None = None, k: int | None = None,
@@ -61,7 +110,42 @@ class SpectrumCache:
         """The cached spectrum for ``key`` if it holds enough eigenpairs, else None.
 
         The request is as for :func:`~specdesc.spectrum.record.wanted`; the result is truncated to
-        what was asked.
+        what was asked. Give ``k`` or ``n_nonzero`` (with neither, the entry cannot be read and is
+        treated as unreadable).
+
+        Parameters
+        ----------
+        key : str
+            The spectrum key.
+        n_nonzero : int, optional
+            Eigenvalues wanted after the zero modes (one per connected component).
+        k : int, optional
+            Eigenvalues wanted in all, zero modes included; takes precedence over ``n_nonzero``.
+        vectors : bool or int, default False
+            Eigenvectors wanted: none (False), one per eigenvalue (True), or an int of nonzero ones
+            (the zero modes' come along).
+        quiet : bool, default False
+            Do not log an unreadable entry.
+
+        Returns
+        -------
+        Spectrum or None
+            The cached spectrum cut to ``k`` eigenvalues and the eigenvectors asked; None when there is
+            no readable entry or it holds fewer eigenvalues or eigenvectors than asked.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> import specdesc
+        >>> spec = specdesc.compute_spectrum(icosphere(1), k=6, vectors=True, cache=False)
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     cache = SpectrumCache(d)
+        ...     cache.store("ab12", spec)
+        ...     print(cache.load("ab12", n_nonzero=3, vectors=2))
+        ...     print(cache.load("ab12", k=7))  # more than the entry holds: a miss
+        Spectrum(cotangent, k=4, n_vectors=3, n_components=1, n_verts=42, source='icosphere1')
+        None
         """
 
         def reader(meta: dict, z) -> Spectrum | None:
@@ -85,7 +169,31 @@ class SpectrumCache:
 
     def store(self, key: str, spec: Spectrum) -> None:
         """Write ``spec`` (without its eigenvectors unless :attr:`keep_vectors`) unless the cached entry
-        already holds at least as much."""
+        already holds at least as much.
+
+        Otherwise the entry is replaced by ``spec`` (atomically; an unwritable folder is logged, not
+        raised).
+
+        Parameters
+        ----------
+        key : str
+            The spectrum key.
+        spec : Spectrum
+            The spectrum to store.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> import specdesc
+        >>> spec = specdesc.compute_spectrum(icosphere(1), k=6, vectors=True, cache=False)
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     cache = SpectrumCache(d, keep_vectors=False)
+        ...     cache.store("ab12", spec)
+        ...     back = cache.load("ab12", k=6)
+        ...     print(back.k, back.evecs, back.mass)
+        6 None None
+        """
         if not self.keep_vectors and spec.evecs is not None:
             spec = replace(spec, evecs=None)
         n_vec = spec.n_vectors - spec.n_components if spec.n_vectors else False
@@ -105,5 +213,22 @@ class SpectrumCache:
         self._store.write(key, meta, **arrays)
 
     def clear(self) -> int:
-        """Delete every entry; returns how many were removed."""
+        """Delete every entry; returns how many were removed.
+
+        Returns
+        -------
+        int
+            How many entry files were deleted.
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> import specdesc
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     cache = SpectrumCache(d)
+        ...     _ = specdesc.compute_spectrum(icosphere(1), k=4, cache=cache)
+        ...     print(cache.clear(), cache.clear())
+        1 0
+        """
         return self._store.clear()

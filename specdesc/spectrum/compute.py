@@ -114,12 +114,15 @@ def compute_spectrum(
     operator : str or OperatorSpec, default "cotangent"
         A registered operator: "cotangent" (meshes), "graph", "lle", "robust"; or an
         :class:`~specdesc.operators.OperatorSpec` (its parameters resolved already).
-    k, n_nonzero : int
+    k, n_nonzero : int, optional
+        Eigenvalues wanted: ``k`` in all, or ``n_nonzero`` after the zero modes; exactly one, a
+        positive integer.
     vectors : bool or int, default False
         Also compute B-orthonormal eigenvectors: True for every eigenvalue, or an int for that
         many after the zero modes (the zero modes' vectors come along).
-    cache : bool, path or SpectrumCache, default True
-        Where cached spectra live (True: ``$SPECDESC_CACHE`` or ``~/.cache/specdesc``).
+    cache : bool, path, SpectrumCache or None, default True
+        Where cached spectra live (True: :func:`~specdesc.spectrum.default_cache_dir`, that is
+        ``$SPECDESC_CACHE/spectra`` or ``~/.cache/specdesc/spectra``; False or None: no cache).
     check : bool, default False
         Verify the eigenvalue count by Sylvester's law of inertia (see the backend).
     solver : dict, optional
@@ -130,10 +133,35 @@ def compute_spectrum(
         ``reg=`` for lle);
         None takes the operator's default; a parameter of the other kind of shape is ignored.
 
+    Returns
+    -------
+    Spectrum
+        The eigenvalues (``k`` of them, or ``n_components + n_nonzero``), the eigenvectors asked for,
+        the mass, and what the solve was of (operator, parameters of the shape's kind, cleaning report).
+
+    Raises
+    ------
+    SpecdescError
+        Not exactly one of ``k`` and ``n_nonzero``, or not a positive integer; a shape that cannot be
+        read; an unknown operator or parameter; an operator that does not take the shape's kind; more
+        eigenvalues than the cleaned shape has vertices or points; more than :data:`MAX_COMPONENTS`
+        connected components; an eigensolver failure. The message names the shape.
+
     Examples
     --------
-    >>> s = specdesc.compute_spectrum("cat0.off", "cotangent", k=10, vectors=True)   # doctest: +SKIP
-    >>> s.evals, s.evecs, s.mass, s.n_components, s.area                              # doctest: +SKIP
+    >>> import specdesc
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> s = specdesc.compute_spectrum(icosphere(1), "cotangent", k=5, vectors=True, cache=False)
+    >>> [round(float(x), 4) for x in s.evals], s.evecs.shape, s.mass.shape, s.n_components
+    ([0.0, 2.0, 2.0, 2.0, 5.488], (42, 5), (42,), 1)
+    >>> g = specdesc.compute_spectrum(icosphere(1), "graph", n_nonzero=3, t_rule="median", cache=False)
+    >>> g.k, g.params
+    (4, {'alpha': 0.0, 't': None, 't_rule': 'median'})
+    >>> try:
+    ...     specdesc.compute_spectrum(icosphere(1), k=50, cache=False)
+    ... except specdesc.SpecdescError as e:
+    ...     print(e)
+    icosphere1: asked for 50 eigenvalues, but the mesh has only 42 vertices after cleaning
     """
     if (k is None) == (n_nonzero is None):
         raise SpecdescError("give exactly one of k (all eigenvalues) or n_nonzero (after the zero modes)")

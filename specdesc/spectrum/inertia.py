@@ -24,6 +24,41 @@ def count_below(A, B, tau: float) -> int:
     Counts the negative pivots of an ``LDL^T`` factorization of ``A - tau B``: SuperLU with a
     symmetric fill-reducing permutation and diagonal pivots only (so ``U = D L^T``), or LAPACK's
     Bunch-Kaufman ``ldl`` for small matrices. ``tau`` should lie in a spectral gap.
+
+    Parameters
+    ----------
+    A : (n, n) sparse matrix or array
+        Symmetric (the stiffness).
+    B : (n, n) sparse matrix or array
+        Symmetric positive definite (the mass).
+    tau : float
+        The shift. At an eigenvalue (or within round-off of one) the count is not reliable.
+
+    Returns
+    -------
+    int
+        How many eigenvalues, with multiplicity, are below ``tau``.
+
+    Raises
+    ------
+    SpecdescError
+        SuperLU (for ``n >`` :data:`DENSE_COUNT_MAX`) pivoted off the diagonal, so the count cannot be read.
+
+    References
+    ----------
+    .. [1] J. J. Sylvester, "A demonstration of the theorem that every homogeneous quadratic polynomial
+       is reducible by real orthogonal substitutions to the form of a sum of positive and negative
+       squares", Philosophical Magazine 4(23), 138-142, 1852.
+    .. [2] J. R. Bunch, L. Kaufman, "Some stable methods for calculating inertia and solving symmetric
+       linear systems", Mathematics of Computation 31(137), 163-179, 1977.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> from specdesc.operators import get_operator
+    >>> A, B = get_operator("cotangent").assemble(icosphere(1), {"mass": "voronoi"})
+    >>> count_below(A, B, 1.0), count_below(A, B, 3.0)  # eigenvalues 0, 2 (three times), 5.488, ...
+    (1, 4)
     """
     M = (sp.csc_matrix(A) - tau * sp.csc_matrix(B)).tocsc()
     n = M.shape[0]

@@ -14,13 +14,16 @@ from ..errors import SpecdescError
 class Spectrum:
     """Eigenvalues (and optionally eigenvectors) of one operator on one (cleaned) mesh or point cloud.
 
-    Attributes
+    Made by :func:`~specdesc.compute_spectrum` (or read back from a :class:`~specdesc.SpectrumCache`);
+    frozen. The constructor's parameters are its attributes.
+
+    Parameters
     ----------
-    evals : (k,) float64
+    evals : (k,) float64 array
         Ascending; the first ``n_components`` are exactly 0 (one zero mode per component).
-    evecs : (n_verts, kv) float64 or None
+    evecs : (n_verts, kv) float64 array or None
         B-orthonormal eigenvectors of the first ``kv <= k`` eigenvalues, when asked for.
-    mass : (n_verts,) float64, or None
+    mass : (n_verts,) float64 array, or None
         Row sums of the mass matrix B (its diagonal for a lumped mass; the degrees for the graph). None
         for a spectrum read from an eigenvalues-only cache entry (a transformed shape's): the descriptors
         that read the mass read eigenvectors too, which such an entry does not hold.
@@ -34,15 +37,28 @@ class Spectrum:
     n_verts : int
         Vertices of the cleaned mesh, points of the cleaned cloud (the size of the eigenproblem).
     operator : str
-    params : dict
+        The registered operator's name ("cotangent", "graph", ...).
+    params : dict, optional
         The operator's parameters for this kind of shape, defaults filled in.
-    source : str or None
+    source : str or None, optional
         The mesh's name.
-    cleaning : dict
+    cleaning : dict, optional
         The cleaning report (:meth:`specdesc.mesh.clean.CleanReport.as_dict`).
-    area_mass : bool
+    area_mass : bool, default True
         Whether the operator's mass measures area (its eigenvalues scale as 1/length^2), so that a
         descriptor can put them on a scale-free footing without asking the registry.
+
+    Examples
+    --------
+    >>> import specdesc
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> s = specdesc.compute_spectrum(icosphere(1), "cotangent", k=5, vectors=True, cache=False)
+    >>> s
+    Spectrum(cotangent, k=5, n_vectors=5, n_components=1, n_verts=42, source='icosphere1')
+    >>> [round(float(x), 4) for x in s.evals], s.evecs.shape, s.mass.shape
+    ([0.0, 2.0, 2.0, 2.0, 5.488], (42, 5), (42,))
+    >>> round(s.area, 4), s.params, s.area_mass
+    (11.6659, {'mass': 'voronoi'}, True)
     """
 
     evals: np.ndarray
@@ -65,10 +81,40 @@ class Spectrum:
 
     @property
     def n_nonzero(self) -> int:
+        """Number of eigenvalues held after the ``n_components`` zero modes."""
         return self.k - self.n_components
 
     def nonzero(self, n: int | None = None) -> np.ndarray:
-        """The first ``n`` (default: all held) eigenvalues after the zero modes."""
+        """The first ``n`` (default: all held) eigenvalues after the zero modes.
+
+        Parameters
+        ----------
+        n : int, optional
+            How many; at most :attr:`n_nonzero`. Default: all held.
+
+        Returns
+        -------
+        (n,) float64 array
+            A view of :attr:`evals` past the zero modes.
+
+        Raises
+        ------
+        SpecdescError
+            ``n`` is more than the spectrum holds.
+
+        Examples
+        --------
+        >>> import specdesc
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> s = specdesc.compute_spectrum(icosphere(1), k=5, cache=False)
+        >>> s.n_nonzero, [round(float(x), 4) for x in s.nonzero(2)], s.nonzero().shape
+        (4, [2.0, 2.0], (4,))
+        >>> try:
+        ...     s.nonzero(10)
+        ... except SpecdescError as e:
+        ...     print(e)
+        icosphere1: spectrum holds 4 nonzero eigenvalues, 10 asked; compute it with more
+        """
         ev = self.evals[self.n_components :]
         if n is None:
             return ev
@@ -84,7 +130,36 @@ class Spectrum:
         return 0 if self.evecs is None else int(self.evecs.shape[1])
 
     def nonzero_vectors(self, n: int) -> np.ndarray:
-        """(n_verts, n) eigenvectors of the first ``n`` nonzero eigenvalues."""
+        """(n_verts, n) eigenvectors of the first ``n`` nonzero eigenvalues.
+
+        Parameters
+        ----------
+        n : int
+            How many; at most :attr:`n_vectors` ``- n_components``.
+
+        Returns
+        -------
+        (n_verts, n) float64 array
+            A view of the columns of :attr:`evecs` past the zero modes'.
+
+        Raises
+        ------
+        SpecdescError
+            The spectrum holds no eigenvectors, or fewer than ``n`` past the zero modes.
+
+        Examples
+        --------
+        >>> import specdesc
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> s = specdesc.compute_spectrum(icosphere(1), k=5, vectors=3, cache=False)
+        >>> s.n_vectors, s.nonzero_vectors(2).shape
+        (4, (42, 2))
+        >>> try:
+        ...     s.nonzero_vectors(4)
+        ... except SpecdescError as e:
+        ...     print(e)
+        icosphere1: spectrum holds 3 nonzero eigenvectors, 4 asked
+        """
         if self.evecs is None:
             raise SpecdescError("spectrum was computed without eigenvectors (vectors=True)", self.source)
         if self.n_components + n > self.n_vectors:

@@ -27,16 +27,25 @@ log = logging.getLogger(__name__)
 class SpectrumRequest:
     """What a consumer (a descriptor) needs from the eigen-backend.
 
-    Build one with :meth:`make`, which checks the operator and its parameters once.
+    Build one with :meth:`make`, which checks the operator and its parameters once (the constructor
+    checks nothing). Frozen and hashable.
 
-    Attributes
+    Parameters
     ----------
     spec : OperatorSpec
         The operator and its resolved parameters.
     n_nonzero : int
         Nonzero eigenvalues wanted (after one zero mode per connected component).
-    n_vectors : int
+    n_vectors : int, default 0
         How many of them need eigenvectors (0: none).
+
+    Examples
+    --------
+    >>> req = SpectrumRequest.make("graph", {"t_rule": "median"}, n_nonzero=6, n_vectors=2)
+    >>> print(req)
+    graph(alpha=0.0, n_neighbors=10, t=None, t_rule='median'): 6 eigenvalues, 2 eigenvectors
+    >>> req.operator, req.n_nonzero, req.n_vectors
+    ('graph', 6, 2)
     """
 
     spec: OperatorSpec
@@ -46,7 +55,40 @@ class SpectrumRequest:
     @classmethod
     def make(cls, operator: "str | OperatorSpec", params: dict[str, Any] | None = None, *, n_nonzero: int,
              n_vectors: int = 0) -> "SpectrumRequest":
-        """A checked request: the operator must be registered and accept ``params``."""
+        """A checked request: the operator must be registered and accept ``params``.
+
+        Parameters
+        ----------
+        operator : str or OperatorSpec
+            A registered operator's name, or a spec (then ``params`` must be empty).
+        params : dict, optional
+            The operator's parameters; None values take the defaults.
+        n_nonzero : int
+            Nonzero eigenvalues wanted, at least 1.
+        n_vectors : int, default 0
+            How many of them need eigenvectors, from 0 to ``n_nonzero``.
+
+        Returns
+        -------
+        SpectrumRequest
+            With the operator spec resolved (every parameter, defaults filled in).
+
+        Raises
+        ------
+        SpecdescError
+            ``n_nonzero`` or ``n_vectors`` not an integer in range (a bool is refused), more vectors
+            than eigenvalues, an unknown operator, or parameters it refuses.
+
+        Examples
+        --------
+        >>> SpectrumRequest.make("cotangent", n_nonzero=10).params
+        (('mass', 'voronoi'),)
+        >>> try:
+        ...     SpectrumRequest.make("cotangent", n_nonzero=3, n_vectors=4)
+        ... except SpecdescError as e:
+        ...     print(e)
+        a spectrum request cannot want 4 eigenvectors of 3 eigenvalues
+        """
         for what, n, least in (("n_nonzero", n_nonzero, 1), ("n_vectors", n_vectors, 0)):
             if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < least:
                 raise SpecdescError(f"a spectrum request needs an integer {what} >= {least}, got {n!r}")
@@ -56,14 +98,17 @@ class SpectrumRequest:
 
     @property
     def operator(self) -> str:
+        """The operator's registry name (``spec.name``)."""
         return self.spec.name
 
     @property
     def params(self) -> tuple[tuple[str, Any], ...]:
+        """The resolved parameters as sorted ``(name, value)`` pairs (``spec.params``)."""
         return self.spec.params
 
     @property
     def operator_params(self) -> dict[str, Any]:
+        """The resolved parameters as a new dict (``spec.parameters``)."""
         return self.spec.parameters
 
     @property
@@ -75,7 +120,28 @@ class SpectrumRequest:
         """Whether ``spectrum`` is of this request's operator and, where it records them, parameters.
 
         A spectrum records the parameters of its kind of shape only (a mesh's graph spectrum has no
-        ``n_neighbors``): those are compared.
+        ``n_neighbors``): those are compared. The number of eigenvalues is not.
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            A computed spectrum.
+
+        Returns
+        -------
+        bool
+            True when the operator is the same and every parameter the spectrum records has this
+            request's value.
+
+        Examples
+        --------
+        >>> import specdesc
+        >>> from specdesc.mesh.shapes import icosphere
+        >>> s = specdesc.compute_spectrum(icosphere(1), "graph", n_nonzero=3, t_rule="median", cache=False)
+        >>> SpectrumRequest.make("graph", {"t_rule": "median", "n_neighbors": 6}, n_nonzero=20).matches(s)
+        True
+        >>> SpectrumRequest.make("graph", n_nonzero=3).matches(s)  # t_rule differs
+        False
         """
         if spectrum.operator != self.operator:
             return False
@@ -90,16 +156,31 @@ class SpectrumRequest:
 @dataclass(frozen=True)
 class ShapeRequest:
     """What a descriptor that reads the shape itself (Isomap: geodesics over an operator's neighbourhood)
-    needs: the shape, and the operator spec whose neighbourhood it uses. :func:`serve` hands it the shape."""
+    needs: the shape, and the operator spec whose neighbourhood it uses. :func:`serve` hands it the shape.
+
+    Parameters
+    ----------
+    spec : OperatorSpec
+        The operator (and its resolved parameters) whose neighbourhood the descriptor uses.
+
+    Examples
+    --------
+    >>> from specdesc.operators import OperatorSpec
+    >>> req = ShapeRequest(OperatorSpec.make("graph", {"n_neighbors": 8}))
+    >>> req.operator, req.operator_params["n_neighbors"]
+    ('graph', 8)
+    """
 
     spec: OperatorSpec
 
     @property
     def operator(self) -> str:
+        """The operator's registry name (``spec.name``)."""
         return self.spec.name
 
     @property
     def operator_params(self) -> dict[str, Any]:
+        """The resolved parameters as a new dict (``spec.parameters``)."""
         return self.spec.parameters
 
     def __str__(self) -> str:
@@ -110,7 +191,38 @@ def serve(shape, requests: list, *, cache: CacheArg = True, check: bool = False,
           prefetch: list[SpectrumRequest] | None = None, errors: str = "raise") -> list:
     """What each request needs of one shape: the Spectrum of a :class:`SpectrumRequest` (one solve per
     operator spec, :func:`solve_requests`), the shape itself for a :class:`ShapeRequest`. The one
-    dispatch of the notebook API, the batch pipeline and the contract check."""
+    dispatch of the notebook API, the batch pipeline and the contract check.
+
+    Parameters
+    ----------
+    shape : Mesh or PointCloud
+        The shape.
+    requests : list of SpectrumRequest or ShapeRequest
+        What each consumer needs.
+    cache : bool, str, os.PathLike, SpectrumCache or None, default True
+        As for :func:`~specdesc.spectrum.compute.compute_spectrum`.
+    check : bool, default False
+        As for :func:`~specdesc.spectrum.compute.compute_spectrum`.
+    prefetch : list of SpectrumRequest, optional
+        As for :func:`solve_requests`.
+    errors : {"raise", "return"}, default "raise"
+        As for :func:`solve_requests`.
+
+    Returns
+    -------
+    list
+        One item per request, in order: a Spectrum (or, with ``errors="return"``, the exception of its
+        failed solve) for a SpectrumRequest, ``shape`` itself (as given, not cleaned) for a ShapeRequest.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> mesh = icosphere(1)
+    >>> req = SpectrumRequest.make("cotangent", n_nonzero=4)
+    >>> spectrum, same = serve(mesh, [req, ShapeRequest(req.spec)], cache=False)
+    >>> spectrum.n_nonzero, same is mesh
+    (4, True)
+    """
     spectral = [r for r in requests if isinstance(r, SpectrumRequest)]
     solved = iter(solve_requests(shape, spectral, cache=cache, check=check, prefetch=prefetch, errors=errors))
     return [next(solved) if isinstance(r, SpectrumRequest) else shape for r in requests]
@@ -127,21 +239,45 @@ def solve_requests(mesh, requests: list[SpectrumRequest], *, cache: CacheArg = T
 
     Parameters
     ----------
-    mesh : Mesh
+    mesh : Mesh or PointCloud
+        The shape.
     requests : list of SpectrumRequest
-    cache, check
+        What each consumer needs.
+    cache : bool, str, os.PathLike, SpectrumCache or None, default True
+        As for :func:`~specdesc.spectrum.compute.compute_spectrum`.
+    check : bool, default False
         As for :func:`~specdesc.spectrum.compute.compute_spectrum`.
     prefetch : list of SpectrumRequest, optional
         Further needs added to the solve of their group when it runs anyway, so that the cache then
         serves other consumers later (other jobs of a sweep). Requests of groups that nothing in
         ``requests`` asks for are not solved.
-    errors : {"raise", "return"}
+    errors : {"raise", "return"}, default "raise"
         ``"return"`` puts the exception of a failed group in place of its spectrum, so that one
         operator failing does not stop the others.
 
     Returns
     -------
-    list of Spectrum (or exceptions), one per request, in order; requests of one group share one.
+    list of Spectrum (or exceptions)
+        One per request, in order; requests of one group share one (which may hold more eigenpairs than
+        a request asked for).
+
+    Raises
+    ------
+    SpecdescError
+        With ``errors="raise"``, the first failure (by group, in the order the groups first appear).
+        Other exceptions of a solve are raised (or returned) likewise.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> small = SpectrumRequest.make("cotangent", n_nonzero=4)
+    >>> more = SpectrumRequest.make("cotangent", n_nonzero=8, n_vectors=2)
+    >>> too_many = SpectrumRequest.make("cotangent", n_nonzero=100)  # the mesh has 42 vertices
+    >>> out = solve_requests(icosphere(1), [small, more, too_many], cache=False, errors="return")
+    >>> out[0] is out[1], out[0].k, out[0].n_vectors
+    (True, 9, 3)
+    >>> print(out[2])
+    icosphere1: asked for 100 nonzero eigenvalues (+1 zero modes), but the mesh has only 42 vertices after cleaning
     """
     groups: dict[tuple, list[int]] = {}
     for i, r in enumerate(requests):
