@@ -437,6 +437,11 @@ class Descriptor:
         ...     print(str(exc).split("; ")[0])
         shapedna on 'cotangent' needs the eigenvalues of an operator whose mass matrix measures area (Weyl's law)
         """
+        if getattr(op, "dim", 2) == 3 and self.needs_vectors:
+            takers = sorted(n for n in DESCRIPTORS.names() if not getattr(DESCRIPTORS.get(n), "needs_vectors", False))
+            raise SpecdescError(
+                f"{self._label()} reads eigenvectors on the surface, and the {op.name!r} operator's live on the "
+                f"solid's vertices (its interior too); descriptors that read its eigenvalues: {', '.join(takers)}")
         if self.needs_area_mass and not op.area_mass:
             takers = [n for n in OPERATORS.names() if get_operator(n).area_mass]
             raise SpecdescError(
@@ -665,11 +670,14 @@ class Descriptor:
         --------
         >>> from specdesc.descriptors import CShapeDNA, Isomap, LESI
         >>> LESI.operators()
-        ['cotangent', 'graph', 'lle', 'robust']
-        >>> CShapeDNA.operators()  # needs an operator whose mass measures area
-        ['cotangent', 'robust']
+        ['cotangent', 'graph', 'lle', 'robust', 'volume']
+        >>> CShapeDNA.operators()  # needs an operator whose mass measures area (or a solid's volume)
+        ['cotangent', 'robust', 'volume']
         >>> Isomap.operators()
         ['graph']
+        >>> from specdesc.descriptors import HKS
+        >>> "volume" in HKS.operators()  # reads eigenvectors on the surface
+        False
         """
         ok = []
         for name in OPERATORS.names():

@@ -6,6 +6,7 @@ import numpy as np
 
 from ..errors import SpecdescError
 from .base import Descriptor, check_positive_int, register_descriptor
+from .shapedna import weyl_line
 
 
 @register_descriptor("cshapedna")
@@ -18,6 +19,8 @@ class CShapeDNA(Descriptor):
 
     removes the linear growth that Weyl's law predicts (``l_i ~ 4 pi i / A``), and the descriptor
     is ``|DFT(s)_j|`` for ``j = 0..n_coeffs-1``. ``A l_i`` is scale invariant, so is the result.
+    On a solid (the ``volume`` operator, ``dim`` 3) the law is ``l_i ~ (6 pi^2 i / V)^(2/3)``, and
+    ``s_i = V^(2/3) l_i - (6 pi^2 i)^(2/3)`` (:func:`~specdesc.descriptors.shapedna.weyl_line`).
 
     Choices made here where the paper leaves room: the DFT is the plain unnormalized one
     (``numpy.fft.rfft``) over ``i = 1..n_eigs``; coefficient 0 (the sum of ``s``) is kept; the
@@ -134,5 +137,6 @@ class CShapeDNA(Descriptor):
         True
         """
         lam = spectrum.nonzero(self.n_eigs)
-        s = spectrum.area * lam - 4.0 * np.pi * np.arange(1, len(lam) + 1)
+        dim = getattr(spectrum, "dim", 2)
+        s = spectrum.measure ** (2.0 / dim) * lam - weyl_line(len(lam), dim)
         return np.abs(np.fft.rfft(s))[: self.n_coeffs]

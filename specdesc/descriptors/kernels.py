@@ -21,12 +21,16 @@ QUANTILES = (0.1, 0.25, 0.5, 0.75, 0.9)
 
 
 def scale_free_eigenvalues(spectrum, n: int) -> np.ndarray:
-    """The first ``n`` nonzero eigenvalues, times the area where the operator's mass measures area."""
+    """The first ``n`` nonzero eigenvalues, times the area where the operator's mass measures area (a
+    solid's, ``dim`` 3: times volume^(2/3), the same unit-measure footing)."""
     lam = spectrum.nonzero(n)
     if spectrum.area_mass:
-        if not np.isfinite(spectrum.area) or spectrum.area <= 0:
-            raise SpecdescError(f"area normalization needs a positive area, got {spectrum.area}", spectrum.source)
-        return lam * float(spectrum.area)
+        dim = getattr(spectrum, "dim", 2)
+        size = spectrum.measure if dim in (2, 3) else spectrum.area
+        if not np.isfinite(size) or size <= 0:
+            what = "a positive volume" if dim == 3 else "a positive area"
+            raise SpecdescError(f"area normalization needs {what}, got {size}", spectrum.source)
+        return lam * float(size) ** (2.0 / dim)
     return lam.copy()
 
 

@@ -12,13 +12,83 @@ from .base import Descriptor, register_descriptor
 NORMALIZATIONS = ("none", "first", "area", "volume", "reweight")
 
 
+def weyl_line(n: int, dim: int = 2) -> np.ndarray:
+    """Weyl's law for the first ``n`` nonzero eigenvalues of a unit-measure manifold of dimension ``dim``.
+
+    A surface of area ``A``: ``l_i ~ 4 pi i / A``; a solid of volume ``V``: ``l_i ~ (6 pi^2 i / V)^(2/3)``
+    (the general law, ``(2 pi)^2 (i / (omega_d V))^(2/d)`` with ``omega_d`` the volume of the unit
+    ``d``-ball). With the measure normalized to 1 (``l_i * A``, ``l_i * V^(2/3)``) these are the lines.
+
+    Parameters
+    ----------
+    n : int
+    dim : {2, 3}, default 2
+
+    Returns
+    -------
+    (n,) float64 array
+        ``4 pi i`` (dim 2) or ``(6 pi^2 i)^(2/3)`` (dim 3), for ``i = 1..n``.
+
+    Raises
+    ------
+    SpecdescError
+        Another dimension.
+
+    References
+    ----------
+    .. [1] H. Weyl, "Das asymptotische Verteilungsgesetz der Eigenwerte linearer partieller
+       Differentialgleichungen", Mathematische Annalen 71, 1912.
+
+    Examples
+    --------
+    >>> weyl_line(3).round(3).tolist(), weyl_line(2, dim=3).round(3).tolist()
+    ([12.566, 25.133, 37.699], [15.193, 24.117])
+    """
+    i = np.arange(1, int(n) + 1, dtype=np.float64)
+    if dim == 2:
+        return 4.0 * np.pi * i
+    if dim == 3:
+        return (6.0 * np.pi**2 * i) ** (2.0 / 3.0)
+    raise SpecdescError(f"Weyl's law is written here for surfaces and solids (dim 2 or 3), not dim {dim}")
+
+
 def normalize_evals(evals: np.ndarray, method: str = "none", *, area: float | None = None,
-                    volume: float | None = None) -> np.ndarray:
+                    volume: float | None = None, dim: int = 2) -> np.ndarray:
     """Normalize nonzero eigenvalues ``evals`` (l_1, l_2, ...).
 
-    ``none``: unchanged. ``first``: divided by l_1. ``area``: times the surface area (the
-    spectrum of the same shape with unit area). ``volume``: times volume^(2/3) (closed meshes).
-    ``reweight``: l_i / i, LaPy's linear re-weighting.
+    ``none``: unchanged. ``first``: divided by l_1. ``area``: the spectrum of the same shape with unit
+    measure: times the surface area (``dim`` 2) or times volume^(2/3) (``dim`` 3, a solid, where the
+    measure is the volume). ``volume``: times volume^(2/3) (closed meshes, or solids).
+    ``reweight``: LaPy's re-weighting by Weyl's growth, ``l_i / i`` on a surface and ``l_i / i^(2/3)``
+    on a solid (so that the values stay of one order along the spectrum in both).
+
+    Parameters
+    ----------
+    evals : (n,) float array
+        Nonzero eigenvalues, ascending.
+    method : {"none", "first", "area", "volume", "reweight"}, default "none"
+    area : float, optional
+        The surface's area (``area`` with ``dim`` 2).
+    volume : float, optional
+        The enclosed (or the solid's) volume (``volume``, and ``area`` with ``dim`` 3).
+    dim : {2, 3}, default 2
+        The operator's manifold dimension (:attr:`specdesc.spectrum.record.Spectrum.dim`).
+
+    Returns
+    -------
+    (n,) float64 array
+
+    Raises
+    ------
+    SpecdescError
+        An unknown method, a first eigenvalue that is not positive, or no positive volume.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> lam = np.array([2.0, 4.0, 9.0])
+    >>> normalize_evals(lam, "reweight").tolist(), normalize_evals(lam, "area", volume=8.0, dim=3).round(9).tolist()
+    ([2.0, 2.0, 3.0], [8.0, 16.0, 36.0])
     """
     lam = np.asarray(evals, dtype=np.float64)
     if method == "none":
@@ -27,14 +97,14 @@ def normalize_evals(evals: np.ndarray, method: str = "none", *, area: float | No
         if not lam[0] > 0:
             raise SpecdescError(f"cannot divide by the first eigenvalue {lam[0]:.3g}")
         return lam / lam[0]
-    if method == "area":
+    if method == "area" and dim == 2:
         return lam * float(area)
-    if method == "volume":
+    if method == "volume" or method == "area":
         if volume is None or not np.isfinite(volume) or volume <= 0:
             raise SpecdescError("volume normalization needs a closed mesh with positive volume")
         return lam * float(volume) ** (2.0 / 3.0)
     if method == "reweight":
-        return lam / np.arange(1, len(lam) + 1)
+        return lam / np.arange(1, len(lam) + 1) ** (2.0 / dim)
     raise SpecdescError(f"unknown normalization {method!r}; choose one of {', '.join(NORMALIZATIONS)}")
 
 
@@ -149,6 +219,7 @@ class ShapeDNA(Descriptor):
         """
         lam = spectrum.nonzero(self.n_eigs)
         try:
-            return normalize_evals(lam, self.normalize, area=spectrum.area, volume=spectrum.volume)
+            return normalize_evals(lam, self.normalize, area=spectrum.area, volume=spectrum.volume,
+                                   dim=getattr(spectrum, "dim", 2))
         except SpecdescError as exc:
             raise SpecdescError(exc.fault, spectrum.source) from None

@@ -22,6 +22,7 @@ import logging
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..errors import SpecdescError
 from .core import Mesh, unique_rows
@@ -441,13 +442,22 @@ def clean_points(cloud: PointCloud) -> tuple[PointCloud, CleanReport]:
 
 
 def clean_shape(shape, *, drop_zero_area: bool = False) -> tuple:
-    """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud.
+    """:func:`clean_mesh` for a Mesh, :func:`clean_points` for a PointCloud; a TetMesh as it is (its
+    constructor refused what cleaning would fix), with its connected components counted.
 
     Shapes are immutable, so the result is kept on the shape: the operators of one shape (the
     cotangent and the graph solve of one mesh) clean it once. When the first cleaning left no face of
     zero area (none was dropped, and none is in the result), cleaning with the other ``drop_zero_area``
     gives the same mesh and report, and that result is reused for both.
     """
+    if getattr(shape, "kind", None) == "tetmesh":  # checked whole when made: nothing to clean
+        from scipy.sparse.csgraph import connected_components
+
+        e = shape.edges
+        G = sp.coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(shape.n_verts, shape.n_verts))
+        c = int(connected_components(G, directed=False)[0])
+        return shape, CleanReport(shape.name, shape.n_verts, shape.n_tets, shape.n_verts, shape.n_tets,
+                                  n_components=c, kind="tetmesh")
     memo = shape.__dict__.setdefault("_cleaned", {})
     key = "points" if isinstance(shape, PointCloud) else bool(drop_zero_area)
     if key not in memo:

@@ -100,13 +100,15 @@ def read_mesh(path: PathLike) -> Mesh:
 
 
 def read_shape(path: PathLike) -> Mesh | PointCloud:
-    """Read a mesh, or a point cloud when the file has no faces.
+    """Read a mesh, or a point cloud when the file has no faces, or a solid's tetrahedral mesh.
 
     Meshes: OFF, PLY, OBJ, STL. Point clouds: PLY with a vertex element and no faces (``nx ny nz``
     read as normals), OFF/NOFF or OBJ without faces (OBJ's ``vn`` lines are the normals when there
     is one per vertex), and XYZ / PTS / TXT text columns ``x y z [nx ny nz]``, separated by
     whitespace or commas, ``#`` or ``//`` comments, an optional first line holding the point count
     (a PTS's ``x y z intensity [r g b]`` columns keep the points only). Any of them may be gzipped.
+    Solids: ``.msh`` (Gmsh), ``.vtk``/``.vtu`` and ``.mesh`` (Medit) tetrahedra, read as a
+    :class:`~specdesc.mesh.tetmesh.TetMesh` (:func:`~specdesc.mesh.tetmesh.read_tetmesh`).
 
     Parameters
     ----------
@@ -115,9 +117,9 @@ def read_shape(path: PathLike) -> Mesh | PointCloud:
 
     Returns
     -------
-    Mesh or PointCloud
+    Mesh, PointCloud or TetMesh
         A :class:`Mesh` when the file has faces, else a :class:`PointCloud` (with normals when the
-        file has them); ``name`` is set to the path.
+        file has them), a ``TetMesh`` for a tetrahedral file; ``name`` is set to the path.
 
     Raises
     ------
@@ -140,6 +142,10 @@ def read_shape(path: PathLike) -> Mesh | PointCloud:
     >>> cloud, mesh.n_faces
     (PointCloud(n_points=3, name='...scan.xyz'), 1)
     """
+    from .tetmesh import TET_SUFFIXES, read_tetmesh
+
+    if Path(path).suffix.lower() in TET_SUFFIXES:  # a solid: Gmsh, VTK, Medit
+        return read_tetmesh(path)
     p, raw, ext = _format(path, SHAPE_FORMATS)
     verts, faces, normals = _READERS[ext](str(p), raw)
     if faces is None:

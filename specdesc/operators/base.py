@@ -25,8 +25,8 @@ from ..registry import Registry, check_types, parameter_types
 #: name -> :class:`Operator`; the shape is the input, the rest of the signature are parameters
 OPERATORS = Registry("operator", entry_point_group="specdesc.operators", inputs=("mesh",))
 
-#: the kinds of shape (``Mesh.kind``, ``PointCloud.kind``)
-KINDS = ("mesh", "pointcloud")
+#: the kinds of shape (``Mesh.kind``, ``PointCloud.kind``, ``TetMesh.kind``)
+KINDS = ("mesh", "pointcloud", "tetmesh")
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,10 @@ class Operator:
     length_params : dict name -> int
         Parameters given in units of a power of length (the graph's absolute ``t``: 2), so that a
         shape solved at another scale (see :mod:`specdesc.spectrum.compute`) gets them rescaled.
+    dim : int
+        The dimension of the manifold the operator discretizes: 2 for a surface's Laplace-Beltrami
+        operator (its mass measures area), 3 for the ``volume`` operator's solid (its mass measures
+        volume, and Weyl's law reads ``lambda_i ~ (6 pi^2 i / V)^(2/3)``).
 
     Examples
     --------
@@ -68,6 +72,7 @@ class Operator:
     area_mass: bool = True
     instead: dict[str, str] = field(default_factory=dict)
     length_params: dict[str, int] = field(default_factory=dict)
+    dim: int = 2
 
     @property
     def func(self) -> Callable:
@@ -407,7 +412,8 @@ class OperatorSpec:
 
 
 def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = False, area_mass: bool = True,
-                      instead: dict[str, str] | None = None, length_params: dict[str, int] | None = None):
+                      instead: dict[str, str] | None = None, length_params: dict[str, int] | None = None,
+                      dim: int = 2):
     """Decorator registering ``func(shape, *, **params) -> (A, B)`` as operator ``name`` for ``kind``.
 
     Registering a second kind under a registered name adds its function to that operator; the two
@@ -429,6 +435,8 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
         For a kind the operator refuses, the operator to name instead in the refusal.
     length_params : dict name -> int, optional
         Parameters in units of a power of length, rescaled with the shape (see :class:`Operator`).
+    dim : int, default 2
+        The manifold's dimension: 2 for a surface operator, 3 for a solid's (see :class:`Operator`).
 
     Returns
     -------
@@ -471,13 +479,15 @@ def register_operator(name: str, *, kind: str = "mesh", drop_zero_area: bool = F
     def deco(func):
         if name not in OPERATORS:
             OPERATORS.add(name, Operator(name, {kind: func}, drop_zero_area, area_mass, dict(instead or {}),
-                                         dict(length_params or {})))
+                                         dict(length_params or {}), int(dim)))
             return _checked(name, func)
         op = get_operator(name)
         if kind in op.funcs:
             raise SpecdescError(f"operator {name!r} already has a function for {kind}")
         if op.area_mass != area_mass:
             raise SpecdescError(f"operator {name!r}: area_mass={area_mass} for {kind}, {op.area_mass} before")
+        if op.dim != dim:
+            raise SpecdescError(f"operator {name!r}: dim={dim} for {kind}, {op.dim} before")
         shared = OPERATORS.parameters(name)
         for p in _keywords(func):
             if p.name in shared and shared[p.name] != p.default:

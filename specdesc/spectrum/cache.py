@@ -162,7 +162,7 @@ class SpectrumCache:
                 evals=evals, evecs=evecs, mass=mass, n_components=n_comp, area=float(meta["area"]),
                 volume=float(meta["volume"]), n_verts=int(meta["n_verts"]), operator=meta["operator"],
                 params=meta["params"], source=meta.get("source"), cleaning=meta.get("cleaning", {}),
-                area_mass=bool(meta.get("area_mass", True)),
+                area_mass=bool(meta.get("area_mass", True)), dim=int(meta.get("dim", 2)),
             )
 
         return self._store.read(key, reader, quiet=quiet)
@@ -202,7 +202,8 @@ class SpectrumCache:
         meta = {
             "k": spec.k, "n_vectors": spec.n_vectors, "n_components": spec.n_components, "area": spec.area,
             "volume": spec.volume, "n_verts": spec.n_verts, "operator": spec.operator, "params": spec.params,
-            "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass, "dataset": self.dataset,
+            "source": spec.source, "cleaning": spec.cleaning, "area_mass": spec.area_mass, "dim": spec.dim,
+            "dataset": self.dataset,
         }
         # without eigenvectors a transformed shape's entry keeps no mass either: only descriptors that read
         # eigenvectors read it, and it was 8 bytes a vertex, nearly all of such an entry (43 MB of a TOSCA cell)

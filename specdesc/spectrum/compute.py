@@ -80,7 +80,7 @@ def resolve_cache(cache: CacheArg) -> SpectrumCache | None:
 
 def as_shape(shape_or_path) -> Mesh | PointCloud:
     """A Mesh or PointCloud as given, or read from a file (:func:`specdesc.read_shape`)."""
-    if isinstance(shape_or_path, (Mesh, PointCloud)):
+    if isinstance(shape_or_path, (Mesh, PointCloud)) or getattr(shape_or_path, "kind", None) == "tetmesh":
         return shape_or_path
     if isinstance(shape_or_path, (str, os.PathLike)):
         from ..mesh.io import read_shape
@@ -222,10 +222,12 @@ def _solve_rescaled(mesh, op, params, e, k, n_nonzero, vectors, check, solver) -
                      for p, v in params.items() for power in [op.length_params.get(p, 0)]}
     spec = _solve(_scaled(mesh, e), op, scaled_params, k, n_nonzero, vectors, check, solver)
     ext = float(np.max(mesh.verts.max(axis=0) - mesh.verts.min(axis=0)))
-    if op.area_mass:  # lengths times 2^e: eigenvalues times 2^-2e, mass (area) times 2^2e
+    if op.area_mass:  # lengths times 2^e: eigenvalues times 2^-2e, mass (area or volume) times 2^(dim e)
         with np.errstate(over="ignore", under="ignore"):
-            evals, mass = np.ldexp(spec.evals, 2 * e), np.ldexp(spec.mass, -2 * e)
-            evecs = None if spec.evecs is None else np.ldexp(spec.evecs, e)
+            evals, mass = np.ldexp(spec.evals, 2 * e), np.ldexp(spec.mass, -op.dim * e)
+            # B-orthonormal eigenvectors scale as mass^-1/2
+            evecs = None if spec.evecs is None else (np.ldexp(spec.evecs, e) if op.dim == 2 else
+                                                     spec.evecs * 2.0 ** (op.dim * e / 2))
     else:  # a graph's weights and degrees do not change with the scale
         evals, mass, evecs = spec.evals, spec.mass, spec.evecs
     tiny = np.finfo(np.float64).tiny
@@ -251,6 +253,16 @@ def _solve_rescaled(mesh, op, params, e, k, n_nonzero, vectors, check, solver) -
     log.info("%s: extent %.3g, solved as a copy scaled by 2^%d", mesh.name, ext, e)
     return replace(spec, evals=evals, evecs=evecs, mass=mass, area=back(spec.area, -2 * e),
                    volume=back(spec.volume, -3 * e), params=params)
+
+
+def _solid_of(surface, op, params):
+    """The tetrahedral mesh of the solid a cleaned closed surface bounds, for a 3-D operator: the operator's
+    ``edge_length`` and ``mesher`` parameters, cached as a kept mesh is
+    (:func:`~specdesc.mesh.tetrahedralize.tetrahedralize`)."""
+    from ..mesh.tetrahedralize import tetrahedralize
+
+    kw = {p: params[p] for p in ("edge_length", "mesher") if p in params}
+    return tetrahedralize(surface, **kw)
 
 
 def _check_size(total, k, n_nonzero, c, cleaned, source) -> None:
@@ -287,14 +299,23 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
         asked = f"{k} eigenvalues" if k is not None else f"{n_nonzero} nonzero eigenvalues"
         raise SpecdescError(f"{what} has {c} connected components: one zero eigenvalue each would be solved for "
                             f"before the {asked} asked, and at most {MAX_COMPONENTS} are; {fix}", mesh.name)
+    solid = None
+    if op.dim == 3:  # the solid: tetrahedralized from a closed surface (a step of its own, cached), or given
+        solid = cleaned if cleaned.kind == "tetmesh" else _solid_of(cleaned, op, params)
+        A, B = op.assemble(solid, {p: v for p, v in params.items() if p in op.parameters("tetmesh")})
+        # Neumann: one zero eigenvalue per piece of the solid; Dirichlet: none
+        c = 0 if params.get("boundary") == "dirichlet" else graph_components(A)
+        cleaned = solid
     total, n_vec = wanted(c, k, n_nonzero, vectors)
     _check_size(total, k, n_nonzero, c, cleaned, mesh.name)
-    if not cloud:
+    if not cloud and solid is None:
         A, B = op.assemble(cleaned, params)
     solver = dict(solver)
     info = solver.pop("info", None) or SolveInfo()
     try:
         coords = cleaned.points if cloud else cleaned.verts
+        if solid is not None and params.get("boundary") == "dirichlet":
+            coords = coords[np.setdiff1d(np.arange(solid.n_verts), solid.boundary_vertices)]  # interior unknowns
         coords = coords if len(coords) == A.shape[0] else None  # the unknowns are the shape's points
         evals, evecs = eigensolve(A, B, total, vectors=n_vec, n_zero=c, coords=coords, check=check, info=info,
                                   **solver)
@@ -319,12 +340,14 @@ def _solve(mesh, op, params, k, n_nonzero, vectors, check, solver) -> Spectrum:
         evecs=evecs,
         mass=mass,
         n_components=c,
-        area=(float(mass.sum()) if op.area_mass else float("nan")) if cloud else cleaned.area,
-        volume=float("nan") if cloud else cleaned.volume(),
-        n_verts=cleaned.n_verts,
+        area=(float(mass.sum()) if op.area_mass else float("nan")) if cloud else
+        (float(solid.boundary().area) if solid is not None else cleaned.area),
+        volume=float("nan") if cloud else (solid.volume if solid is not None else cleaned.volume()),
+        n_verts=A.shape[0] if solid is not None else cleaned.n_verts,
         operator=op.name,
         params=params,
         area_mass=op.area_mass,
+        dim=op.dim,
         source=mesh.name,
         cleaning=report.as_dict(),
     )

@@ -47,6 +47,10 @@ class Spectrum:
     area_mass : bool, default True
         Whether the operator's mass measures area (its eigenvalues scale as 1/length^2), so that a
         descriptor can put them on a scale-free footing without asking the registry.
+    dim : int, default 2
+        The dimension of the manifold the operator discretizes: 2 (a surface; the mass sums to
+        ``area``) or 3 (the ``volume`` operator's solid; the mass sums to ``volume``, and ``evecs``
+        and ``mass`` are on the tetrahedral mesh's vertices). See :attr:`measure`.
 
     Examples
     --------
@@ -73,6 +77,13 @@ class Spectrum:
     source: str | None = None
     cleaning: dict[str, Any] = field(default_factory=dict)
     area_mass: bool = True
+    dim: int = 2
+
+    @property
+    def measure(self) -> float:
+        """The size that normalizes the eigenvalues: the area of a surface (``dim`` 2), the volume of a
+        solid (``dim`` 3)."""
+        return float(self.volume if self.dim == 3 else self.area)
 
     @property
     def k(self) -> int:

@@ -30,7 +30,8 @@ def test_the_five_paper_descriptors_are_registered():
 def test_every_descriptor_reads_every_operator_but_where_it_cannot():
     accepted = {n: DESCRIPTORS.get(n).operators() for n in NAMES}
     assert set(accepted["lesi"]) == set(accepted["shapedna"]) == set(OPERATORS.names())
-    assert accepted["cshapedna"] == ["cotangent", "robust"]  # Weyl's law needs an area mass
+    assert accepted["cshapedna"] == ["cotangent", "robust", "volume"]  # Weyl's law needs an area (or volume) mass
+    assert "volume" not in accepted["hks"] and "volume" not in accepted["gps"]  # surface eigenvectors
 
 
 @pytest.mark.parametrize("name,operator", PAIRS, ids=[f"{n}-{op}" for n, op in PAIRS])
