@@ -274,12 +274,12 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_demo)
     p = sub.add_parser("cache", help="what the caches hold, by kind and dataset; prune them",
-                       description="Show the cache (spectra, features, kept transformed meshes, unpacked data) by "
-                                   "kind and dataset, or prune it. Entries of a direct library call name no dataset "
+                       description="Show the cache (spectra, features, kept transformed meshes, tetrahedralized "
+                                   "solids, unpacked data) by kind and dataset, or prune it. Entries of a direct library call name no dataset "
                                    "('?').")
     p.add_argument("action", nargs="?", choices=("show", "prune"), default="show")
     p.add_argument("--root", help="the cache root (default: $SPECDESC_CACHE, else ~/.cache/specdesc)")
-    p.add_argument("--kind", action="append", choices=("spectra", "features", "meshes", "data"),
+    p.add_argument("--kind", action="append", choices=("spectra", "features", "meshes", "tetmeshes", "data"),
                    help="only this kind (repeatable)")
     p.add_argument("--dataset", help="only this dataset (e.g. tosca+noise; a trailing * matches a prefix: tosca*)")
     p.add_argument("--older-than", metavar="AGE", help="prune entries not modified for AGE (30d, 12h, 90m)")

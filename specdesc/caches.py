@@ -27,7 +27,7 @@ import numpy as np
 from .errors import SpecdescError
 from .store import cache_root
 
-KINDS = ("spectra", "features", "meshes", "data")
+KINDS = ("spectra", "features", "meshes", "tetmeshes", "data")
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class Entry:
 
     Parameters
     ----------
-    kind : {"spectra", "features", "meshes", "data"}
+    kind : {"spectra", "features", "meshes", "tetmeshes", "data"}
         The part of the cache it is in.
     dataset : str
         The dataset it was made for, as its metadata says (``"?"`` when it says none); for ``data``,
@@ -96,7 +96,7 @@ def entries(root: str | os.PathLike | None = None, kinds=KINDS) -> list[Entry]:
     ----------
     root : str or path, optional
         The cache root; default ``$SPECDESC_CACHE`` (else ``~/.cache/specdesc``).
-    kinds : iterable of str, default ("spectra", "features", "meshes", "data")
+    kinds : iterable of str, default ("spectra", "features", "meshes", "tetmeshes", "data")
         The kinds to list, in this order.
 
     Returns
@@ -153,7 +153,7 @@ def summary(items: list[Entry]) -> list[tuple[str, str, int, int]]:
     -------
     list of (str, str, int, int)
         One row per kind and dataset: the number of entries and their total size in bytes; kinds in
-        the order spectra, features, meshes, data, datasets sorted by name.
+        the order spectra, features, meshes, tetmeshes, data, datasets sorted by name.
 
     Examples
     --------
@@ -335,7 +335,7 @@ def prune(root=None, *, kinds=KINDS, dataset: str | None = None, older_than: flo
     ----------
     root : str or path, optional
         The cache root; default ``$SPECDESC_CACHE`` (else ``~/.cache/specdesc``).
-    kinds : iterable of str, default ("spectra", "features", "meshes", "data")
+    kinds : iterable of str, default ("spectra", "features", "meshes", "tetmeshes", "data")
         The kinds whose entries are candidates.
     dataset : str, optional
         Only the entries of this dataset, or of the datasets starting with ``pattern`` for
