@@ -275,8 +275,8 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_demo)
     p = sub.add_parser("cache", help="what the caches hold, by kind and dataset; prune them",
                        description="Show the cache (spectra, features, kept transformed meshes, tetrahedralized "
-                                   "solids, unpacked data) by kind and dataset, or prune it. Entries of a direct library call name no dataset "
-                                   "('?').")
+                                   "solids, unpacked data) by kind and dataset, or prune it. Entries of a direct "
+                                   "library call name no dataset ('?').")
     p.add_argument("action", nargs="?", choices=("show", "prune"), default="show")
     p.add_argument("--root", help="the cache root (default: $SPECDESC_CACHE, else ~/.cache/specdesc)")
     p.add_argument("--kind", action="append", choices=("spectra", "features", "meshes", "tetmeshes", "data"),
