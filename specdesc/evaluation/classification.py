@@ -286,9 +286,9 @@ def corrected_resampled_t(d, test_over_train: float) -> tuple[float, float]:
     Returns
     -------
     t : float
-        The statistic (``var`` with ``ddof=1``); NaN when the computed variance is not positive (``J < 2``,
-        or no difference between the folds; equal non-zero differences such as ``0.1`` on every fold can
-        keep a rounding-error variance, and then a huge ``t``).
+        The statistic (``var`` with ``ddof=1``); NaN when the differences do not vary (``J < 2``, or
+        equal on every fold: a variance within rounding error of the differences' size counts as none,
+        so that equal non-zero differences such as ``0.1`` on every fold give NaN, not ``t ~ 6e15``).
     p : float
         Its two-sided p-value under Student's t with ``J - 1`` degrees of freedom; NaN with ``t``.
 
@@ -308,11 +308,15 @@ def corrected_resampled_t(d, test_over_train: float) -> tuple[float, float]:
     (1.1952, 0.298)
     >>> corrected_resampled_t([0.0, 0.0, 0.0], 0.5)  # identical accuracies on every fold: undefined
     (nan, nan)
+    >>> corrected_resampled_t([0.1, 0.1, 0.1], 0.5)  # a constant lead: no variance to test against
+    (nan, nan)
     """
     d = np.asarray(d, dtype=np.float64)
     J = len(d)
     var = float(np.var(d, ddof=1)) if J > 1 else 0.0
-    if not var > 0:
+    # equal differences on every fold (0.1 each) leave a rounding-error variance (1e-34), which would give
+    # t ~ 6e15: a variance within rounding of the differences' own size is no variance
+    if not var > (64.0 * np.finfo(np.float64).eps * float(np.abs(d).max(initial=0.0))) ** 2:
         return float("nan"), float("nan")
     t = float(np.mean(d) / np.sqrt((1.0 / J + test_over_train) * var))
     return t, float(2 * stats.t.sf(abs(t), J - 1))

@@ -68,6 +68,10 @@ def test_the_corrected_resampled_t_test_by_hand():
     t_plain = stats.ttest_1samp(d, 0).statistic  # the uncorrected paired test: larger t, smaller p
     assert t < t_plain and p > stats.ttest_1samp(d, 0).pvalue
     assert np.isnan(corrected_resampled_t(np.zeros(10), 1 / 9)[1])  # identical on every fold: undefined
+    # a constant non-zero lead: np.var leaves ~1e-34 of rounding, which gave t ~ 6e15 and p ~ 2e-32
+    assert np.var(np.full(3, 0.1), ddof=1) > 0
+    assert all(np.isnan(corrected_resampled_t(np.full(3, 0.1), 0.5)))
+    assert np.isfinite(corrected_resampled_t([0.1, 0.1, 0.1 + 1e-9], 0.5)[0])  # a real (tiny) variance is one
 
 
 def test_perfect_against_near_perfect_is_no_longer_p_0_001():
