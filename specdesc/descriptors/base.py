@@ -437,7 +437,7 @@ class Descriptor:
         ...     print(str(exc).split("; ")[0])
         shapedna on 'cotangent' needs the eigenvalues of an operator whose mass matrix measures area (Weyl's law)
         """
-        if getattr(op, "dim", 2) == 3 and self.needs_vectors:
+        if op.dim == 3 and self.needs_vectors:
             takers = sorted(n for n in DESCRIPTORS.names() if not getattr(DESCRIPTORS.get(n), "needs_vectors", False))
             raise SpecdescError(
                 f"{self._label()} reads eigenvectors on the surface, and the {op.name!r} operator's live on the "

@@ -137,6 +137,6 @@ class CShapeDNA(Descriptor):
         True
         """
         lam = spectrum.nonzero(self.n_eigs)
-        dim = getattr(spectrum, "dim", 2)
+        dim = spectrum.dim
         s = spectrum.measure ** (2.0 / dim) * lam - weyl_line(len(lam), dim)
         return np.abs(np.fft.rfft(s))[: self.n_coeffs]

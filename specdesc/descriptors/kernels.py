@@ -25,8 +25,7 @@ def scale_free_eigenvalues(spectrum, n: int) -> np.ndarray:
     solid's, ``dim`` 3: times volume^(2/3), the same unit-measure footing)."""
     lam = spectrum.nonzero(n)
     if spectrum.area_mass:
-        dim = getattr(spectrum, "dim", 2)
-        size = spectrum.measure if dim in (2, 3) else spectrum.area
+        dim, size = spectrum.dim, spectrum.measure
         if not np.isfinite(size) or size <= 0:
             what = "a positive volume" if dim == 3 else "a positive area"
             raise SpecdescError(f"area normalization needs {what}, got {size}", spectrum.source)

@@ -220,6 +220,6 @@ class ShapeDNA(Descriptor):
         lam = spectrum.nonzero(self.n_eigs)
         try:
             return normalize_evals(lam, self.normalize, area=spectrum.area, volume=spectrum.volume,
-                                   dim=getattr(spectrum, "dim", 2))
+                                   dim=spectrum.dim)
         except SpecdescError as exc:
             raise SpecdescError(exc.fault, spectrum.source) from None

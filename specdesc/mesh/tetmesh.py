@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -171,13 +172,14 @@ class TetMesh:
         """Length of the diagonal of the vertices' axis-aligned bounding box."""
         return float(np.linalg.norm(self._verts.max(axis=0) - self._verts.min(axis=0)))
 
-    @property
+    @cached_property
     def boundary_faces(self) -> np.ndarray:
-        """(k, 3) triangles used by one tetrahedron only, oriented with outward normals."""
+        """(k, 3) triangles used by one tetrahedron only, oriented with outward normals (found once: the
+        Dirichlet problem, the spectrum's area and ``boundary()`` all read them); read-only."""
         f = self._tets[:, _FACES].reshape(-1, 3)
         key = np.sort(f, axis=1)
         _, inv, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-        return f[counts[inv.ravel()] == 1]
+        return _readonly(f[counts[inv.ravel()] == 1])
 
     @property
     def boundary_vertices(self) -> np.ndarray:
