@@ -97,7 +97,8 @@ def descriptor_identity(d) -> dict[str, Any]:
         (:meth:`~specdesc.Descriptor.get_params`), ``spec`` (the resolved operator spec as a string),
         ``spec_params`` (its parameters, a sorted tuple of pairs), ``code`` (the SHA-256 of the specdesc
         package's ``.py`` files) and ``plugin_code`` (the SHA-256 of the source files of the descriptor's
-        class and bases outside the package).
+        class and bases outside the package); for a fitted descriptor also ``fitted``, its state's digest
+        (:meth:`~specdesc.descriptors.fitted.FittedDescriptor.state_digest`).
 
     Examples
     --------
@@ -110,9 +111,12 @@ def descriptor_identity(d) -> dict[str, Any]:
     """
     req = d.request()
     cls = type(d)
-    return {"name": d.name, "class": f"{cls.__module__}.{cls.__qualname__}", "params": d.get_params(),
-            "spec": str(req.spec), "spec_params": req.spec.params, "code": package_digest(),
-            "plugin_code": _module_digest(cls)}
+    ident = {"name": d.name, "class": f"{cls.__module__}.{cls.__qualname__}", "params": d.get_params(),
+             "spec": str(req.spec), "spec_params": req.spec.params, "code": package_digest(),
+             "plugin_code": _module_digest(cls)}
+    if getattr(d, "needs_fit", False):  # a fitted descriptor's outputs depend on what it was fitted on
+        ident["fitted"] = d.state_digest()
+    return ident
 
 
 def feature_key(content_key: str, d) -> str:

@@ -272,6 +272,10 @@ def compute_features(
     n_jobs must be a number of worker processes (1, 2, ...; -1 for one per core), got 0 (Hydra: compute.n_jobs=2)
     """
     items = descriptor_labels(descriptors)
+    for label, d in items:
+        if getattr(d, "needs_fit", False) and not d.is_fitted:
+            raise SpecdescError(f"{label} is fitted on training shapes and has not been: fit it on shapes that are not "
+                                "evaluated first (specdesc.fit_descriptor(d, dataset, names=...))")
     pre = [r for _, d in descriptor_labels(list(prefetch)) if isinstance(r := d.request(), SpectrumRequest)] \
         if prefetch else None
     kind = getattr(dataset, "kind", None)
@@ -330,6 +334,59 @@ def compute_features(
     cached = f" ({n_hits} of {len(records) * len(items)} features from the cache)" if n_hits else ""
     log.info("described %d shapes in %.1f s%s", len(records), time.perf_counter() - t0, cached)
     return {label: _collect(label, d, records, results) for label, d in items}
+
+
+def fit_descriptor(descriptor, dataset, *, names=None, **kw):
+    """A fitted descriptor's copy, fitted on the shapes ``names`` of ``dataset`` (all of them by default).
+
+    The training shapes' samples (:meth:`~specdesc.descriptors.fitted.FittedDescriptor.sampler`) are
+    computed as any descriptor's features are (``kw`` as :func:`compute_features` takes it: ``n_jobs``,
+    ``cache``, ...; cached, in parallel, failures reported); the shapes outside ``names`` are not read at
+    all. A training shape that fails is left out of the fit and logged.
+
+    Parameters
+    ----------
+    descriptor : str or FittedDescriptor
+        A registered fitted descriptor's name, or an instance (it is not changed: a copy is fitted).
+    dataset : Dataset
+        Where the training shapes are.
+    names : iterable of str, optional
+        The training shapes' record names; default every shape of ``dataset``.
+    **kw
+        Passed on to :func:`compute_features`.
+
+    Returns
+    -------
+    FittedDescriptor
+        The fitted copy; its ``fitted_on_`` names the shapes it read.
+
+    Raises
+    ------
+    SpecdescError
+        The descriptor is not a fitted one, a name is not a record of the dataset, or no training shape
+        could be sampled.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=2, per_class=2)
+    >>> d = fit_descriptor("bof", ds, names=["capsule0", "spindle0"], cache=False)
+    >>> d.fitted_on_, d.state_["words"].shape
+    (['capsule0', 'spindle0'], (48, 8))
+    """
+    from .descriptors.base import build_descriptor
+
+    d = build_descriptor(descriptor)
+    if not getattr(d, "needs_fit", False):
+        raise SpecdescError(f"{d.name or type(d).__name__} is not a fitted descriptor: it needs no training shapes")
+    d = d.unfitted()
+    train = dataset if names is None else dataset.select(names)
+    fs = compute_features(train, {"sample": d.sampler()}, **kw)["sample"]
+    for f in fs.failures:
+        log.warning("%s: left out of %s's fit (%s: %s)", f.name, d.name, f.stage, f.error)
+    if fs.n_shapes == 0:
+        raise SpecdescError(f"{d.name}: none of the {len(train.records())} training shapes could be sampled")
+    return d.fit(fs)
 
 
 def _spectrum_store(cache, dataset, keep_vectors: bool | None):

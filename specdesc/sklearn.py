@@ -8,8 +8,10 @@
     pipe = Pipeline([("d", DescriptorTransformer("lesi")), ("svm", LinearSVC())])
     GridSearchCV(pipe, {"d__n_eigs": [10, 20, 33], "d__operator": ["graph", "cotangent"]}).fit(paths, y)
 
-The transformer is stateless (``fit`` only checks the parameters); spectra come from the on-disk
-cache, so a grid over descriptor parameters that read the same operator solves each shape once.
+The transformer is stateless for a fixed descriptor (``fit`` only checks the parameters); a fitted one
+(BoF, SS-BoF) is fitted by ``fit`` on the shapes it is given, so inside a cross-validation the vocabulary
+sees the training fold alone. Spectra come from the on-disk cache, so a grid over descriptor parameters
+that read the same operator solves each shape once.
 """
 
 from __future__ import annotations
@@ -26,6 +28,15 @@ from .errors import SpecdescError
 from .mesh.core import Mesh
 from .mesh.pointcloud import PointCloud
 from .spectrum.compute import as_shape
+
+def _descriptor_class(descriptor):
+    """The class of a descriptor given by name or instance (None for an unknown name)."""
+    from .descriptors import DESCRIPTORS
+
+    if isinstance(descriptor, Descriptor):
+        return type(descriptor)
+    return DESCRIPTORS.get(descriptor) if descriptor in DESCRIPTORS.names() else None
+
 
 #: the transformer's own parameters; every other one belongs to the descriptor
 OWN = ("descriptor", "cache", "check", "n_jobs")
@@ -74,6 +85,8 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
     ----------
     n_features_out_ : int
         The descriptor's output length, set by :meth:`fit`.
+    descriptor_ : FittedDescriptor
+        A fitted descriptor's copy, fitted by :meth:`fit` on the shapes given to it (fixed descriptors have none).
 
     See Also
     --------
@@ -181,31 +194,52 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         return d
 
     def fit(self, X=None, y=None) -> "DescriptorTransformer":
-        """Check the parameters; nothing is learnt.
+        """Check the parameters; a fitted descriptor (BoF, SS-BoF) is also fitted on the shapes ``X``, and on
+        nothing else: in a scikit-learn pipeline under cross-validation, on the training fold alone.
 
         Parameters
         ----------
         X : iterable, optional
-            The shapes; not read.
+            The training shapes; read only by a fitted descriptor, which needs them.
         y : array_like, optional
-            Their labels; not read.
+            Their labels; not read (the fit is unsupervised).
 
         Returns
         -------
         DescriptorTransformer
-            This transformer, with ``n_features_out_`` set to the descriptor's output length.
+            This transformer, with ``n_features_out_`` set to the descriptor's output length, and for a
+            fitted descriptor ``descriptor_``, the descriptor fitted on ``X``.
 
         Raises
         ------
         SpecdescError
-            The descriptor or its parameters are refused (:meth:`make_descriptor`).
+            The descriptor or its parameters are refused (:meth:`make_descriptor`), or a fitted descriptor
+            is given no shapes, or one of them cannot be sampled (named).
 
         Examples
         --------
         >>> DescriptorTransformer("shapedna", cache=False, n_eigs=10).fit().n_features_out_
         10
+        >>> from specdesc.mesh.shapes import blob, icosphere, torus
+        >>> t = DescriptorTransformer("bof", cache=False, n_words=4, n_samples=50).fit([icosphere(2), torus()])
+        >>> t.transform([blob(2)]).shape, t.descriptor_.is_fitted
+        ((1, 4), True)
         """
-        self.n_features_out_ = self.make_descriptor().n_features()
+        d = self.make_descriptor()
+        self.n_features_out_ = d.n_features()
+        if getattr(d, "needs_fit", False):
+            if X is None:
+                raise SpecdescError(f"{d.name} is fitted on training shapes: give them to fit(X)")
+            shapes = list(X)
+            if not shapes:
+                raise SpecdescError(f"{d.name} is fitted on training shapes: fit(X) was given none")
+            fs = compute_features(_Shapes(shapes), {"sample": d.unfitted().sampler()}, n_jobs=self.n_jobs,
+                                  cache=self.cache, check=self.check, progress=False)["sample"]
+            if fs.failures:
+                f = fs.failures[0]
+                raise SpecdescError(f"training shape {int(f.name)} of {len(shapes)} cannot be sampled ({f.stage}): "
+                                    f"{f.error}")
+            self.descriptor_ = d.unfitted().fit(fs.X)
         return self
 
     def transform(self, X) -> np.ndarray:
@@ -238,6 +272,12 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         ((2, 10), (0, 10))
         """
         d = self.make_descriptor()
+        if getattr(d, "needs_fit", False):
+            fitted = self.__dict__.get("descriptor_")
+            if fitted is None or fitted.get_params() != d.get_params():
+                raise SpecdescError(f"{d.name} is fitted on training shapes: call fit(X) before transform "
+                                    "(fit_transform does both)")
+            d = fitted
         shapes = list(X)
         if not shapes:
             return np.zeros((0, d.n_features()))
@@ -275,7 +315,7 @@ class DescriptorTransformer(TransformerMixin, BaseEstimator):
         return np.array([f"{d.name}{i}" for i in range(d.n_features())], dtype=object)
 
     def __sklearn_is_fitted__(self) -> bool:
-        return True
+        return "descriptor_" in self.__dict__ or not getattr(_descriptor_class(self.descriptor), "needs_fit", False)
 
 
 __all__ = ["DescriptorTransformer"]

@@ -330,9 +330,35 @@ def _check_declared_types(cls, given: dict) -> None:
                                  f"{getattr(hint, '__name__', hint)}")
 
 
+def _fitted_for(d, where: str, mesh: Mesh | PointCloud):
+    """``d`` fitted on the samples of three copies of ``mesh`` (itself, moved, renumbered), after checking
+    what a fitted descriptor promises: it refuses to describe before a fit, and its fit is deterministic
+    for its seed and does not depend on the training shapes' order."""
+    spec = _spectrum(mesh, d)
+    try:
+        d(spec)
+    except SpecdescError:
+        pass
+    else:
+        raise AssertionError(f"{where}: a fitted descriptor must raise SpecdescError before it is fitted")
+    sampler = d.sampler()
+    samples = [sampler(_spectrum(m, d)) for m in (mesh, moved(mesh), renumbered(mesh))]
+    if not all(np.array_equal(a, b) for a, b in zip(samples, [sampler(_spectrum(m, d)) for m in
+                                                          (mesh, moved(mesh), renumbered(mesh))])):
+        raise AssertionError(f"{where}: its training sample is not deterministic")
+    first = d.unfitted().fit(samples).state_digest()
+    if d.unfitted().fit(samples).state_digest() != first:
+        raise AssertionError(f"{where}: two fits on the same training shapes differ (is the fit seeded?)")
+    if d.unfitted().fit(samples[::-1]).state_digest() != first:
+        raise AssertionError(f"{where}: the fit depends on the order of the training shapes")
+    return d.unfitted().fit(samples)
+
+
 def _check_on(cls, op: str, params: dict, mesh: Mesh | PointCloud) -> np.ndarray:
     d = cls(**{**params, "operator": op})
     where = f"{cls.__name__} on {op!r}" + (" (a point cloud)" if mesh.kind == "pointcloud" else "")
+    if getattr(d, "needs_fit", False):
+        d = _fitted_for(d, where, mesh)
     spec = _spectrum(mesh, d)
     evals = None if d.needs_shape else spec.evals.copy()
     x = d(spec)

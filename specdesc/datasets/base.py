@@ -343,6 +343,40 @@ class Dataset:
             out._records.append(r)
         return out
 
+    def select(self, names) -> "Dataset":
+        """A view of the shapes ``names``, in dataset order (a training set, a held-out split).
+
+        Parameters
+        ----------
+        names : iterable of str
+            Record names of this dataset.
+
+        Returns
+        -------
+        Dataset
+            The view, of the same ``name`` and kind; it loads and keys its shapes as this dataset does.
+
+        Raises
+        ------
+        SpecdescError
+            A name that is not a record here (the first five named).
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> ds = Synthetic(n_classes=2, per_class=3)
+        >>> [r.name for r in ds.select(["spindle1", "capsule0"])]
+        ['capsule0', 'spindle1']
+        """
+        want = {str(n) for n in names}
+        records = self.records()
+        missing = sorted(want - {r.name for r in records})
+        if missing:
+            raise SpecdescError(f"{self.name or 'the dataset'} has no shape {', '.join(missing[:5])}")
+        out = _Subset(self)
+        out._records = [r for r in records if r.name in want]
+        return out
+
     def summary(self) -> dict[str, Any]:
         """The dataset's name, size and shapes per class, for logs and reports.
 
@@ -369,6 +403,9 @@ class _Subset(Dataset):
         super().__init__()
         self.parent = parent
         self.name = parent.name
+        self.kind = getattr(parent, "kind", None)  # a view of point clouds is one too
+        if hasattr(parent, "transformed"):
+            self.transformed = parent.transformed
 
     def load(self, record: ShapeRecord) -> Mesh | PointCloud:
         return self.parent.load(record)

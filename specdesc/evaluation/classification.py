@@ -37,6 +37,7 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.svm import SVC
 
 from ..errors import SpecdescError
+from .fitted import is_fold_features
 
 
 #: libsvm's iteration cap per class pair (see the module docstring); a fit that reaches it is counted
@@ -103,10 +104,16 @@ def fit_classifier(X, y, *, scale: bool = True, C: float = 1.0):
 def _fold_accuracies(X, y, splits, scale, C):
     classes = np.unique(y)
     accs, cm, capped = [], np.zeros((len(classes), len(classes)), dtype=np.int64), 0
+    splits = list(splits)
+    fold = is_fold_features(X)  # a fitted descriptor: fitted on each training fold alone
+    if fold and hasattr(X, "prepare"):
+        X.prepare([train for train, _ in splits])
     for train, test in splits:
-        clf, cap = fit_classifier(X[train], y[train], scale=scale, C=C)
+        Xf = np.asarray(X(train), dtype=np.float64) if fold else X
+        clf, cap = fit_classifier(Xf[train], y[train], scale=scale, C=C)
+        X_test = Xf[test]
         capped += cap
-        pred = clf.predict(X[test])
+        pred = clf.predict(X_test)
         accs.append(float(np.mean(pred == y[test])))
         cm += confusion_matrix(y[test], pred, labels=classes)
     return np.array(accs), cm, classes, capped
@@ -123,8 +130,10 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
 
     Parameters
     ----------
-    X : (n, d) array_like of float
-        The feature matrix, one row per shape.
+    X : (n, d) array_like of float, or FoldFeatures
+        The feature matrix, one row per shape; or a fitted descriptor's
+        :class:`~specdesc.evaluation.fitted.FoldFeatures`, whose matrix is made anew for each training
+        fold by the descriptor fitted on that fold alone.
     y : (n,) array_like
         The class of each row.
     n_splits : int, default 10
@@ -169,13 +178,13 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
     >>> r["accuracy_mean"], len(r["fold_accuracies"]), r["confusion"], r["classes"]
     (1.0, 6, [[12, 0], [0, 12]], ['a', 'b'])
     """
-    X = np.asarray(X, dtype=np.float64)
+    X = X if is_fold_features(X) else np.asarray(X, dtype=np.float64)
     y = np.asarray(y)
     _check(X, y, n_splits)
     cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
-        accs, cm, classes, capped = _fold_accuracies(X, y, cv.split(X, y), scale, C)
+        accs, cm, classes, capped = _fold_accuracies(X, y, cv.split(np.zeros((len(y), 1)), y), scale, C)
     return {
         "accuracy_mean": float(accs.mean()),
         "accuracy_std": float(accs.std(ddof=1)) if len(accs) > 1 else 0.0,
@@ -199,9 +208,10 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
 
     Parameters
     ----------
-    X1 : (n, d1) array_like of float
-        The first descriptor's features.
-    X2 : (n, d2) array_like of float
+    X1 : (n, d1) array_like of float, or FoldFeatures
+        The first descriptor's features (a fitted descriptor's fitted on each training fold alone, as
+        :func:`cross_validate` takes them).
+    X2 : (n, d2) array_like of float, or FoldFeatures
         The second's, rows of the same shapes in the same order.
     y : (n,) array_like
         The class of each row.
@@ -253,14 +263,16 @@ def paired_ttest(X1, X2, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int
     >>> tt["accuracies_a"], round(tt["mean_difference"], 4), round(tt["t"], 4), round(tt["p"], 4)
     ([1.0, 1.0, 1.0, 1.0, 1.0, 1.0], 0.4583, 2.9828, 0.0307)
     """
-    X1, X2, y = np.asarray(X1, float), np.asarray(X2, float), np.asarray(y)
+    X1, X2 = (X if is_fold_features(X) else np.asarray(X, float) for X in (X1, X2))
+    y = np.asarray(y)
     if len(X1) != len(X2) or len(X1) != len(y):
         raise SpecdescError("paired t-test needs both descriptors on the same shapes")
     _check(X1, y, n_splits)
+    _check(X2, y, n_splits)
     cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
     with warnings.catch_warnings():  # a class smaller than n_splits is fine: its shapes spread over fewer folds
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
-        splits = list(cv.split(X1, y))
+        splits = list(cv.split(np.zeros((len(y), 1)), y))
         a1, _, _, c1 = _fold_accuracies(X1, y, splits, scale, C)
         a2, _, _, c2 = _fold_accuracies(X2, y, splits, scale, C)
     n_test = float(np.mean([len(te) for _, te in splits]))
@@ -366,7 +378,10 @@ def holm(pvalues) -> list[float]:
 
 
 def _check(X, y, n_splits):
-    if X.ndim != 2 or len(X) != len(y):
+    if is_fold_features(X):
+        if len(X) != len(y):
+            raise SpecdescError(f"fold features of {len(X)} shapes and labels ({len(y)},) do not match")
+    elif X.ndim != 2 or len(X) != len(y):
         raise SpecdescError(f"features {X.shape} and labels ({len(y)},) do not match")
     _, counts = np.unique(y, return_counts=True)
     if len(counts) < 2:
@@ -380,8 +395,9 @@ def classify(fs, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale
 
     Parameters
     ----------
-    fs : FeatureSet
-        One descriptor's features over a dataset (:func:`specdesc.pipeline.compute_features`).
+    fs : FeatureSet or FoldFeatures
+        One descriptor's features over a dataset (:func:`specdesc.pipeline.compute_features`), or a fitted
+        descriptor's, fitted on each training fold alone.
     n_splits : int, default 10
         Folds per repeat.
     n_repeats : int, default 3
@@ -419,7 +435,8 @@ def classify(fs, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale
     >>> r["accuracy_mean"], r["fold_accuracies"], r["n_capped"]
     (1.0, [1.0, 1.0, 1.0], 0)
     """
-    return cross_validate(fs.X, fs.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
+    X = fs if is_fold_features(fs) else fs.X
+    return cross_validate(X, fs.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
 
 
 def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scale: bool = True, C: float = 1.0) -> dict:
@@ -431,9 +448,10 @@ def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scal
 
     Parameters
     ----------
-    a : FeatureSet
-        The first descriptor's features (the labels are taken from it).
-    b : FeatureSet
+    a : FeatureSet or FoldFeatures
+        The first descriptor's features (the labels are taken from it); a fitted descriptor's
+        :class:`~specdesc.evaluation.fitted.FoldFeatures` are fitted on each training fold alone.
+    b : FeatureSet or FoldFeatures
         The second's, over the same dataset.
     n_splits : int, default 10
         Folds per repeat.
@@ -484,9 +502,15 @@ def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scal
     """
     from ..features import align
 
-    a, b = align(a, b)
-    tt = paired_ttest(a.X, b.X, a.labels, n_splits=n_splits, n_repeats=n_repeats, seed=seed, scale=scale, C=C)
-    return {"against": b.descriptor, "n_shapes": a.n_shapes, **tt}
+    if is_fold_features(a) or is_fold_features(b):  # a fitted descriptor: compared on the shapes both hold
+        common = [n for n in a.names if n in set(map(str, b.names))]
+        a, b = (x.restricted(common) if is_fold_features(x) else x.subset(common) for x in (a, b))
+    else:
+        a, b = align(a, b)
+    tt = paired_ttest(*(x if is_fold_features(x) else x.X for x in (a, b)), a.labels, n_splits=n_splits,
+                      n_repeats=n_repeats, seed=seed, scale=scale, C=C)
+    against = b.descriptor if isinstance(b.descriptor, str) else (b.descriptor.name or type(b.descriptor).__name__)
+    return {"against": against, "n_shapes": len(a.names), **tt}
 
 
 def check_folds(labels, n_splits: int, what: str = "the dataset") -> None:

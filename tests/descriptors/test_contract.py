@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import specdesc
-from specdesc import DESCRIPTORS, OPERATORS, Descriptor, SpecdescError, describe
+from specdesc import DESCRIPTORS, OPERATORS, Descriptor, SpecdescError, describe, fit_descriptor
+from specdesc.datasets import Synthetic
 from specdesc.mesh.shapes import icosphere
 from specdesc.spectrum import compute as compute_mod
 from specdesc.testing import check_descriptor
@@ -46,6 +47,12 @@ def test_default_operator_reproduces_the_class_constant_it_replaced(small_blob):
         d = cls()
         assert d.operator == cls.default_operator == {"lesi": "graph", "diffusion_map": "graph", "isomap": "graph", "lle": "lle"}.get(
             name, "cotangent")
+        if getattr(cls, "needs_fit", False):  # a fitted descriptor: both fitted on the same training shapes
+            train = Synthetic(n_classes=2, per_class=1)
+            a = fit_descriptor(cls(n_words=4, n_samples=50), train, cache=False)
+            b = fit_descriptor(cls(n_words=4, n_samples=50, operator=cls.default_operator), train, cache=False)
+            np.testing.assert_array_equal(describe(small_blob, a, cache=False), describe(small_blob, b, cache=False))
+            continue
         np.testing.assert_array_equal(describe(small_blob, name, cache=False),
                                       describe(small_blob, name, operator=cls.default_operator, cache=False))
 

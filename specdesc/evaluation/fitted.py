@@ -1,0 +1,288 @@
+"""Where a fitted descriptor is fitted, honestly: inside each training fold, or on shapes outside the database.
+
+A fitted descriptor (:class:`~specdesc.descriptors.fitted.FittedDescriptor`: a vocabulary of geometric
+words, say) must never see the shapes it is evaluated on. This module holds the two ways the
+evaluation keeps that promise:
+
+* :class:`FoldFeatures`: a cross-validation's features, the descriptor fitted anew on every training
+  fold (and on nothing else); :func:`~specdesc.evaluation.cross_validate`,
+  :func:`~specdesc.evaluation.paired_ttest`, :func:`~specdesc.evaluation.classify`,
+  :func:`~specdesc.evaluation.compare` and the tuning's nested cross-validation take it wherever they
+  take a feature matrix;
+* :func:`vocabulary_split`: a stratified held-out split of a dataset, the vocabulary set on one side and
+  the retrieval database on the other, for when no other dataset supplies the vocabulary.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Sequence
+
+import numpy as np
+
+from ..errors import SpecdescError
+
+log = logging.getLogger(__name__)
+
+
+class FoldFeatures:
+    """A fitted descriptor's features over a dataset, fitted on a given training set each time they are read.
+
+    ``F(train)`` is the ``(n_shapes, d)`` matrix of every shape described by the descriptor fitted on the
+    training shapes ``train`` (row indices) alone: a test fold is encoded with the vocabulary of its
+    training fold, never one that saw it. :meth:`prepare` fits every training set of a cross-validation at
+    once and encodes the shapes for all of them in one pass of :func:`~specdesc.pipeline.compute_features`
+    (the spectra are read once per shape, and each shape's pointwise signature once per spectrum).
+
+    Parameters
+    ----------
+    descriptor : str or FittedDescriptor
+        The fitted descriptor (its parameters; any state it holds is not used).
+    dataset : Dataset
+        The shapes.
+    samples : FeatureSet, optional
+        The shapes' training samples (``descriptor.sampler()``'s features); computed here when not given.
+        Its shapes, in its order, are the rows.
+    **kw
+        Passed on to :func:`~specdesc.pipeline.compute_features` (``n_jobs``, ``cache``, ...).
+
+    Attributes
+    ----------
+    names, labels : (n,) str arrays
+        The rows' shapes and classes.
+    fits : list of list of str
+        The training shapes of every fit made so far (in the order made), for audits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.datasets import Synthetic
+    >>> from specdesc.evaluation import cross_validate
+    >>> ds = Synthetic(n_classes=2, per_class=4)
+    >>> F = FoldFeatures("bof", ds, cache=False, feature_cache=False, n_words=4, n_samples=50)
+    >>> F.names.tolist()[:3], F(np.arange(4)).shape
+    (['capsule0', 'capsule1', 'capsule2'], (8, 4))
+    >>> F.fits[-1]
+    ['capsule0', 'capsule1', 'capsule2', 'capsule3']
+    >>> r = cross_validate(F, F.labels, n_splits=2, n_repeats=1)
+    >>> len(F.fits), r["accuracy_mean"]  # one more fit per training fold
+    (3, 1.0)
+    """
+
+    def __init__(self, descriptor, dataset, *, samples=None, **kw):
+        from ..descriptors.base import build_descriptor
+        from ..pipeline import compute_features
+
+        params = {k: kw.pop(k) for k in list(kw) if k not in _COMPUTE_KW}
+        d = build_descriptor(descriptor, **params)
+        if not getattr(d, "needs_fit", False):
+            raise SpecdescError(f"{d.name or type(d).__name__} is not a fitted descriptor: use its feature matrix")
+        self.descriptor = d.unfitted()
+        self.dataset = dataset
+        self.kw = kw
+        if samples is None:
+            samples = compute_features(dataset, {"sample": self.descriptor.sampler()}, **kw)["sample"]
+        if samples.n_shapes == 0:
+            raise SpecdescError(f"{self.descriptor.name}: no shape of {dataset.name or 'the dataset'} could be sampled")
+        self.samples = samples
+        self.names = np.asarray(samples.names)
+        self.labels = np.asarray(samples.labels)
+        self.failures = list(samples.failures)
+        self.fits: list[list[str]] = []
+        self._X: dict[tuple[str, ...], np.ndarray] = {}
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def _key(self, train) -> tuple[str, ...]:
+        idx = np.asarray(train)
+        if idx.dtype == bool:
+            idx = np.flatnonzero(idx)
+        if idx.size == 0:
+            raise SpecdescError("a fit needs at least one training shape")
+        return tuple(sorted(str(n) for n in self.names[idx]))
+
+    def fitted(self, train):
+        """The descriptor fitted on the training rows ``train`` only.
+
+        Parameters
+        ----------
+        train : array_like of int or bool
+            Row indices (or a mask) of the training shapes.
+
+        Returns
+        -------
+        FittedDescriptor
+            A new fitted copy.
+
+        Examples
+        --------
+        See the class.
+        """
+        key = self._key(train)
+        self.fits.append(list(key))
+        return self.descriptor.unfitted().fit(self.samples.subset(list(key)))
+
+    def prepare(self, trains: Sequence) -> None:
+        """Fit the descriptor on each training set not fitted yet, and encode every shape for each, in one pass.
+
+        Parameters
+        ----------
+        trains : sequence of array_like
+            Training row indices (or masks), one per fold.
+
+        Raises
+        ------
+        SpecdescError
+            A shape that could be sampled but not encoded (named).
+
+        Examples
+        --------
+        See the class.
+        """
+        from ..pipeline import compute_features
+
+        todo: dict[tuple[str, ...], object] = {}
+        for tr in trains:
+            key = self._key(tr)
+            if key not in self._X and key not in todo:
+                todo[key] = self.fitted(tr)
+        if not todo:
+            return
+        labels = {f"fold{i}": d for i, d in enumerate(todo.values())}
+        feats = compute_features(self.dataset.select(self.names), labels, **{**self.kw, "progress": False})
+        for key, label in zip(todo, labels):
+            fs = feats[label]
+            if fs.failures:
+                f = fs.failures[0]
+                raise SpecdescError(f"{self.descriptor.name}: shape {f.name} was sampled but not encoded "
+                                    f"({f.stage}): {f.error}")
+            self._X[key] = fs.subset(list(self.names)).X
+
+    def __call__(self, train) -> np.ndarray:
+        """The features of every row under the descriptor fitted on the rows ``train``.
+
+        Parameters
+        ----------
+        train : array_like of int or bool
+            The training rows.
+
+        Returns
+        -------
+        (len(self), n_features) float64 array
+            Rows in :attr:`names` order.
+
+        Examples
+        --------
+        See the class.
+        """
+        key = self._key(train)
+        if key not in self._X:
+            self.prepare([train])
+        return self._X[key]
+
+    def restricted(self, names) -> "FoldFeatures":
+        """The same features over the shapes ``names`` only, in that order (for a comparison on shared shapes).
+
+        Parameters
+        ----------
+        names : iterable of str
+            Shapes among :attr:`names`.
+
+        Returns
+        -------
+        FoldFeatures
+            This one when ``names`` are its rows in its order (its fits are kept); else a new one, nothing
+            fitted yet, whose folds are fitted on its own rows.
+
+        Examples
+        --------
+        >>> from specdesc.datasets import Synthetic
+        >>> F = FoldFeatures("bof", Synthetic(n_classes=2, per_class=2), cache=False, n_samples=40)
+        >>> F.restricted(["spindle1", "capsule0"]).names.tolist()
+        ['spindle1', 'capsule0']
+        """
+        names = [str(n) for n in names]
+        if names == [str(n) for n in self.names]:
+            return self  # the same rows: its fits are shared
+        return FoldFeatures(self.descriptor, self.dataset, samples=self.samples.subset(names), **self.kw)
+
+    def __repr__(self) -> str:
+        return f"FoldFeatures({self.descriptor!r}, {len(self)} shapes, {len(self._X)} fits)"
+
+
+#: compute_features' keywords: every other keyword of FoldFeatures is a descriptor parameter
+_COMPUTE_KW = ("n_jobs", "cache", "check", "progress", "prefetch", "backend", "address", "feature_cache",
+               "keep_vectors")
+
+
+def is_fold_features(X) -> bool:
+    """Whether ``X`` is features fitted per training fold (:class:`FoldFeatures` or alike), not a matrix.
+
+    Parameters
+    ----------
+    X : object
+        A feature matrix, a FeatureSet, or fold features.
+
+    Returns
+    -------
+    bool
+        True when ``X`` is called with the training rows to give the matrix.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> is_fold_features(np.zeros((2, 2))), is_fold_features(lambda train: np.zeros((2, 2)))
+    (False, True)
+    """
+    return callable(X) and not isinstance(X, np.ndarray)
+
+
+def vocabulary_split(names, labels, *, fraction: float = 0.5, seed: int = 0) -> tuple[list[str], list[str]]:
+    """A stratified split of a dataset into the vocabulary set and the database it leaves.
+
+    Each class gives ``round(fraction * size)`` of its shapes to the vocabulary (at least one, and at
+    least one left to the database when it has two or more), chosen by a generator of ``seed``.
+
+    Parameters
+    ----------
+    names, labels : array_like of str
+        The shapes and their classes.
+    fraction : float, default 0.5
+        The share of each class that goes to the vocabulary, in (0, 1).
+    seed : int, default 0
+        The choice's seed.
+
+    Returns
+    -------
+    (list of str, list of str)
+        The vocabulary set's names and the database's, each in the order given.
+
+    Raises
+    ------
+    SpecdescError
+        ``fraction`` outside (0, 1), or names and labels of different lengths.
+
+    Examples
+    --------
+    >>> vocab, db = vocabulary_split(["a0", "a1", "a2", "a3", "b0", "b1"], ["a", "a", "a", "a", "b", "b"])
+    >>> len(vocab), len(db), sorted(set(vocab) | set(db)) == ["a0", "a1", "a2", "a3", "b0", "b1"]
+    (3, 3, True)
+    """
+    names = [str(n) for n in names]
+    labels = [str(c) for c in labels]
+    if len(names) != len(labels):
+        raise SpecdescError(f"{len(names)} names and {len(labels)} labels")
+    if not (isinstance(fraction, (int, float)) and 0 < fraction < 1):
+        raise SpecdescError(f"the vocabulary's fraction must be in (0, 1), got {fraction!r}")
+    rng = np.random.default_rng(seed)
+    take: set[str] = set()
+    for c in sorted(set(labels)):
+        members = [n for n, l in zip(names, labels) if l == c]
+        k = int(round(fraction * len(members)))
+        k = min(max(k, 1), len(members) - 1 if len(members) > 1 else 1)
+        take.update(members[i] for i in rng.choice(len(members), size=k, replace=False))
+    return [n for n in names if n in take], [n for n in names if n not in take]
+
+
+__all__ = ["FoldFeatures", "is_fold_features", "vocabulary_split"]
