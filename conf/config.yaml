@@ -12,6 +12,14 @@ defaults:
   - paths: default
   - experiment: null          # presets: paper, descriptors, pointclouds, robustness_benchmark, tuning (and each _quick)
 
+vocabulary:                  # where fitted descriptors (bof, ssbof) learn for retrieval: never the database
+  source: split              # split: a stratified held-out part of the dataset; or another dataset (shrec07)
+  fraction: 0.5              # split: each class's share that goes to the vocabulary
+  seed: 0
+  per_dataset: {}            # dataset -> source, for reports over several ({tosca: shrec07})
+  params: {}                 # the other dataset's parameters, when it is built by name
+                             # (the SVM always fits inside each training fold; the benchmark on clean shapes)
+
 plugins: []                  # modules imported first (plugins=[my_descriptors]): their descriptors, operators,
                              # datasets and transformations are selectable without a yaml
 

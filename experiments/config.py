@@ -4,6 +4,7 @@ Hydra config, turned into the library's plain values. Nothing here evaluates or 
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -238,18 +239,100 @@ def check_disk(cfg: DictConfig, work: list, what: str) -> None:
     check_free_space(root, need, what)
 
 
-def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow_empty: bool = False
-            ) -> dict[str, FeatureSet]:
+def compute_kwargs(cfg: DictConfig) -> dict:
+    """The run's compute settings as :func:`specdesc.pipeline.compute_features` takes them."""
+    c = cfg.compute
+    return {"n_jobs": int(c.n_jobs), "cache": cache_from_cfg(cfg), "check": bool(c.check), "progress": c.progress,
+            "prefetch": list(c.get("prefetch") or []) or None, "backend": c.backend, "address": c.get("address"),
+            "feature_cache": feature_cache_from_cfg(cfg), "keep_vectors": c.get("keep_vectors")}
+
+
+def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow_empty: bool = False,
+            vocabulary: "Vocabulary | None" = None) -> dict[str, FeatureSet]:
     """FeatureSets of ``descriptors`` (label -> Descriptor) on the configured dataset, with the run's
     compute settings; a descriptor that fails on every shape fails the run, unless ``allow_empty`` (a
-    benchmark cell records it)."""
+    benchmark cell records it).
+
+    A fitted descriptor not fitted yet is fitted first on ``vocabulary`` (required then); where the
+    vocabulary is a held-out split of this dataset, its rows are the database's shapes only."""
     ds = dataset if dataset is not None else dataset_from_cfg(cfg)
-    c = cfg.compute
-    feats = compute_features(
-        ds, descriptors, n_jobs=int(c.n_jobs), cache=cache_from_cfg(cfg), check=bool(c.check),
-        progress=c.progress, prefetch=list(c.get("prefetch") or []) or None, backend=c.backend,
-        address=c.get("address"), feature_cache=feature_cache_from_cfg(cfg), keep_vectors=c.get("keep_vectors"),
-    )
+    descriptors = dict(descriptors)
+    unfitted = [label for label, d in descriptors.items() if needs_fit(d) and not d.is_fitted]
+    if unfitted:
+        if vocabulary is None:
+            raise SpecdescError(f"{', '.join(unfitted)} must be fitted on training shapes, and this run names none")
+        descriptors.update(fit_on(cfg, {label: descriptors[label] for label in unfitted}, vocabulary))
+    feats = compute_features(ds, descriptors, **compute_kwargs(cfg))
+    if vocabulary is not None and vocabulary.database is not None:
+        for label, d in descriptors.items():
+            if needs_fit(d):
+                fs = feats[label]
+                keep = set(vocabulary.database)
+                feats[label] = fs.subset([n for n in fs.names if n in keep])
     if not allow_empty:
         require_described(feats, ds)
     return feats
+
+
+# --- fitted descriptors: where they learn -----------------------------------------------------------------
+def needs_fit(d) -> bool:
+    """Whether ``d`` is a fitted descriptor (BoF, SS-BoF), which learns from training shapes."""
+    return bool(getattr(d, "needs_fit", False))
+
+
+@dataclass
+class Vocabulary:
+    """Where fitted descriptors learn: the training shapes (``names`` of ``dataset``, all when None), the
+    database they leave when they are a split of the evaluated dataset, and how reports name them."""
+
+    dataset: Any
+    names: list[str] | None
+    database: list[str] | None
+    label: str
+
+
+def vocabulary_of(cfg: DictConfig, ds, dname: str, spec=None, loaded: dict | None = None) -> Vocabulary:
+    """The vocabulary set of the evaluated dataset ``ds`` (named ``dname``) under ``spec`` (default the run's
+    ``vocabulary`` node): ``source`` a dataset name (another dataset: all its shapes; one of ``loaded``, or
+    built by name) or ``split`` (a stratified held-out ``fraction`` of ``ds``, chosen by ``seed``, whose
+    other shapes are the database); a mapping of dataset name -> source may set it per dataset."""
+    from specdesc.evaluation.fitted import vocabulary_split
+
+    spec = dict(plain(spec if spec is not None else cfg.get("vocabulary")) or {})
+    source = spec.get("source", "split")
+    per = spec.get("per_dataset") or {}
+    source = per.get(dname, source)
+    if source == "split":
+        recs = ds.records()
+        vocab, db = vocabulary_split([r.name for r in recs], [r.label for r in recs],
+                                     fraction=float(spec.get("fraction", 0.5)), seed=int(spec.get("seed", 0)))
+        return Vocabulary(ds, vocab, db, f"a held-out {len(vocab)} of {len(recs)} {dname} shapes (stratified, seed "
+                                         f"{int(spec.get('seed', 0))}); retrieval among the other {len(db)}")
+    if source == dname:
+        raise SpecdescError(f"the vocabulary of {dname} cannot be {dname} itself (its database): name another "
+                            "dataset, or vocabulary.source=split")
+    other = (loaded or {}).get(source)
+    if other is None:
+        other = build_dataset(source, **dict(spec.get("params") or {}))
+    return Vocabulary(other, None, None, f"all {len(other.records())} {source} shapes")
+
+
+def fit_on(cfg: DictConfig, descriptors: dict[str, Any], vocabulary: Vocabulary) -> dict[str, Any]:
+    """Fitted copies of the fitted descriptors ``descriptors`` (label -> Descriptor), each fitted on the
+    vocabulary set alone (the samples through the caches, so a second fit of the same set reads them)."""
+    from specdesc.pipeline import fit_descriptor
+
+    kw = {**compute_kwargs(cfg), "progress": False}
+    out = {}
+    for label, d in descriptors.items():
+        out[label] = fit_descriptor(d, vocabulary.dataset, names=vocabulary.names, **kw)
+        log.info("%s: fitted on %s", label, vocabulary.label)
+    return out
+
+
+def fold_features(cfg: DictConfig, d, ds):
+    """A fitted descriptor's features for the SVM: fitted anew on each training fold
+    (:class:`specdesc.evaluation.fitted.FoldFeatures`)."""
+    from specdesc.evaluation.fitted import FoldFeatures
+
+    return FoldFeatures(d, ds, **{**compute_kwargs(cfg), "progress": False})

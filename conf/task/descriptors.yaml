@@ -14,3 +14,8 @@ reference: lesi                 # the paired t-tests are against it
 distances: {shapedna: wesd, gps: chi2}   # a second retrieval row with the distance each reads best
 figures: true
 timing_shapes_per_class: 1      # each descriptor alone, cold, on the first shape of each class (0: off)
+variants:                       # more rows: key -> {name, params}; kept when task.descriptors is null or names `name`
+  bof_wks: {name: bof, params: {signature: wks, n_eigs: 100}}
+  ssbof_wks: {name: ssbof, params: {signature: wks, n_eigs: 100}}
+vocabulary:                     # where the fitted descriptors (bof, ssbof) learn for retrieval: the other dataset
+  per_dataset: {tosca: shrec07, shrec07: tosca}   # a dataset not named here: a held-out split (conf/config.yaml)

@@ -26,7 +26,7 @@ from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, check_folds, classi
 from specdesc.features import align
 from specdesc.pipeline import compute_features
 
-from ..config import MESH, compute, descriptor_for, plain, svm_kwargs
+from ..config import MESH, compute, descriptor_for, fit_on, fold_features, needs_fit, plain, svm_kwargs, vocabulary_of
 from ..report import Report, capped_note, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
@@ -34,8 +34,18 @@ log = logging.getLogger(__name__)
 COLUMNS = (*METRIC_NAMES, "mAP")
 
 
+#: row -> how the report names it (set by :func:`run`: a fitted descriptor's row names its signature too)
+_LABELS: dict[str, str] = {}
+
+
 def _label(name: str) -> str:
-    return DESCRIPTORS.label(name)
+    return _LABELS.get(name) or DESCRIPTORS.label(name)
+
+
+def row_label(d) -> str:
+    """How a report names descriptor ``d``'s row: its label, and for a bag its signature (``BoF (WKS)``)."""
+    base = DESCRIPTORS.label(d.name)
+    return f"{base} ({DESCRIPTORS.label(d.signature)})" if needs_fit(d) and hasattr(d, "signature") else base
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:
@@ -45,8 +55,15 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     names = list(task.descriptors or DESCRIPTORS.names())
     ref = task.reference if task.reference in names else names[0]
     descs = {n: descriptor_for(n, MESH) for n in names}
+    for key, v in (plain(task.get("variants")) or {}).items():  # more rows: key -> {name, params}
+        if task.descriptors is None or v["name"] in names:
+            descs[key] = descriptor_for(v["name"], MESH, **dict(v.get("params") or {}))
+    names = list(descs)
     for d in descs.values():
         d.request()  # bad parameters fail before any work
+    _LABELS.clear()
+    _LABELS.update({n: row_label(d) for n, d in descs.items()})
+    fitted = [n for n in names if needs_fit(descs[n])]
     extra = {n: dist for n, dist in (plain(task.get("distances")) or {}).items() if n in names}
     results: dict = {"task": "descriptors", "descriptors": names, "reference": ref, "datasets": {}, "notes": []}
     datasets = report_datasets(cfg, results, "descriptor report")
@@ -58,10 +75,19 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
           + f"; linear SVM, {task.n_repeats} x {task.n_splits}-fold stratified cross-validation, with a "
           f"two-tailed corrected resampled t-test against {_label(ref)} on the same folds (Holm-adjusted).")
     pr_panels = {}
+    vspec = {**(plain(cfg.get("vocabulary")) or {}), **(plain(task.get("vocabulary")) or {})}
     for dname, ds in datasets.items():
         res = results["datasets"][dname] = {"retrieval": {}, "svm": {}, "seconds_per_shape": {}}
+        here = dict(descs)
+        vocab = None
+        if fitted:  # fitted on the vocabulary set, never on this dataset's database
+            vocab = vocabulary_of(cfg, ds, dname, vspec, loaded=datasets)
+            tf = time.perf_counter()
+            here.update(fit_on(cfg, {n: descs[n] for n in fitted}, vocab))
+            res["vocabulary"] = vocab.label
+            res["fit_time_s"] = round(time.perf_counter() - tf, 1)
         t1 = time.perf_counter()
-        feats = compute(cfg, descs, dataset=ds)
+        feats = compute(cfg, here, dataset=ds, vocabulary=vocab)
         res["wall_time_s"] = round(time.perf_counter() - t1, 1)
         rows, lines = [], {}
         for n in names:
@@ -80,11 +106,15 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         rep.p(f"{(ds.description or dname).rstrip('.')}. All {len(names)} descriptors in one pass: {res['wall_time_s']:.0f} s "
               f"({cfg.compute.n_jobs} processes, the spectrum cache as it was).")
         rep.table(["descriptor", "distance", *COLUMNS, "shapes"], rows)
+        if vocab is not None:
+            rep.p(f"The fitted descriptors ({', '.join(_label(n) for n in fitted)}) learnt their vocabulary "
+                  f"({res['fit_time_s']:.0f} s: samples and k-means) from {vocab.label}, never from these "
+                  "database shapes.")
         best = max(names, key=lambda n: max(e.get("mAP", -1) for e in res["retrieval"][n].values()))
         res["best_retrieval"] = best
         rep.p(f"Highest mAP on {dname}: {_label(best)}.")
-        _svm_section(task, ds, dname, names, ref, feats, rep, res)
-        _timing(cfg, task, ds, dname, names, descs, rep, res)
+        _svm_section(cfg, task, ds, dname, names, ref, feats, rep, res, descs)
+        _timing(cfg, task, ds, dname, names, here, rep, res)
     if task.figures and pr_panels:
         rep.figure(plotting.curves(pr_panels, xlabel="recall", ylabel="precision", title="Precision-recall"),
                    "precision_recall.png", "Precision against recall (interpolated, averaged over queries), "
@@ -93,13 +123,21 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     return rep.finish(results, "descriptor report", t0)
 
 
-def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
+def _svm_section(cfg, task, ds, dname, names, ref, feats, rep: Report, res, descs) -> None:
     try:
         check_folds([r.label for r in ds], int(task.n_splits), ds.name or dname)
     except SpecdescError as exc:
         rep.p(f"No SVM table for {dname}: {exc}")
         return
-    fsets = dict(zip(names, align(*(feats[n] for n in names))))  # the same shapes in every row
+    fixed = [n for n in names if not needs_fit(descs[n])]
+    fsets = dict(zip(fixed, align(*(feats[n] for n in fixed))))  # the same shapes in every row
+    common = list(fsets[fixed[0]].names)
+    for n in names:  # a fitted descriptor: fitted anew inside each training fold, on it alone
+        if needs_fit(descs[n]):
+            F = fold_features(cfg, descs[n], ds)
+            common = [c for c in common if c in set(map(str, F.names))]
+            fsets[n] = F
+    fsets = {n: (x.restricted(common) if needs_fit(descs[n]) else x.subset(common)) for n, x in fsets.items()}
     rows, tests, capped = [], {}, {}
     for n in names:
         cv = classify(fsets[n], **svm_kwargs(task))
@@ -117,7 +155,10 @@ def _svm_section(task, ds, dname, names, ref, feats, rep: Report, res) -> None:
             row[-1] = f"{adjusted[n]:.3g}"
             tests[n]["p_holm"] = adjusted[n]
     rep.h(f"{dname}: linear-SVM classification", 3)
-    rep.p(f"{fsets[names[0]].n_shapes} shapes held by every descriptor. p: corrected resampled t-test (Nadeau and "
+    fit_note = (f" The fitted descriptors ({', '.join(_label(n) for n in names if needs_fit(descs[n]))}) are fitted "
+                "anew on each training fold, and describe its test fold with that fold's vocabulary."
+                if any(needs_fit(descs[n]) for n in names) else "")
+    rep.p(f"{len(common)} shapes held by every descriptor.{fit_note} p: corrected resampled t-test (Nadeau and "
           f"Bengio 2003) against {_label(ref)} on the same {task.n_repeats} x {task.n_splits} folds; Holm: adjusted "
           f"for the {len(tests)} comparisons." + (" " + capped_note(capped)).rstrip())
     rep.table(["descriptor", "accuracy", f"p vs {_label(ref)}", "p (Holm)"], rows)

@@ -11,8 +11,8 @@ from omegaconf import DictConfig
 from specdesc import plotting
 from specdesc.evaluation import check_folds, classify, compare
 
-from ..config import compute, dataset_from_cfg, descriptor_for, descriptor_from_cfg, represent, representation_cfg, \
-    run_info, svm_kwargs
+from ..config import compute, dataset_from_cfg, descriptor_for, descriptor_from_cfg, fold_features, needs_fit, \
+    represent, representation_cfg, run_info, svm_kwargs
 from ..provenance import provenance
 from ..report import title, write_features, write_json
 
@@ -29,16 +29,24 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         descs[other] = descriptor_for(other, rep)
     t = cfg.task
     check_folds([r.label for r in ds], int(t.n_splits), ds.name or "the dataset")  # before any work
-    feats = compute(cfg, descs, dataset=ds)
+    fixed = {k: v for k, v in descs.items() if not needs_fit(v)}
+    feats = compute(cfg, fixed, dataset=ds) if fixed else {}
+    for k, v in descs.items():  # a fitted descriptor is fitted inside each training fold, on it alone
+        if needs_fit(v):
+            feats[k] = fold_features(cfg, v, ds)
     fs = feats[label]
-    write_features(fs, outdir)
+    if not needs_fit(d):
+        write_features(fs, outdir)
     res = classify(fs, **svm_kwargs(t))
     metrics = {**run_info("classification", label, d, cfg.dataset.name, rep),
-               "n_shapes": fs.n_shapes, "n_failed": fs.n_failed,
+               "n_shapes": len(fs.names), "n_failed": len(fs.failures),
                **{k: res[k] for k in ("accuracy_mean", "accuracy_std", "fold_accuracies", "n_splits", "n_repeats",
                                       "confusion", "classes")}}
+    if needs_fit(d):
+        metrics["vocabulary"] = f"fitted inside each training fold ({len(feats[label].fits)} fits)"
     if other and other != label:
-        write_features(feats[other], outdir, stem=f"features_{other}")
+        if not needs_fit(descs[other]):
+            write_features(feats[other], outdir, stem=f"features_{other}")
         metrics["ttest"] = compare(fs, feats[other], **svm_kwargs(t))
     if t.figures:
         plotting.save(plotting.confusion(res["confusion"], res["classes"],
@@ -51,6 +59,6 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     if "ttest" in metrics:
         extra = f", corrected resampled t-test vs {other}: p = {metrics['ttest']['p']:.3g}"
     print(f"classification {label} ({d.operator}) on {cfg.dataset.name}: accuracy {100 * res['accuracy_mean']:.2f}% "
-          f"+- {100 * res['accuracy_std']:.2f} ({t.n_repeats}x{t.n_splits}-fold, {fs.n_shapes} shapes, "
-          f"{fs.n_failed} failed{extra}, {metrics['wall_time_s']:.1f} s) -> {outdir}")
+          f"+- {100 * res['accuracy_std']:.2f} ({t.n_repeats}x{t.n_splits}-fold, {len(fs.names)} shapes, "
+          f"{len(fs.failures)} failed{extra}, {metrics['wall_time_s']:.1f} s) -> {outdir}")
     return metrics

@@ -8,10 +8,11 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from specdesc import SpecdescError
 from specdesc.evaluation import check_distance, retrieve, retrieve_across
 
-from ..config import (compute, dataset_from_cfg, descriptor_from_cfg, query_representation, represent,
-                      representation_cfg, representation_info, run_info)
+from ..config import (compute, dataset_from_cfg, descriptor_from_cfg, needs_fit, query_representation,
+                      represent, representation_cfg, representation_info, run_info, vocabulary_of)
 from ..provenance import provenance
 from ..report import draw_retrieval, scores, title, write_features, write_json
 
@@ -25,20 +26,27 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     label = cfg.descriptor.name
     d = descriptor_from_cfg(cfg.descriptor, kind=ds.kind, cloud_operator=rep.get("surface_operator"))
     check_distance(cfg.task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
-    fs = compute(cfg, {label: d}, dataset=ds)[label]
+    vocab = vocabulary_of(cfg, ds, cfg.dataset.name) if needs_fit(d) else None
+    fs = compute(cfg, {label: d}, dataset=ds, vocabulary=vocab)[label]
     write_features(fs, outdir)
     metrics = {**run_info("retrieval", label, d, cfg.dataset.name, rep), "distance": cfg.task.distance}
+    if vocab is not None:
+        metrics["vocabulary"] = vocab.label
     qrep = query_representation(cfg)
     if qrep is None:
         entry, D = retrieve(fs, cfg.task.distance)
         if D is not None and cfg.task.figures:
             draw_retrieval(fs, D, ds.classes, title(label, cfg.dataset.name, d.operator), outdir)
-        what = f"retrieval {label} ({d.operator}) on {cfg.dataset.name}"
+        what = f"retrieval {label} ({d.operator}) on {cfg.dataset.name}" + \
+            (f", vocabulary from {vocab.label}" if vocab is not None else "")
         count = f"{fs.n_shapes} shapes, {fs.n_failed} failed"
     else:  # queries in one representation, the database in the run's
         qds = represent(cfg, base, qrep)
         dq = descriptor_from_cfg(cfg.descriptor, kind=qds.kind, cloud_operator=qrep.get("surface_operator"))
-        fq = compute(cfg, {label: dq}, dataset=qds)[label]
+        if vocab is not None:  # two representations would need two vocabularies, and one fit honest for both
+            raise SpecdescError(f"{label} is fitted on training shapes; retrieval across representations "
+                                "(task.query_representation) takes fixed descriptors only")
+        fq = compute(cfg, {label: dq}, dataset=qds, vocabulary=vocab)[label]
         write_features(fq, outdir, stem="features_query")
         entry, _ = retrieve_across(fq, fs, cfg.task.distance)
         metrics["query"] = {**representation_info(qrep), "operator": dq.operator,
