@@ -275,6 +275,12 @@ def compute(cfg: DictConfig, descriptors: dict[str, Any], dataset=None, *, allow
 
 
 # --- fitted descriptors: where they learn -----------------------------------------------------------------
+def row_label(d) -> str:
+    """How a report names descriptor ``d``'s row: its label, and for a bag its signature (``BoF (WKS)``)."""
+    base = DESCRIPTORS.label(d.name)
+    return f"{base} ({DESCRIPTORS.label(d.signature)})" if needs_fit(d) and hasattr(d, "signature") else base
+
+
 def needs_fit(d) -> bool:
     """Whether ``d`` is a fitted descriptor (BoF, SS-BoF), which learns from training shapes."""
     return bool(getattr(d, "needs_fit", False))

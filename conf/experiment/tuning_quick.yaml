@@ -14,6 +14,7 @@ task:
   n_splits: 3
   n_repeats: 1
   inner_splits: 2
+  vocabulary: {per_dataset: {synthetic: synthetic_b, synthetic_b: synthetic}}
 hydra:
   run:
     dir: ${paths.output}/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}_tuning_quick

@@ -25,3 +25,5 @@ nested_cv: true                 # true, false, or the datasets to run it on: [to
 inner_splits: 3                 # the inner cross-validation that chooses the setting and C
 C_grid: [1.0, 0.1, 10.0]        # the first is the untuned C, which ties keep
 figures: true
+vocabulary:                     # where the fitted descriptors (bof, ssbof) learn for retrieval: the other dataset
+  per_dataset: {tosca: shrec07, shrec07: tosca}   # a dataset not named here: a held-out split (conf/config.yaml)

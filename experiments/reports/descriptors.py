@@ -26,7 +26,8 @@ from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, check_folds, classi
 from specdesc.features import align
 from specdesc.pipeline import compute_features
 
-from ..config import MESH, compute, descriptor_for, fit_on, fold_features, needs_fit, plain, svm_kwargs, vocabulary_of
+from ..config import (MESH, compute, descriptor_for, fit_on, fold_features, needs_fit, plain, row_label, svm_kwargs,
+                      vocabulary_of)
 from ..report import Report, capped_note, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
@@ -42,10 +43,6 @@ def _label(name: str) -> str:
     return _LABELS.get(name) or DESCRIPTORS.label(name)
 
 
-def row_label(d) -> str:
-    """How a report names descriptor ``d``'s row: its label, and for a bag its signature (``BoF (WKS)``)."""
-    base = DESCRIPTORS.label(d.name)
-    return f"{base} ({DESCRIPTORS.label(d.signature)})" if needs_fit(d) and hasattr(d, "signature") else base
 
 
 def run(cfg: DictConfig, outdir: Path) -> dict:

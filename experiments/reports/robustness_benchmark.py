@@ -36,7 +36,8 @@ from specdesc.evaluation.robustness import (COMPLETE, FAILED, PARTIAL, SIZE_GAIN
                                            mean_over, output_size_verdict, triangulation_verdict)
 from specdesc.perturbations import PERTURBATIONS
 
-from ..config import check_disk, compute, dataset_from_cfg, mesh_cache_from_cfg, plain, transformation_cfg
+from ..config import (Vocabulary, check_disk, compute, dataset_from_cfg, fit_on, mesh_cache_from_cfg, needs_fit, plain,
+                      row_label, transformation_cfg, vocabulary_of)
 from ..report import Report, fmt, transformation_pictures
 
 log = logging.getLogger(__name__)
@@ -44,11 +45,15 @@ log = logging.getLogger(__name__)
 
 
 def rows_of(task) -> dict[str, dict]:
-    """label -> {"name", "params", "only"}: the task's descriptors (null: every registered one) and its variants."""
+    """label -> {"name", "params", "only"}: the task's descriptors (null: every registered one) and the variants
+    of those among them."""
     names = list(task.descriptors) if task.get("descriptors") is not None else DESCRIPTORS.names()
     settings = plain(task.get("settings")) or {}  # a descriptor's named setting here (the paper's)
-    rows = {DESCRIPTORS.label(n): {"name": n, "params": {}, "only": None, "setting": settings.get(n)} for n in names}
+    rows = {row_label(build_descriptor(n, setting=settings.get(n))): {"name": n, "params": {}, "only": None,
+                                                                     "setting": settings.get(n)} for n in names}
     for label, v in (plain(task.get("variants")) or {}).items():
+        if task.get("descriptors") is not None and v["name"] not in names:
+            continue  # a variant of a descriptor the task left out
         rows[label] = {"name": v["name"], "params": dict(v.get("params") or {}), "only": v.get("only"),
                        "setting": v.get("setting", settings.get(v["name"]))}
     return rows
@@ -88,6 +93,12 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     check_disk(cfg, [(base, descs)] + [(PerturbedDataset(base, p, {"strength": s}, seed=seed, cache=mesh_cache_from_cfg(cfg)),
                                         here) for p, s, here, seed in cells_of],
                f"the robustness benchmark on {cfg.dataset.name} ({len(cells_of)} cells)")
+    fitted = [label for label, d in descs.items() if needs_fit(d)]
+    if fitted:  # fitted on clean shapes only, never on a transformed one
+        vocab = _vocabulary(cfg, task, base)
+        tf = time.perf_counter()
+        descs.update(fit_on(cfg, {label: descs[label] for label in fitted}, vocab))
+        results["vocabulary"] = {"fitted": fitted, "on": vocab.label, "seconds": round(time.perf_counter() - tf, 1)}
     tc0 = time.perf_counter()
     clean = compute(cfg, descs, dataset=base)
     results["seconds"]["clean"] = round(time.perf_counter() - tc0, 1)
@@ -130,6 +141,68 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         rep.h("What the transformations do")
         transformation_pictures(base, tcfgs, [int(s) for s in shown], mesh_cache_from_cfg(cfg), rep)
     return rep.finish(results, "robustness benchmark", t0)
+
+
+def _vocabulary(cfg, task, base) -> Vocabulary:
+    """Where the benchmark's fitted descriptors learn: ``task.vocabulary.source`` ``clean`` (the default: the
+    clean database's shapes, as every query's clean original is in the database anyway) or another dataset's
+    name; never a transformed shape, and never a split (the database is the whole clean dataset)."""
+    spec = plain(task.get("vocabulary")) or {}
+    source = spec.get("source", "clean")
+    if source == "clean":
+        return Vocabulary(base, None, None, f"the {len(base.records())} clean {cfg.dataset.name} shapes")
+    if source == "split":
+        raise SpecdescError("the robustness benchmark's database is every clean shape: its fitted descriptors learn "
+                            "from them (task.vocabulary.source=clean) or from another dataset, not from a split")
+    return vocabulary_of(cfg, base, cfg.dataset.name, {"source": source, "params": spec.get("params") or {}})
+
+
+def _bags(results, rows, strengths, rep: Report) -> None:
+    """Whether each bag (BoF, SS-BoF) beats the global quantiles of its own signature (HKS, WKS, SI-HKS) under
+    each transformation: mean mAP over the strengths against the clean database."""
+    cells = results["cells"]
+    tnames = list(cells)
+    pairs = []
+    for label, r in rows.items():
+        d = build_descriptor(r["name"], setting=r.get("setting"), **r["params"])
+        if not needs_fit(d):
+            continue
+        sig = DESCRIPTORS.label(d.signature)
+        if sig in rows and not rows[sig]["params"]:
+            pairs.append((label, sig))
+    if not pairs:
+        return
+    rep.h("Do the bags beat their signature's quantiles?")
+    voc = results.get("vocabulary", {})
+    rep.p("ShapeGoogle's bags (BoF, SS-BoF) quantize the same pointwise signature that HKS, WKS and SI-HKS summarize "
+          f"by mass-weighted quantiles; their vocabulary was learnt from {voc.get('on', 'clean shapes')}, never from "
+          "a transformed shape. Mean mAP over the strengths against the clean database, the bag's minus the "
+          "signature's (positive: the bag is better); *clean*: the clean leave-one-out mAP; * : some shapes failed "
+          "in a cell of that column, which is left out of the count of wins.")
+    trows, out = [], {}
+    for bag, sig in pairs:
+        row = [f"{bag} - {sig}"]
+        c_bag, c_sig = results["clean"][bag].get("mAP"), results["clean"][sig].get("mAP")
+        row.append(f"{c_bag - c_sig:+.3f}" if c_bag is not None and c_sig is not None else "")
+        wins, n = 0, 0
+        out[bag] = {"against": sig, "by_transformation": {}}
+        for t in tnames:
+            a, sa = mean_over([cells[t].get(bag, {}).get(s) for s in strengths])
+            b, sb = mean_over([cells[t].get(sig, {}).get(s) for s in strengths])
+            if a is None or b is None:
+                row.append("failed" if bag in cells[t] and sig in cells[t] else "")
+                continue
+            out[bag]["by_transformation"][t] = round(a - b, 4)
+            complete = sa == COMPLETE and sb == COMPLETE
+            row.append(f"{a - b:+.3f}" + ("" if complete else "*"))
+            if complete:  # a win is counted on complete cells only
+                n += 1
+                wins += a > b
+        out[bag]["wins"], out[bag]["of"] = wins, n
+        row.append(f"{wins} of {n}")
+        trows.append(row)
+    rep.table(["bag - signature", "clean", *tnames, "bag better"], trows)
+    results["bags_against_signatures"] = out
 
 
 def _write_cells(results: dict, path: Path) -> None:
@@ -232,6 +305,7 @@ def _report(cfg, task, base, rows, strengths, results, rep: Report) -> None:
         _output_size(results, rows, strengths, rep, **claims["output_size"])
     if "measure" in claims:
         _measure(results, rows, strengths, rep, **claims["measure"])
+    _bags(results, rows, strengths, rep)
 
 
 def _cell(e: dict | None) -> str:

@@ -34,7 +34,7 @@ from specdesc.evaluation.tuning import (SCORES, choose_complete, fewest_failed, 
                                         propose_default, score, search_space)
 from specdesc.features import align
 
-from ..config import compute, plain
+from ..config import compute, fit_on, fold_features, needs_fit, plain, vocabulary_of
 from ..report import Report, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
@@ -77,9 +77,16 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
           + "; the oracle (the best setting on the reported dataset itself) is an upper bound, not a result.")
     scores, feats_by = {}, {}
     items = {s.features: s.build() for n in names for s in grids[n]}  # one descriptor per feature set
+    fitted = [k for k, d in items.items() if needs_fit(d)]
+    vspec = {**(plain(cfg.get("vocabulary")) or {}), **(plain(task.get("vocabulary")) or {})}
     for dname, ds in datasets.items():
         t1 = time.perf_counter()
-        feats = compute(cfg, items, dataset=ds, allow_empty=True)
+        here, vocab = dict(items), None
+        if fitted:  # each setting fitted on the vocabulary set, never on this dataset's database
+            vocab = vocabulary_of(cfg, ds, dname, vspec, loaded=datasets)
+            here.update(fit_on(cfg, {k: items[k] for k in fitted}, vocab))
+            results.setdefault("vocabulary", {})[dname] = vocab.label
+        feats = compute(cfg, here, dataset=ds, allow_empty=True, vocabulary=vocab)
         feats_by[dname] = feats
         scores[dname] = {n: [_score(feats[s.features], s.distance) for s in grids[n]] for n in names}
         results["datasets"][dname] = {"wall_time_s": round(time.perf_counter() - t1, 1), "n_shapes": len(ds),
@@ -88,13 +95,17 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     results["chosen"] = {n: {d: grids[n][i].label if i is not None else None for d, i in c.items()}
                          for n, c in chosen.items()}
     _grid_section(rep, names, grids, refused, datasets, results)
+    if results.get("vocabulary"):
+        rep.p("The fitted descriptors' settings (" + ", ".join(_label(n) for n in names if needs_fit(grids[n][0].build()))
+              + ") learnt their vocabulary for retrieval from " + "; ".join(
+                  f"{v} on {d}" for d, v in results["vocabulary"].items()) + ", never from the database scored.")
     for dname in datasets:
         _scores_section(rep, dname, names, grids, scores, chosen, pairs, results)
     _chosen_section(rep, names, grids, chosen, datasets)
     cv_on = task.nested_cv  # true, false, or the datasets to run it on
     for dname, ds in datasets.items():
         if cv_on is True or (isinstance(cv_on, ListConfig) and dname in cv_on):
-            _svm_section(cfg, rep, dname, ds, names, grids, scores, feats_by[dname], results)
+            _svm_section(cfg, rep, dname, ds, names, grids, scores, feats_by[dname], results, items)
     if task.figures:
         _sensitivity(rep, names, grids, scores, metric, spaces)
     _winners(rep, names, pairs, results)
@@ -172,7 +183,7 @@ def _chosen_section(rep, names, grids, chosen, datasets) -> None:
     rep.table(["descriptor", *[f"chosen on {d}" for d in datasets]], rows)
 
 
-def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> None:
+def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results, items) -> None:
     task = cfg.task
     try:
         check_folds([r.label for r in ds], int(task.n_splits), ds.name or dname)
@@ -184,15 +195,22 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
     for n in names:  # the settings that fail on the fewest shapes, one matrix per feature set
         keys = list(dict.fromkeys(s.features for s, ok in zip(grids[n], fewest_failed(scores[dname][n])) if ok))
         per[n] = [k for k in keys if feats[k].n_shapes > 0]
-    sets = [feats[k] for n in names for k in per[n]]
-    if not sets:
+    fixed = [k for n in names for k in per[n] if not needs_fit(items[k])]
+    if not fixed:
         return
-    aligned = dict(zip([k for n in names for k in per[n]], align(*sets)))  # the same shapes in every row
-    y = aligned[per[names[0]][0]].labels
+    aligned = dict(zip(fixed, align(*(feats[k] for k in fixed))))  # the same shapes in every row
+    common = list(aligned[fixed[0]].names)
+    folds = {}
+    for k in (k for n in names for k in per[n] if needs_fit(items[k])):  # fitted on each outer training fold
+        folds[k] = fold_features(cfg, items[k], ds)
+        common = [c for c in common if c in set(map(str, folds[k].names))]
+    aligned = {**{k: fs.subset(common) for k, fs in aligned.items()},
+               **{k: F.restricted(common) for k, F in folds.items()}}
+    y = aligned[fixed[0]].labels
     Cs = [float(c) for c in task.C_grid]
     out = {}
     for n in names:
-        Xs = [aligned[k].X for k in per[n]]
+        Xs = [aligned[k] if needs_fit(items[k]) else aligned[k].X for k in per[n]]
         out[n] = nested_cv(Xs, y, Cs=Cs, n_splits=int(task.n_splits), n_repeats=int(task.n_repeats),
                            inner_splits=int(task.inner_splits), seed=int(task.seed), scale=bool(task.scale),
                            n_jobs=int(cfg.compute.n_jobs))
@@ -223,7 +241,9 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results) -> N
     res["best_nested_cv"] = best
     res["nested_cv_time_s"] = round(time.perf_counter() - t1, 1)
     rep.h(f"{dname}: linear SVM, nested cross-validation", 3)
-    rep.p(f"{len(y)} shapes held by every setting compared. Outer loop: {task.n_repeats} x {task.n_splits} stratified "
+    fit_note = (" The fitted descriptors' settings are fitted anew on each outer training fold; that fold's inner "
+                "cross-validation reads the same fit." if folds else "")
+    rep.p(f"{len(y)} shapes held by every setting compared.{fit_note} Outer loop: {task.n_repeats} x {task.n_splits} stratified "
           f"folds; inside each training fold, a {task.inner_splits}-fold cross-validation chooses the setting and C "
           f"(of {', '.join(f'{c:g}' for c in Cs)}); only the outer accuracy is reported. p: corrected resampled t-test "
           f"against {_label(best)}, the best, on the same outer folds; Holm-adjusted over {len(tests)} comparisons. "

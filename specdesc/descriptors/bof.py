@@ -16,6 +16,7 @@ a shape before their vocabulary is fitted, and are fitted only where an experime
 
 from __future__ import annotations
 
+import hashlib
 import weakref
 from collections.abc import Mapping
 from typing import Literal
@@ -33,6 +34,10 @@ SIGNATURES = ("hks", "wks", "sihks")
 #: spectrum -> {signature's repr: its pointwise values}: the bags of one shape (one per fold's vocabulary in a
 #: cross-validation) read one signature
 _POINTWISE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+#: (training points' digest, shape, n_words, seed) -> the k-means words, the 64 latest
+_WORDS: dict = {}
 
 
 def soft_assign(z: np.ndarray, words: np.ndarray, sigma: float) -> np.ndarray:
@@ -185,6 +190,20 @@ class BoF(FittedDescriptor):
                                 f"operator_params (they are the bag's own), got {own}")
         self.point_signature()
 
+    def sample_params(self) -> dict:
+        """Every parameter but those the k-means and the quantization read (``n_words``, ``width``, ``time``).
+
+        Returns
+        -------
+        dict
+
+        Examples
+        --------
+        >>> sorted(SSBoF().sample_params())
+        ['n_eigs', 'n_samples', 'operator', 'operator_params', 'seed', 'signature', 'signature_params']
+        """
+        return {k: v for k, v in self.get_params().items() if k not in ("n_words", "width", "time")}
+
     def point_signature(self):
         """The pointwise signature quantized, built with the bag's eigenpairs and operator.
 
@@ -299,8 +318,15 @@ class BoF(FittedDescriptor):
         scale = points.std(axis=0)
         scale = np.where(scale > 0, scale, 1.0)
         z = (points - mean) / scale
-        km = KMeans(n_clusters=int(self.n_words), n_init=1, random_state=int(self.seed)).fit(z)
-        words = canonical_order(km.cluster_centers_)
+        key = (hashlib.sha256(np.ascontiguousarray(z).tobytes()).hexdigest(), z.shape, int(self.n_words), int(self.seed))
+        words = _WORDS.get(key)
+        if words is None:  # settings that differ in width or time share the k-means of their training points
+            km = KMeans(n_clusters=int(self.n_words), n_init=1, random_state=int(self.seed)).fit(z)
+            words = canonical_order(km.cluster_centers_)
+            if len(_WORDS) >= 64:
+                _WORDS.pop(next(iter(_WORDS)))
+            _WORDS[key] = words
+        words = words.copy()
         sigma = float(self.width) * word_spacing(words)
         return {"mean": mean, "scale": scale, "words": words, "sigma": np.array(sigma)}
 
@@ -405,7 +431,7 @@ class SSBoF(BoF):
     """
 
     label = "SS-BoF"
-    search_space = {"n_words": [8, 16, 32], "width": [0.5, 1.0, 2.0], "time": [0.02, 0.05, 0.2]}
+    search_space = {"n_words": [8, 16], "time": [0.02, 0.05, 0.2]}
 
     n_eigs: int = 15
     signature: Literal["hks", "wks", "sihks"] = "hks"

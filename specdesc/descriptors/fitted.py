@@ -148,6 +148,23 @@ class FittedDescriptor(Descriptor):
         """Whether :meth:`fit` (or :meth:`load_state`) has given this descriptor its state."""
         return self.state_ is not None
 
+    def sample_params(self) -> dict[str, Any]:
+        """The parameters a training sample depends on (default: all); the sample's cache key reads only these,
+        so settings that differ in what the fit makes of the samples (a vocabulary's size) share them.
+
+        Returns
+        -------
+        dict
+            A subset of :meth:`get_params`.
+
+        Examples
+        --------
+        >>> from specdesc.descriptors import build_descriptor
+        >>> "n_words" in build_descriptor("bof").sample_params()
+        False
+        """
+        return self.get_params()
+
     def sampler(self) -> "TrainingSample":
         """The plain descriptor whose output on a training shape is that shape's share of the fit.
 
@@ -427,12 +444,12 @@ class TrainingSample(Descriptor):
         self.needs_vectors = owner.needs_vectors
 
     def get_params(self) -> dict[str, Any]:
-        """The owner's name and parameters (what the sample depends on).
+        """The owner's name and the parameters its sample depends on (:meth:`FittedDescriptor.sample_params`).
 
         Returns
         -------
         dict
-            ``owner`` (its registry name) and ``params`` (its parameters).
+            ``owner`` (its registry name) and ``params``.
 
         Examples
         --------
@@ -440,7 +457,7 @@ class TrainingSample(Descriptor):
         >>> sorted(build_descriptor("bof").sampler().get_params())
         ['owner', 'params']
         """
-        return {"owner": self.owner.name, "params": self.owner.get_params()}
+        return {"owner": self.owner.name, "params": self.owner.sample_params()}
 
     def _make_request(self):
         return self.owner.request()

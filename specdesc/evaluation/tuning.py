@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import SpecdescError
+from .fitted import is_fold_features
 
 #: the axis that chooses the retrieval distance
 DISTANCE = "distance"
@@ -815,9 +816,12 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
 
     Parameters
     ----------
-    Xs : sequence of (n, d_i) array_like of float
+    Xs : sequence of (n, d_i) array_like of float, or of FoldFeatures
         The features of every setting, rows in the same order as ``y`` (the default setting first, so
-        that ties keep it).
+        that ties keep it). A fitted descriptor's setting is its
+        :class:`~specdesc.evaluation.fitted.FoldFeatures`: it is fitted on each outer training fold alone,
+        and that fold's inner cross-validation and final SVM read that fit (the outer test fold never
+        reaches it; the inner folds share their outer fold's vocabulary).
     y : (n,) array_like
         The class of each row.
     Cs : sequence of float, default :data:`C_GRID`
@@ -876,7 +880,8 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
 
     from .classification import _check
 
-    Xs = [np.asarray(X, dtype=np.float64) for X in Xs]
+    fold = [is_fold_features(X) for X in Xs]
+    Xs = [X if f else np.asarray(X, dtype=np.float64) for X, f in zip(Xs, fold)]
     y = np.asarray(y)
     if not Xs:
         raise SpecdescError("nested cross-validation needs at least one feature matrix")
@@ -887,8 +892,12 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
     cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
-        splits = list(cv.split(Xs[0], y))
-    jobs = [(Xs, y, tr, te, tuple(Cs), inner_splits, seed + j, scale) for j, (tr, te) in enumerate(splits)]
+        splits = list(cv.split(np.zeros((len(y), 1)), y))
+    for X, f in zip(Xs, fold):  # a fitted descriptor: fitted on each outer training fold, all in one pass
+        if f and hasattr(X, "prepare"):
+            X.prepare([tr for tr, _ in splits])
+    jobs = [([np.asarray(X(tr), dtype=np.float64) if f else X for X, f in zip(Xs, fold)], y, tr, te, tuple(Cs),
+             inner_splits, seed + j, scale) for j, (tr, te) in enumerate(splits)]
     if n_jobs == 1 or len(jobs) == 1:
         out = [_outer_fold(*a) for a in jobs]
     else:

@@ -21,9 +21,13 @@ def test_the_quick_descriptor_report(tmp_path):
                     "task.datasets.synthetic.params.n_classes=3", "task.datasets.synthetic.params.per_class=4",
                     "task.n_splits=2", "task.n_repeats=1", "task.timing_shapes_per_class=1"])
     res = run(cfg, tmp_path / "out")
-    names = DESCRIPTORS.names()
+    names = DESCRIPTORS.names() + ["bof_wks", "ssbof_wks"]  # and the task's variants: the bags of WKS
     r = res["datasets"]["synthetic"]
     assert set(r["retrieval"]) == set(names) == set(r["svm"]) == set(r["seconds_per_shape"])
+    # the bags learnt from a held-out half and were scored on the other half only; the SVM fitted them per fold
+    assert "held-out 6 of 12" in r["vocabulary"]
+    for n in ("bof", "ssbof", "bof_wks", "ssbof_wks"):
+        assert r["retrieval"][n]["euclidean"]["n_shapes"] == 6 and r["svm"][n]["ttest_vs_lesi"]["n_splits"] == 2
     assert set(r["retrieval"]["shapedna"]) == {"euclidean", "wesd"} and set(r["retrieval"]["gps"]) == {"euclidean", "chi2"}
     for n in names:
         e = r["retrieval"][n]["euclidean"]
@@ -31,6 +35,7 @@ def test_the_quick_descriptor_report(tmp_path):
     assert r["svm"]["gps"]["ttest_vs_lesi"]["n_splits"] == 2 and r["svm"]["lesi"]["ttest_vs_lesi"] is None
     text = (tmp_path / "out" / "report.md").read_text()
     assert "Which descriptor wins where" in text and "Isomap" in text and "wesd" in text
+    assert "BoF (WKS)" in text and "fitted anew on each training fold" in text and "never from these" in text
     assert (tmp_path / "out" / "figures" / "precision_recall.png").is_file()
 
 

@@ -93,6 +93,24 @@ def test_the_quick_benchmark_end_to_end(tmp_path):
         assert all(by_s[s]["n_failed"] == 0 and by_s[s]["n_queries"] == 9 for s in (1, 5)), (label, by_s)
 
 
+def test_the_bags_learn_from_clean_shapes_and_face_their_signatures(tmp_path):
+    cfg = cfg_with(["experiment=robustness_bags_quick", f"paths.cache={tmp_path / 'c'}", "compute.n_jobs=1",
+                    "dataset.params.n_classes=2", "dataset.params.per_class=3", "task.transformations=[noise5,holes]",
+                    "compute.prefetch=[]"])
+    res = run(cfg, tmp_path / "out")
+    assert res["vocabulary"]["on"] == "the 6 clean synthetic shapes"
+    assert set(res["vocabulary"]["fitted"]) == {"BoF (HKS)", "SS-BoF (HKS)", "BoF (WKS)"}
+    bags = res["bags_against_signatures"]
+    assert {k: v["against"] for k, v in bags.items()} == {"BoF (HKS)": "HKS", "SS-BoF (HKS)": "HKS", "BoF (WKS)": "WKS"}
+    for bag, v in bags.items():
+        for t, diff in v["by_transformation"].items():  # the bag's mean mAP minus its signature's, from the cells
+            mean = lambda label: np.mean([res["cells"][t][label][s]["mAP"] for s in (1, 5)])
+            assert diff == pytest.approx(mean(bag) - mean(v["against"]), abs=1e-4)
+    assert "Do the bags beat their signature's quantiles?" in (tmp_path / "out" / "report.md").read_text()
+    with pytest.raises(SpecdescError, match="not from a split"):
+        run(cfg_with(["experiment=robustness_bags_quick", "task.vocabulary.source=split"]), tmp_path / "o2")
+
+
 def test_the_benchmark_refuses_what_it_would_ignore(tmp_path):
     with pytest.raises(SpecdescError, match="task.descriptors"):
         run(cfg_with(["experiment=robustness_benchmark_quick", "descriptor=gps"]), tmp_path)
