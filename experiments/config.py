@@ -336,6 +336,19 @@ def fit_on(cfg: DictConfig, descriptors: dict[str, Any], vocabulary: Vocabulary)
     return out
 
 
+def cv_splits(labels, *, n_splits: int, n_repeats: int, seed: int, **_) -> list:
+    """The folds :func:`specdesc.evaluation.cross_validate` makes of ``labels`` with these settings."""
+    import warnings
+
+    import numpy as np
+    from sklearn.model_selection import RepeatedStratifiedKFold
+
+    cv = RepeatedStratifiedKFold(n_splits=n_splits, n_repeats=n_repeats, random_state=seed)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="The least populated class", category=UserWarning)
+        return list(cv.split(np.zeros((len(labels), 1)), labels))
+
+
 def fold_features(cfg: DictConfig, d, ds):
     """A fitted descriptor's features for the SVM: fitted anew on each training fold
     (:class:`specdesc.evaluation.fitted.FoldFeatures`)."""

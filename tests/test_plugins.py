@@ -176,6 +176,30 @@ def _docs_plugins(tmp_path: Path) -> Path:
     return tmp_path
 
 
+def test_the_docs_fitted_descriptor_keeps_the_contract_and_runs_with_workers(tmp_path):
+    """The extending page's fitted descriptor (one module): the contract check, and ``run.py`` with two workers,
+    its vocabulary from the held-out half of the dataset and its retrieval among the other half."""
+    import os
+
+    folder = _docs_plugins(tmp_path / "plugins")
+    check = ("import my_bins\nfrom specdesc.testing import check_descriptor\n"
+             "out = check_descriptor(my_bins.MyBins, operators=['cotangent'], pointcloud=False)\n"
+             "print(out['cotangent'].shape, round(float(out['cotangent'].sum()), 6))\n")
+    r = subprocess.run([sys.executable, "-c", check], cwd=folder, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.stdout.split() == ["(8,)", "1.0"]
+    out = tmp_path / "run"
+    args = [sys.executable, str(ROOT / "run.py"), "plugins=[my_bins]", "descriptor=my_bins", "compute.n_jobs=2",
+            "dataset.params.n_classes=2", "dataset.params.per_class=4", "task.figures=false",
+            f"paths.output={out}", f"paths.cache={out / 'cache'}"]
+    r = subprocess.run(args, cwd=folder, capture_output=True, text=True, timeout=600,
+                       env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 0, r.stderr[-3000:]
+    (m,) = out.rglob("metrics.json")
+    metrics = json.loads(m.read_text())
+    assert metrics["n_shapes"] == 4 and "held-out 4 of 8" in metrics["vocabulary"]
+
+
 @pytest.mark.parametrize("how", ["override", "environment"])
 def test_the_extending_pages_commands_run_with_worker_processes(tmp_path, how):
     """Issue 33: plugins were imported in the parent only, so an operator or a transformation named by a

@@ -23,10 +23,11 @@ from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, check_folds, classify, compare, holm, retrieve
+from specdesc.evaluation.fitted import prepare_together
 from specdesc.features import align
 from specdesc.pipeline import compute_features
 
-from ..config import (MESH, compute, descriptor_for, fit_on, fold_features, needs_fit, plain, row_label, svm_kwargs,
+from ..config import (MESH, compute, cv_splits, descriptor_for, fit_on, fold_features, needs_fit, plain, row_label, svm_kwargs,
                       vocabulary_of)
 from ..report import Report, capped_note, fmt, refuse_single_groups, report_datasets
 
@@ -135,6 +136,9 @@ def _svm_section(cfg, task, ds, dname, names, ref, feats, rep: Report, res, desc
             common = [c for c in common if c in set(map(str, F.names))]
             fsets[n] = F
     fsets = {n: (x.restricted(common) if needs_fit(descs[n]) else x.subset(common)) for n, x in fsets.items()}
+    folded = [fsets[n] for n in names if needs_fit(descs[n])]
+    if folded:  # every fitted descriptor's every fold in one pass over the shapes
+        prepare_together(folded, [tr for tr, _ in cv_splits(folded[0].labels, **svm_kwargs(task))])
     rows, tests, capped = [], {}, {}
     for n in names:
         cv = classify(fsets[n], **svm_kwargs(task))

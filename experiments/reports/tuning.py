@@ -32,9 +32,10 @@ from specdesc.evaluation import check_folds, corrected_resampled_t, holm
 from specdesc.evaluation.classification import MAX_ITER
 from specdesc.evaluation.tuning import (SCORES, choose_complete, fewest_failed, format_value, grid, nested_cv, profile,
                                         propose_default, score, search_space)
+from specdesc.evaluation.fitted import prepare_together
 from specdesc.features import align
 
-from ..config import compute, fit_on, fold_features, needs_fit, plain, vocabulary_of
+from ..config import compute, cv_splits, fit_on, fold_features, needs_fit, plain, vocabulary_of
 from ..report import Report, fmt, refuse_single_groups, report_datasets
 
 log = logging.getLogger(__name__)
@@ -206,6 +207,9 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results, item
         common = [c for c in common if c in set(map(str, folds[k].names))]
     aligned = {**{k: fs.subset(common) for k, fs in aligned.items()},
                **{k: F.restricted(common) for k, F in folds.items()}}
+    if folds:  # every fitted setting's every outer fold in one pass over the shapes
+        prepare_together([aligned[k] for k in folds], [tr for tr, _ in cv_splits(
+            aligned[fixed[0]].labels, n_splits=int(task.n_splits), n_repeats=int(task.n_repeats), seed=int(task.seed))])
     y = aligned[fixed[0]].labels
     Cs = [float(c) for c in task.C_grid]
     out = {}

@@ -5,8 +5,10 @@ from .._plugins import import_submodules
 from .base import DESCRIPTORS, Descriptor, build_descriptor, descriptor_labels, register_descriptor, setting_params
 
 import_submodules(__name__, __path__)
+from .bof import BoF, SSBoF
 from .cshapedna import CShapeDNA
 from .diffusion_map import DiffusionMap
+from .fitted import FittedDescriptor
 from .gps import GPS
 from .heat_trace import HeatTrace
 from .hks import HKS
@@ -19,4 +21,4 @@ from .sihks import SIHKS
 from .wks import WKS
 
 __all__ = ["DESCRIPTORS", "Descriptor", "build_descriptor", "descriptor_labels", "register_descriptor", "setting_params",
-           "CShapeDNA", "DiffusionMap", "GPS", "HKS", "HeatTrace", "Isomap", "LESI", "LLE", "SIHKS", "ShapeDNA", "ShapeDNANormalized", "WKS"]
+           "BoF", "CShapeDNA", "DiffusionMap", "FittedDescriptor", "SSBoF", "GPS", "HKS", "HeatTrace", "Isomap", "LESI", "LLE", "SIHKS", "ShapeDNA", "ShapeDNANormalized", "WKS"]

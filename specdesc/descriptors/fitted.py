@@ -91,6 +91,15 @@ class FittedDescriptor(Descriptor):
     state). The base class gives it :meth:`sampler`, :meth:`fit`, the refusal of :meth:`compute` before a
     fit, the state's digest and its saving and loading.
 
+    Parameters
+    ----------
+    n_eigs : int
+        Nonzero eigenpairs read (each subclass states its default).
+    operator : str
+        The registered operator read.
+    operator_params : dict, optional
+        Its parameters.
+
     Attributes
     ----------
     state_ : dict of str to ndarray or None
@@ -117,19 +126,73 @@ class FittedDescriptor(Descriptor):
 
     # --- what a subclass implements -----------------------------------------------------------------
     def n_point_values(self) -> int:
-        """Columns of :meth:`point_values`."""
+        """Columns of :meth:`point_values` (a subclass says).
+
+        Returns
+        -------
+        int
+
+        Examples
+        --------
+        >>> from specdesc.descriptors import BoF
+        >>> BoF(signature="wks", n_eigs=100).n_point_values()  # WKS at 8 energies
+        8
+        """
         raise NotImplementedError
 
     def point_values(self, spectrum) -> np.ndarray:
-        """(n_points, n_point_values()) float64: the per-point values that are sampled, fitted and encoded."""
+        """The per-point values that are sampled, fitted and encoded (a subclass says).
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            What :meth:`request` asks for.
+
+        Returns
+        -------
+        (n_points, n_point_values()) float64 array
+
+        Examples
+        --------
+        See :meth:`specdesc.descriptors.BoF.point_values`.
+        """
         raise NotImplementedError
 
     def fit_state(self, points: np.ndarray) -> dict[str, np.ndarray]:
-        """The state learnt from the pooled training points (rows in :func:`canonical_order`)."""
+        """The state learnt from the pooled training points (a subclass says).
+
+        Parameters
+        ----------
+        points : (N, n_point_values()) float64 array
+            Every training shape's sample, pooled, rows in :func:`canonical_order`.
+
+        Returns
+        -------
+        dict of str to ndarray
+            The state, which :meth:`encode` reads as ``self.state_``.
+
+        Examples
+        --------
+        See :meth:`specdesc.descriptors.BoF.fit_state`.
+        """
         raise NotImplementedError
 
     def encode(self, spectrum) -> np.ndarray:
-        """The descriptor of one spectrum under the fitted state ``self.state_``."""
+        """The descriptor of one spectrum under the fitted state ``self.state_`` (a subclass says).
+
+        Parameters
+        ----------
+        spectrum : Spectrum
+            What :meth:`request` asks for.
+
+        Returns
+        -------
+        (n_features(),) float64 array
+
+        Examples
+        --------
+        See :meth:`specdesc.descriptors.BoF.encode`.
+        """
         raise NotImplementedError
 
     # --- the contract ---------------------------------------------------------------------------------

@@ -140,24 +140,15 @@ class FoldFeatures:
         --------
         See the class.
         """
-        from ..pipeline import compute_features
+        prepare_together([self], trains)
 
+    def _todo(self, trains) -> dict:
         todo: dict[tuple[str, ...], object] = {}
         for tr in trains:
             key = self._key(tr)
             if key not in self._X and key not in todo:
                 todo[key] = self.fitted(tr)
-        if not todo:
-            return
-        labels = {f"fold{i}": d for i, d in enumerate(todo.values())}
-        feats = compute_features(self.dataset.select(self.names), labels, **{**self.kw, "progress": False})
-        for key, label in zip(todo, labels):
-            fs = feats[label]
-            if fs.failures:
-                f = fs.failures[0]
-                raise SpecdescError(f"{self.descriptor.name}: shape {f.name} was sampled but not encoded "
-                                    f"({f.stage}): {f.error}")
-            self._X[key] = fs.subset(list(self.names)).X
+        return todo
 
     def __call__(self, train) -> np.ndarray:
         """The features of every row under the descriptor fitted on the rows ``train``.
@@ -209,6 +200,58 @@ class FoldFeatures:
 
     def __repr__(self) -> str:
         return f"FoldFeatures({self.descriptor!r}, {len(self)} shapes, {len(self._X)} fits)"
+
+
+def prepare_together(features: Sequence[FoldFeatures], trains: Sequence) -> None:
+    """:meth:`FoldFeatures.prepare` of several fitted descriptors' features over one dataset, in one pass:
+    each shape is loaded once for all of them and all their folds.
+
+    Parameters
+    ----------
+    features : sequence of FoldFeatures
+        Over the same dataset and compute settings (the first one's are used), with the same rows.
+    trains : sequence of array_like
+        Training row indices (or masks), one per fold.
+
+    Raises
+    ------
+    SpecdescError
+        Features of different rows, or a shape that could be sampled but not encoded (named).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from specdesc.datasets import Synthetic
+    >>> ds = Synthetic(n_classes=2, per_class=2)
+    >>> a = FoldFeatures("bof", ds, cache=False, n_words=3, n_samples=30)
+    >>> b = FoldFeatures("ssbof", ds, cache=False, n_words=3, n_samples=30)
+    >>> prepare_together([a, b], [np.array([0, 2]), np.array([1, 3])])
+    >>> len(a.fits), len(b.fits), b(np.array([0, 2])).shape
+    (2, 2, (4, 6))
+    """
+    from ..pipeline import compute_features
+
+    features = list(features)
+    if not features:
+        return
+    first = features[0]
+    if any(list(F.names) != list(first.names) for F in features):
+        raise SpecdescError("fold features prepared together must hold the same shapes in the same order")
+    labels, where = {}, {}
+    for i, F in enumerate(features):
+        for j, (key, d) in enumerate(F._todo(trains).items()):
+            labels[f"{i}:fold{j}"] = d
+            where[f"{i}:fold{j}"] = (F, key)
+    if not labels:
+        return
+    feats = compute_features(first.dataset.select(first.names), labels, **{**first.kw, "progress": False})
+    for label, (F, key) in where.items():
+        fs = feats[label]
+        if fs.failures:
+            f = fs.failures[0]
+            raise SpecdescError(f"{F.descriptor.name}: shape {f.name} was sampled but not encoded "
+                                f"({f.stage}): {f.error}")
+        F._X[key] = fs.subset(list(F.names)).X
 
 
 #: compute_features' keywords: every other keyword of FoldFeatures is a descriptor parameter
@@ -285,4 +328,4 @@ def vocabulary_split(names, labels, *, fraction: float = 0.5, seed: int = 0) -> 
     return [n for n in names if n in take], [n for n in names if n not in take]
 
 
-__all__ = ["FoldFeatures", "is_fold_features", "vocabulary_split"]
+__all__ = ["FoldFeatures", "is_fold_features", "prepare_together", "vocabulary_split"]

@@ -57,3 +57,20 @@ def test_the_tuning_report_refuses_a_space_for_a_descriptor_it_does_not_tune(tmp
         run(small(tmp_path, "+task.space.wks.sigma=[0.1]"), tmp_path / "out")
     with pytest.raises(SpecdescError, match="task.metric must be one of"):
         run(small(tmp_path, "task.metric=AUC"), tmp_path / "out")
+
+
+def test_a_fitted_descriptor_is_tuned_on_another_vocabulary_and_fitted_per_outer_fold(tmp_path):
+    cfg = cfg_with(["experiment=tuning_quick", f"paths.cache={tmp_path / 'c'}", "compute.n_jobs=1",
+                    "task.descriptors=[hks,bof]", "task.datasets.synthetic.params.n_classes=3",
+                    "task.datasets.synthetic.params.per_class=4", "task.datasets.synthetic_b.params.n_classes=3",
+                    "task.datasets.synthetic_b.params.per_class=4", "+task.space.bof.n_words=[4,6]",
+                    "+task.space.bof.width=null", "+task.space.bof.n_samples=[40]", "task.figures=false"])
+    res = run(cfg, tmp_path / "out")
+    assert res["vocabulary"] == {"synthetic": "all 12 synthetic_b shapes", "synthetic_b": "all 12 synthetic shapes"}
+    assert res["grids"]["bof"] == [s.label for s in grid("bof", override={"n_words": [4, 6], "width": None,
+                                                                         "n_samples": [40]})[0]]
+    for d in ("synthetic", "synthetic_b"):
+        cv = res["datasets"][d]["nested_cv"]["bof"]
+        assert len(cv["fold_accuracies"]) == 3 and len(cv["settings"]) == 3  # the defaults and the two
+        assert all(s["n_shapes"] == 12 for s in res["datasets"][d]["scores"]["bof"])  # the whole database scored
+    assert "fitted anew on each outer training fold" in (tmp_path / "out" / "report.md").read_text()
