@@ -84,6 +84,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
             here.update(fit_on(cfg, {n: descs[n] for n in fitted}, vocab))
             res["vocabulary"] = vocab.label
             res["fit_time_s"] = round(time.perf_counter() - tf, 1)
+            for n in fitted:  # each vocabulary saved beside the report
+                here[n].save_state(outdir / "vocabularies" / f"{dname}_{n}.npz")
         t1 = time.perf_counter()
         feats = compute(cfg, here, dataset=ds, vocabulary=vocab)
         res["wall_time_s"] = round(time.perf_counter() - t1, 1)
@@ -105,9 +107,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
               f"({cfg.compute.n_jobs} processes, the spectrum cache as it was).")
         rep.table(["descriptor", "distance", *COLUMNS, "shapes"], rows)
         if vocab is not None:
-            rep.p(f"The fitted descriptors ({', '.join(_label(n) for n in fitted)}) learnt their vocabulary "
-                  f"({res['fit_time_s']:.0f} s: samples and k-means) from {vocab.label}, never from these "
-                  "database shapes.")
+            rep.p(f"The fitted descriptors ({', '.join(_label(n) for n in fitted)}) learnt their vocabulary from "
+                  f"{vocab.label}, never from these database shapes ({res['fit_time_s']:.0f} s: the vocabulary set's "
+                  "samples, its spectra solved where not cached, and the k-means; the states in `vocabularies/`).")
         best = max(names, key=lambda n: max(e.get("mAP", -1) for e in res["retrieval"][n].values()))
         res["best_retrieval"] = best
         rep.p(f"Highest mAP on {dname}: {_label(best)}.")

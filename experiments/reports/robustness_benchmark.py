@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import logging
+import re
 import time
 from pathlib import Path
 
@@ -98,6 +99,8 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
         vocab = _vocabulary(cfg, task, base)
         tf = time.perf_counter()
         descs.update(fit_on(cfg, {label: descs[label] for label in fitted}, vocab))
+        for label in fitted:  # each vocabulary saved beside the report
+            descs[label].save_state(outdir / "vocabularies" / (re.sub(r"[^A-Za-z0-9]+", "_", label).strip("_") + ".npz"))
         results["vocabulary"] = {"fitted": fitted, "on": vocab.label, "seconds": round(time.perf_counter() - tf, 1)}
     tc0 = time.perf_counter()
     clean = compute(cfg, descs, dataset=base)
@@ -317,7 +320,6 @@ def _cell(e: dict | None) -> str:
 
 def _failures(results, labels, tnames, strengths, rep: Report) -> None:
     """One row per cell and kind of failure: how many shapes, for which descriptors, one example."""
-    import re
 
     frows = []
     for t in tnames:

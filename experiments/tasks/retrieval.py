@@ -11,7 +11,7 @@ from omegaconf import DictConfig
 from specdesc import SpecdescError
 from specdesc.evaluation import check_distance, retrieve, retrieve_across
 
-from ..config import (compute, dataset_from_cfg, descriptor_from_cfg, needs_fit, query_representation,
+from ..config import (compute, dataset_from_cfg, descriptor_from_cfg, fit_on, needs_fit, query_representation,
                       represent, representation_cfg, representation_info, run_info, vocabulary_of)
 from ..provenance import provenance
 from ..report import draw_retrieval, scores, title, write_features, write_json
@@ -27,6 +27,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     d = descriptor_from_cfg(cfg.descriptor, kind=ds.kind, cloud_operator=rep.get("surface_operator"))
     check_distance(cfg.task.distance, eigenvalues=d.values_are_eigenvalues(), what=label)
     vocab = vocabulary_of(cfg, ds, cfg.dataset.name) if needs_fit(d) else None
+    if vocab is not None:  # fitted on the vocabulary set, its state saved beside the features
+        d = fit_on(cfg, {label: d}, vocab)[label]
+        d.save_state(outdir / "vocabulary.npz")
     fs = compute(cfg, {label: d}, dataset=ds, vocabulary=vocab)[label]
     write_features(fs, outdir)
     metrics = {**run_info("retrieval", label, d, cfg.dataset.name, rep), "distance": cfg.task.distance}

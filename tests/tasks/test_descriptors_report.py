@@ -36,6 +36,10 @@ def test_the_quick_descriptor_report(tmp_path):
     text = (tmp_path / "out" / "report.md").read_text()
     assert "Which descriptor wins where" in text and "Isomap" in text and "wesd" in text
     assert "BoF (WKS)" in text and "fitted anew on each training fold" in text and "never from these" in text
+    from specdesc.descriptors import build_descriptor
+
+    saved = build_descriptor("bof").load_state(tmp_path / "out" / "vocabularies" / "synthetic_bof.npz")
+    assert saved.is_fitted and len(saved.fitted_on_) == 6  # the held-out half it learnt from
     assert (tmp_path / "out" / "figures" / "precision_recall.png").is_file()
 
 

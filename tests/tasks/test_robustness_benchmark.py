@@ -107,6 +107,7 @@ def test_the_bags_learn_from_clean_shapes_and_face_their_signatures(tmp_path):
             mean = lambda label: np.mean([res["cells"][t][label][s]["mAP"] for s in (1, 5)])
             assert diff == pytest.approx(mean(bag) - mean(v["against"]), abs=1e-4)
     assert "Do the bags beat their signature's quantiles?" in (tmp_path / "out" / "report.md").read_text()
+    assert (tmp_path / "out" / "vocabularies" / "SS_BoF_HKS.npz").is_file()
     with pytest.raises(SpecdescError, match="not from a split"):
         run(cfg_with(["experiment=robustness_bags_quick", "task.vocabulary.source=split"]), tmp_path / "o2")
 
