@@ -462,6 +462,35 @@ class FittedDescriptor(Descriptor):
         self.__dict__["_fitted_on"] = meta.get("fitted_on")
         return self
 
+    def set_params(self, **params) -> "FittedDescriptor":
+        """Set parameters (see :meth:`Descriptor.set_params`); a change forgets the fitted state, which was
+        learnt under the old ones.
+
+        Parameters
+        ----------
+        **params
+            Parameter name -> new value.
+
+        Returns
+        -------
+        FittedDescriptor
+            This descriptor; unfitted when a value changed.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from specdesc.descriptors import build_descriptor
+        >>> d = build_descriptor("bof", n_words=2, n_samples=4).fit([np.arange(32.0).reshape(4, 8)])
+        >>> d.set_params(n_words=2).is_fitted, d.set_params(n_words=3).is_fitted
+        (True, False)
+        """
+        before = self.get_params()
+        super().set_params(**params)
+        if self.get_params() != before:
+            self.__dict__.pop("_state", None)
+            self.__dict__.pop("_fitted_on", None)
+        return self
+
     def __eq__(self, other) -> bool:
         return super().__eq__(other) and self.state_digest() == other.state_digest()
 
