@@ -244,7 +244,10 @@ def prepare_together(features: Sequence[FoldFeatures], trains: Sequence) -> None
             where[f"{i}:fold{j}"] = (F, key)
     if not labels:
         return
-    feats = compute_features(first.dataset.select(first.names), labels, **{**first.kw, "progress": False})
+    # per-fold encodings are not kept in the feature cache (thousands of entries no later run reads: a tuning
+    # grid's 15 fitted settings over 30 folds wrote 450 files per shape); the spectra still come from theirs
+    feats = compute_features(first.dataset.select(first.names), labels,
+                             **{**first.kw, "progress": False, "feature_cache": False})
     for label, (F, key) in where.items():
         fs = feats[label]
         if fs.failures:
