@@ -351,7 +351,7 @@ def cv_splits(labels, *, n_splits: int, n_repeats: int, seed: int, **_) -> list:
 
 def fold_features(cfg: DictConfig, d, ds):
     """A fitted descriptor's features for the SVM: fitted anew on each training fold
-    (:class:`specdesc.evaluation.fitted.FoldFeatures`)."""
-    from specdesc.evaluation.fitted import FoldFeatures
+    (:class:`specdesc.fitting.FoldFeatures`)."""
+    from specdesc.fitting import FoldFeatures
 
     return FoldFeatures(d, ds, **{**compute_kwargs(cfg), "progress": False})

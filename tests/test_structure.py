@@ -51,7 +51,7 @@ LAYERS = [
     {"spectrum"},
     {"descriptors", "perturbations"},
     {"datasets", "features", "feature_cache", "caches", "evaluation"},
-    {"pipeline", "api", "testing", "sklearn", "plotting"},
+    {"pipeline", "fitting", "api", "testing", "sklearn", "plotting"},
     {"__init__", "__main__"},
 ]
 

@@ -26,7 +26,7 @@ log = logging.getLogger(__name__)
 PUBLIC = ["specdesc", "specdesc.mesh", "specdesc.operators", "specdesc.spectrum", "specdesc.descriptors",
           "specdesc.datasets", "specdesc.perturbations", "specdesc.pipeline", "specdesc.features",
           "specdesc.feature_cache", "specdesc.caches", "specdesc.evaluation", "specdesc.evaluation.tuning",
-          "specdesc.plotting", "specdesc.sklearn", "specdesc.testing", "specdesc.registry", "specdesc.store"]
+          "specdesc.fitting", "specdesc.plotting", "specdesc.sklearn", "specdesc.testing", "specdesc.registry", "specdesc.store"]
 
 
 def public_names(modname: str) -> list[str]:

@@ -23,7 +23,7 @@ from omegaconf import DictConfig
 
 from specdesc import DESCRIPTORS, SpecdescError, plotting
 from specdesc.evaluation import METRIC_NAMES, RECALL_LEVELS, check_folds, classify, compare, holm, retrieve
-from specdesc.evaluation.fitted import prepare_together
+from specdesc.fitting import prepare_together
 from specdesc.features import align
 from specdesc.pipeline import compute_features
 

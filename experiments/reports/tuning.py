@@ -32,7 +32,7 @@ from specdesc.evaluation import check_folds, corrected_resampled_t, holm
 from specdesc.evaluation.classification import MAX_ITER
 from specdesc.evaluation.tuning import (SCORES, choose_complete, fewest_failed, format_value, grid, nested_cv, profile,
                                         propose_default, score, search_space)
-from specdesc.evaluation.fitted import prepare_together
+from specdesc.fitting import prepare_together
 from specdesc.features import align
 
 from ..config import compute, cv_splits, fit_on, fold_features, needs_fit, plain, vocabulary_of

@@ -132,7 +132,7 @@ def cross_validate(X, y, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 
     ----------
     X : (n, d) array_like of float, or FoldFeatures
         The feature matrix, one row per shape; or a fitted descriptor's
-        :class:`~specdesc.evaluation.fitted.FoldFeatures`, whose matrix is made anew for each training
+        :class:`~specdesc.fitting.FoldFeatures`, whose matrix is made anew for each training
         fold by the descriptor fitted on that fold alone.
     y : (n,) array_like
         The class of each row.
@@ -450,7 +450,7 @@ def compare(a, b, *, n_splits: int = 10, n_repeats: int = 3, seed: int = 0, scal
     ----------
     a : FeatureSet or FoldFeatures
         The first descriptor's features (the labels are taken from it); a fitted descriptor's
-        :class:`~specdesc.evaluation.fitted.FoldFeatures` are fitted on each training fold alone.
+        :class:`~specdesc.fitting.FoldFeatures` are fitted on each training fold alone.
     b : FeatureSet or FoldFeatures
         The second's, over the same dataset.
     n_splits : int, default 10

@@ -819,7 +819,7 @@ def nested_cv(Xs: Sequence[np.ndarray], y, *, Cs: Sequence[float] = C_GRID, n_sp
     Xs : sequence of (n, d_i) array_like of float, or of FoldFeatures
         The features of every setting, rows in the same order as ``y`` (the default setting first, so
         that ties keep it). A fitted descriptor's setting is its
-        :class:`~specdesc.evaluation.fitted.FoldFeatures`: it is fitted on each outer training fold alone,
+        :class:`~specdesc.fitting.FoldFeatures`: it is fitted on each outer training fold alone,
         and that fold's inner cross-validation and final SVM read that fit (the outer test fold never
         reaches it; the inner folds share their outer fold's vocabulary).
     y : (n,) array_like

@@ -12,7 +12,8 @@ from specdesc import SpecdescError, compute_spectrum, describe, fit_descriptor
 from specdesc.datasets import Dataset, ShapeRecord, Synthetic
 from specdesc.descriptors import build_descriptor
 from specdesc.descriptors.bof import BoF, SSBoF, soft_assign, word_spacing
-from specdesc.evaluation import FoldFeatures, cross_validate, vocabulary_split
+from specdesc.evaluation import cross_validate, vocabulary_split
+from specdesc.fitting import FoldFeatures
 from specdesc.evaluation.tuning import nested_cv
 from specdesc.feature_cache import feature_key
 from specdesc.mesh.shapes import blob, icosphere, torus

@@ -178,7 +178,11 @@ def test_every_descriptor_runs_on_a_point_cloud_file(tmp_path):
     path = specdesc.write_shape(sample_points(blob(3, seed=2), 1500, seed=1), tmp_path / "b.xyz")
     for name in specdesc.DESCRIPTORS.names():
         op = "graph" if specdesc.DESCRIPTORS.get(name).default_operator == "graph" else "robust"
-        x = describe(path, name, operator=op, cache=False)
+        if getattr(specdesc.DESCRIPTORS.get(name), "needs_fit", False):  # a bag: fitted on the cloud's own sample
+            d = specdesc.build_descriptor(name, operator=op, n_words=4, n_samples=50)
+            x = describe(path, d.fit([describe(path, d.sampler(), cache=False)]), cache=False)
+        else:
+            x = describe(path, name, operator=op, cache=False)
         assert np.isfinite(x).all()
 
 
