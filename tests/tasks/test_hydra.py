@@ -53,7 +53,8 @@ def test_every_option_composes(group, option, tmp_path):
     cfg = cfg_with([f"{group}={option}"] + extra)
     if group == "experiment":  # presets write into the global config
         preset = option.removesuffix("_quick")
-        assert cfg.task.name == {"tuning": "tune"}.get(preset, preset)  # experiment=tuning runs task=tune
+        # experiment=tuning runs task=tune; experiment=robustness_bags is the benchmark with the bags as its rows
+        assert cfg.task.name == {"tuning": "tune", "robustness_bags": "robustness_benchmark"}.get(preset, preset)
     else:
         assert cfg[group] is not None
     if group == "descriptor":
