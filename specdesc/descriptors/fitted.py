@@ -6,7 +6,7 @@ three steps, each honest about what it sees:
 
 1. :meth:`~FittedDescriptor.sampler` is a plain descriptor: every training shape's share of the fit, a
    fixed-length vector (``n_samples`` points of the pointwise signature drawn by mass, seeded by the
-   shape's own values, so the same shape gives the same sample in any dataset and in any order). It goes
+   shape's masses, so the same shape gives the same points in any dataset and in any order). It goes
    through :func:`specdesc.pipeline.compute_features` like any descriptor: parallel, cached, with its failures reported.
 2. :meth:`~FittedDescriptor.fit` reads the samples of the training shapes only, and nothing else
    (:func:`specdesc.fit_descriptor` does steps 1 and 2 on a dataset's chosen shapes).
@@ -501,9 +501,10 @@ class FittedDescriptor(Descriptor):
 class TrainingSample(Descriptor):
     """A fitted descriptor's training sample of one shape: ``n_samples`` of its points, drawn by mass.
 
-    The draw's generator is seeded by the descriptor's ``seed`` and the CRC-32 of the shape's own point
-    values, so that a shape gives the same sample wherever it is and whichever shapes are beside it
-    (the fit is then the same for the same training shapes in any order). Not registered: it is reached
+    The draw's generator is seeded by the descriptor's ``seed`` and the CRC-32 of the shape's masses (fixed
+    by the shape alone, where the eigenvectors' last bits depend on how the spectrum was solved), so that a
+    shape gives the same points wherever it is and whichever shapes are beside it (the fit is then the same
+    for the same training shapes in any order). Not registered: it is reached
     through :meth:`FittedDescriptor.sampler`.
 
     Parameters
@@ -605,8 +606,9 @@ class TrainingSample(Descriptor):
         w = np.asarray(spectrum.mass, dtype=np.float64)
         if len(w) != len(values) or not (w.sum() > 0):
             raise SpecdescError("the training sample needs a positive mass at every point", spectrum.source)
-        seed = zlib.crc32(np.ascontiguousarray(values).tobytes())
-        rng = np.random.default_rng([int(self.owner.seed), seed])
+        # seeded by the masses, which the shape alone fixes (the eigenvectors' last bits depend on the solve)
+        seed = zlib.crc32(np.ascontiguousarray(w).tobytes())
+        rng = np.random.default_rng([int(self.owner.seed), seed, len(values)])
         idx = rng.choice(len(values), size=int(self.owner.n_samples), replace=True, p=w / w.sum())
         return values[idx].ravel()
 
