@@ -119,7 +119,7 @@ class BoF(FittedDescriptor):
     signature_params : dict, optional
         Its other parameters (``{"n_times": 6}``; not ``n_eigs`` or ``operator``, which are the bag's).
     n_words : int, default 48
-        The vocabulary's size (ShapeGoogle's BoF used 48 words).
+        The vocabulary's size (ShapeGoogle used vocabularies of a few dozen words; 48 is ours).
     width : float, default 1.0
         The soft quantization's width, relative to the vocabulary's spacing.
     n_samples : int, default 200
