@@ -325,13 +325,13 @@ def vocabulary_of(cfg: DictConfig, ds, dname: str, spec=None, loaded: dict | Non
 
 def fit_on(cfg: DictConfig, descriptors: dict[str, Any], vocabulary: Vocabulary) -> dict[str, Any]:
     """Fitted copies of the fitted descriptors ``descriptors`` (label -> Descriptor), each fitted on the
-    vocabulary set alone (the samples through the caches, so a second fit of the same set reads them)."""
-    from specdesc.pipeline import fit_descriptor
+    vocabulary set alone, their samples in one pass (through the caches, so a second fit of the same set
+    reads them)."""
+    from specdesc.pipeline import fit_descriptors
 
-    kw = {**compute_kwargs(cfg), "progress": False}
-    out = {}
-    for label, d in descriptors.items():
-        out[label] = fit_descriptor(d, vocabulary.dataset, names=vocabulary.names, **kw)
+    out = fit_descriptors(descriptors, vocabulary.dataset, names=vocabulary.names,
+                          **{**compute_kwargs(cfg), "progress": False})
+    for label in out:
         log.info("%s: fitted on %s", label, vocabulary.label)
     return out
 
@@ -349,9 +349,9 @@ def cv_splits(labels, *, n_splits: int, n_repeats: int, seed: int, **_) -> list:
         return list(cv.split(np.zeros((len(labels), 1)), labels))
 
 
-def fold_features(cfg: DictConfig, d, ds):
-    """A fitted descriptor's features for the SVM: fitted anew on each training fold
-    (:class:`specdesc.fitting.FoldFeatures`)."""
-    from specdesc.fitting import FoldFeatures
+def fold_features(cfg: DictConfig, descriptors: dict[str, Any], ds) -> dict:
+    """Fitted descriptors' features for the SVM (label -> Descriptor in, label -> fold features out): each
+    fitted anew on every training fold (:class:`specdesc.fitting.FoldFeatures`), their samples in one pass."""
+    from specdesc.fitting import fold_features as of_dataset
 
-    return FoldFeatures(d, ds, **{**compute_kwargs(cfg), "progress": False})
+    return of_dataset(descriptors, ds, **{**compute_kwargs(cfg), "progress": False})

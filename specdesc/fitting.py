@@ -196,6 +196,47 @@ class FoldFeatures:
         return f"FoldFeatures({self.descriptor!r}, {len(self)} shapes, {len(self._X)} fits)"
 
 
+def fold_features(descriptors, dataset, **kw) -> dict:
+    """:class:`FoldFeatures` of several fitted descriptors over one dataset, their training samples computed in
+    one pass (each shape loaded once for all of them).
+
+    Parameters
+    ----------
+    descriptors : mapping of str to (str or FittedDescriptor)
+        Label -> a fitted descriptor (its parameters; any state it holds is not used).
+    dataset : Dataset
+        The shapes.
+    **kw
+        Passed on to :func:`~specdesc.pipeline.compute_features` (``n_jobs``, ``cache``, ...).
+
+    Returns
+    -------
+    dict of str to FoldFeatures
+        Label -> its fold features, in the order given.
+
+    Raises
+    ------
+    SpecdescError
+        A descriptor that is not a fitted one, or one of whose samples none could be computed.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> F = fold_features({"bag": "bof", "pairs": "ssbof"}, Synthetic(n_classes=2, per_class=2), cache=False)
+    >>> F["bag"].names.tolist() == F["pairs"].names.tolist(), len(F["pairs"])
+    (True, 4)
+    """
+    from .descriptors.base import build_descriptor
+    from .pipeline import compute_features
+
+    built = {label: build_descriptor(d) for label, d in descriptors.items()}
+    for d in built.values():
+        if not getattr(d, "needs_fit", False):
+            raise SpecdescError(f"{d.name or type(d).__name__} is not a fitted descriptor: use its feature matrix")
+    samples = compute_features(dataset, {label: d.unfitted().sampler() for label, d in built.items()}, **kw)
+    return {label: FoldFeatures(d, dataset, samples=samples[label], **kw) for label, d in built.items()}
+
+
 def prepare_together(features: Sequence[FoldFeatures], trains: Sequence) -> None:
     """:meth:`FoldFeatures.prepare` of several fitted descriptors' features over one dataset, in one pass:
     each shape is loaded once for all of them and all their folds.
@@ -256,4 +297,4 @@ _COMPUTE_KW = ("n_jobs", "cache", "check", "progress", "prefetch", "backend", "a
                "keep_vectors")
 
 
-__all__ = ["FoldFeatures", "prepare_together"]
+__all__ = ["FoldFeatures", "fold_features", "prepare_together"]

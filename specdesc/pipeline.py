@@ -374,19 +374,60 @@ def fit_descriptor(descriptor, dataset, *, names=None, **kw):
     >>> d.fitted_on_, d.state_["words"].shape
     (['capsule0', 'spindle0'], (48, 8))
     """
+    return fit_descriptors({"d": descriptor}, dataset, names=names, **kw)["d"]
+
+
+def fit_descriptors(descriptors, dataset, *, names=None, **kw) -> dict:
+    """:func:`fit_descriptor` of several fitted descriptors on the same training shapes, their samples
+    computed in one pass (each training shape loaded once for all of them).
+
+    Parameters
+    ----------
+    descriptors : mapping of str to (str or FittedDescriptor)
+        Label -> a registered fitted descriptor's name, or an instance (not changed: a copy is fitted).
+    dataset : Dataset
+        Where the training shapes are.
+    names : iterable of str, optional
+        The training shapes' record names; default every shape of ``dataset``.
+    **kw
+        Passed on to :func:`compute_features`.
+
+    Returns
+    -------
+    dict of str to FittedDescriptor
+        Label -> its fitted copy, in the order given.
+
+    Raises
+    ------
+    SpecdescError
+        As :func:`fit_descriptor`, naming the descriptor.
+
+    Examples
+    --------
+    >>> from specdesc.datasets import Synthetic
+    >>> fitted = fit_descriptors({"bag": "bof", "pairs": "ssbof"}, Synthetic(n_classes=2, per_class=2), cache=False)
+    >>> {k: d.state_["words"].shape for k, d in fitted.items()}
+    {'bag': (48, 8), 'pairs': (16, 8)}
+    """
     from .descriptors.base import build_descriptor
 
-    d = build_descriptor(descriptor)
-    if not getattr(d, "needs_fit", False):
-        raise SpecdescError(f"{d.name or type(d).__name__} is not a fitted descriptor: it needs no training shapes")
-    d = d.unfitted()
+    todo = {}
+    for label, descriptor in descriptors.items():
+        d = build_descriptor(descriptor)
+        if not getattr(d, "needs_fit", False):
+            raise SpecdescError(f"{d.name or type(d).__name__} is not a fitted descriptor: it needs no training shapes")
+        todo[label] = d.unfitted()
     train = dataset if names is None else dataset.select(names)
-    fs = compute_features(train, {"sample": d.sampler()}, **kw)["sample"]
-    for f in fs.failures:
-        log.warning("%s: left out of %s's fit (%s: %s)", f.name, d.name, f.stage, f.error)
-    if fs.n_shapes == 0:
-        raise SpecdescError(f"{d.name}: none of the {len(train.records())} training shapes could be sampled")
-    return d.fit(fs)
+    samples = compute_features(train, {label: d.sampler() for label, d in todo.items()}, **kw)
+    out = {}
+    for label, d in todo.items():
+        fs = samples[label]
+        for f in fs.failures:
+            log.warning("%s: left out of %s's fit (%s: %s)", f.name, d.name, f.stage, f.error)
+        if fs.n_shapes == 0:
+            raise SpecdescError(f"{d.name}: none of the {len(train.records())} training shapes could be sampled")
+        out[label] = d.fit(fs)
+    return out
 
 
 def _spectrum_store(cache, dataset, keep_vectors: bool | None):

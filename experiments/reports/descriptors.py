@@ -132,11 +132,10 @@ def _svm_section(cfg, task, ds, dname, names, ref, feats, rep: Report, res, desc
     fixed = [n for n in names if not needs_fit(descs[n])]
     fsets = dict(zip(fixed, align(*(feats[n] for n in fixed))))  # the same shapes in every row
     common = list(fsets[fixed[0]].names)
-    for n in names:  # a fitted descriptor: fitted anew inside each training fold, on it alone
-        if needs_fit(descs[n]):
-            F = fold_features(cfg, descs[n], ds)
-            common = [c for c in common if c in set(map(str, F.names))]
-            fsets[n] = F
+    fitted = {n: descs[n] for n in names if needs_fit(descs[n])}
+    for n, F in (fold_features(cfg, fitted, ds) if fitted else {}).items():  # fitted anew inside each training fold
+        common = [c for c in common if c in set(map(str, F.names))]
+        fsets[n] = F
     fsets = {n: (x.restricted(common) if needs_fit(descs[n]) else x.subset(common)) for n, x in fsets.items()}
     folded = [fsets[n] for n in names if needs_fit(descs[n])]
     if folded:  # every fitted descriptor's every fold in one pass over the shapes

@@ -201,10 +201,10 @@ def _svm_section(cfg, rep, dname, ds, names, grids, scores, feats, results, item
         return
     aligned = dict(zip(fixed, align(*(feats[k] for k in fixed))))  # the same shapes in every row
     common = list(aligned[fixed[0]].names)
-    folds = {}
-    for k in (k for n in names for k in per[n] if needs_fit(items[k])):  # fitted on each outer training fold
-        folds[k] = fold_features(cfg, items[k], ds)
-        common = [c for c in common if c in set(map(str, folds[k].names))]
+    wanted = {k: items[k] for n in names for k in per[n] if needs_fit(items[k])}
+    folds = fold_features(cfg, wanted, ds) if wanted else {}  # fitted on each outer training fold
+    for F in folds.values():
+        common = [c for c in common if c in set(map(str, F.names))]
     aligned = {**{k: fs.subset(common) for k, fs in aligned.items()},
                **{k: F.restricted(common) for k, F in folds.items()}}
     if folds:  # every fitted setting's every outer fold in one pass over the shapes

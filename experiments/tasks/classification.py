@@ -31,9 +31,9 @@ def run(cfg: DictConfig, outdir: Path) -> dict:
     check_folds([r.label for r in ds], int(t.n_splits), ds.name or "the dataset")  # before any work
     fixed = {k: v for k, v in descs.items() if not needs_fit(v)}
     feats = compute(cfg, fixed, dataset=ds) if fixed else {}
-    for k, v in descs.items():  # a fitted descriptor is fitted inside each training fold, on it alone
-        if needs_fit(v):
-            feats[k] = fold_features(cfg, v, ds)
+    fitted = {k: v for k, v in descs.items() if needs_fit(v)}
+    if fitted:  # a fitted descriptor is fitted inside each training fold, on it alone
+        feats.update(fold_features(cfg, fitted, ds))
     fs = feats[label]
     if not needs_fit(d):
         write_features(fs, outdir)

@@ -216,8 +216,13 @@ class BoF(FittedDescriptor):
         >>> BoF(signature="wks", n_eigs=100).point_signature()
         WKS(n_eigs=100, n_energies=8, e_min=1.5, e_max=7.0, sigma=0.8, quantiles=(0.1, 0.25, 0.5, 0.75, 0.9), log=False, operator='cotangent', operator_params=None)
         """
-        return build_descriptor(self.signature, n_eigs=self.n_eigs, operator=self.operator,
-                                operator_params=self.operator_params, **dict(self.signature_params or {}))
+        key = repr(self.get_params())
+        memo = self.__dict__.get("_signature")
+        if memo is None or memo[0] != key:  # built (and checked) once per set of parameters: every encoding reads it
+            memo = (key, build_descriptor(self.signature, n_eigs=self.n_eigs, operator=self.operator,
+                                          operator_params=self.operator_params, **dict(self.signature_params or {})))
+            self.__dict__["_signature"] = memo
+        return memo[1]
 
     def n_point_values(self) -> int:
         """The signature's columns per point.
