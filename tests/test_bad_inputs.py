@@ -98,6 +98,19 @@ CASES = {
     "scale_1e-160.off": ("lesi", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
     "scale_1e150.off": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
     "scale_1e200.off": ("shapedna", SMALL, "error", r"extent is 2e\+200: .*beyond double precision"),
+    "intersecting.off": ("shapedna", SMALL, "ok", {"n_components": 2, "n_verts": 12}),
+    "inverted.off": ("shapedna", SMALL, "ok", {"n_verts": 6, "n_faces": 8}),
+}
+#: the solid's spectrum (operator "volume") of surfaces that do not bound a solid cleanly: (file, mesher) ->
+#: "ok" (the solid's volume within the range given) or an error pattern
+SOLID = {"n_eigs": 2, "operator": "volume", "operator_params": {"edge_length": 0.2}}
+VOLUME_CASES = {
+    ("open_boundary.off", "lattice"): ("ok", (1.1, 1.34)),  # filled across the missing face (4/3 less rounded edges)
+    ("open_boundary.off", "tetgen"): ("error", r"does not bound a solid: 3 open boundary edges \(the surface has "
+                                                r"holes\); use mesher='lattice' \(the default\)"),
+    ("intersecting.off", "lattice"): ("ok", (4 / 3 + 0.5, 8 / 3 - 0.1)),  # the union: more than one, less than two
+    ("intersecting.off", "tetgen"): ("error", r"intersecting itself; use mesher='lattice'"),
+    ("inverted.off", "lattice"): ("ok", (1.1, 1.34)),  # turned outward: the octahedron's solid
 }
 #: dataset folders (tests/data/bad/folders/<case>): case -> ("ok", {record name: class}) | ("error", pattern)
 FOLDERS = {
@@ -162,6 +175,31 @@ def test_python_api(name):
     assert x.shape == (params.get("n_eigs", 33),) and np.isfinite(x).all()
     spec = specdesc.compute_spectrum(path, OPERATOR[descriptor], n_nonzero=2, cache=False)
     assert {k: spec.cleaning[k] for k in expect} == expect
+
+
+@pytest.mark.parametrize("name,mesher", sorted(VOLUME_CASES))
+def test_the_solid_of_a_surface_that_does_not_bound_one_cleanly(name, mesher):
+    """Holes, self-intersections and inward faces: the lattice mesher (the default) fills them, TetGen refuses
+    the first two in one line that names the file, the fault and the remedy."""
+    pytest.importorskip("tetgen", reason="TetGen comes with the test extra")
+    from specdesc.mesh.tetrahedralize import tetrahedralize
+
+    outcome, expect = VOLUME_CASES[(name, mesher)]
+    path = BAD / name
+    params = {**SOLID, "operator_params": {**SOLID["operator_params"], "mesher": mesher}}
+    if outcome == "error":
+        with pytest.raises(SpecdescError) as ei:
+            specdesc.describe(path, "shapedna", cache=False, **params)
+        text = str(ei.value)
+        assert str(path) in text and re.search(expect, text) and "\n" not in text, text
+        return
+    x = specdesc.describe(path, "shapedna", cache=False, **params)
+    assert x.shape == (2,) and np.isfinite(x).all()
+    solid = tetrahedralize(specdesc.read_mesh(path), mesher=mesher, edge_length=0.2, cache=False)
+    assert expect[0] < solid.volume < expect[1], solid.volume
+    if name == "inverted.off":  # the octahedron's own solid, the same descriptor
+        np.testing.assert_allclose(x, specdesc.describe(BAD / "utf8_bom.off", "shapedna", cache=False, **params),
+                                   rtol=1e-10)
 
 
 def test_scale_is_only_a_scale():

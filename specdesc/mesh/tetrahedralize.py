@@ -1,6 +1,14 @@
-"""The solid a closed surface bounds, as linear tetrahedra: TetGen or fTetWild, cached like a kept mesh.
+"""The solid a surface bounds, as linear tetrahedra: a cut lattice, TetGen or fTetWild, cached like a kept mesh.
 
-Two meshers install from wheels (``pip install 'specdesc[volume]'``):
+Three meshers:
+
+* ``lattice`` (:mod:`specdesc.mesh.stuffing`, needs only libigl): a lattice of congruent tetrahedra
+  cut along the surface, inside being where the surface's generalized winding number exceeds 1/2. It
+  takes surfaces with holes and self-intersections (TOSCA's), and its boundary is the surface to second
+  order in the lattice spacing (``edge_length`` times the surface's mean edge length), parts thinner
+  than the spacing excepted.
+
+Two install from wheels (``pip install 'specdesc[volume]'``):
 
 * ``tetgen`` (Si's TetGen through the ``tetgen`` package; TetGen itself is AGPL-3.0): a constrained
   Delaunay tetrahedralization with quality refinement (radius-edge ratio at most ``1.5``, dihedral
@@ -33,12 +41,14 @@ from .tetmesh import TetMesh
 
 log = logging.getLogger(__name__)
 
-MESHERS = ("tetgen", "ftetwild")
+MESHERS = ("lattice", "tetgen", "ftetwild")
 #: bump when what a cached tetrahedralization holds (or how it is made) changes
 TET_CACHE_VERSION = 1
 #: TetGen's quality bounds: radius-edge ratio (its ``-q``) and the smallest dihedral angle, degrees
 TETGEN_MINRATIO = 1.5
 TETGEN_MINDIHEDRAL = 10.0
+#: the lattice mesher halves its spacing at most this many times when no lattice point falls inside
+LATTICE_REFINEMENTS = 3
 #: fTetWild's envelope, relative to the bounding-box diagonal (its default)
 FTETWILD_EPSILON = 1e-3
 
@@ -112,19 +122,22 @@ def mean_edge_length(mesh: Mesh) -> float:
     return float(np.linalg.norm(mesh.verts[e[:, 0]] - mesh.verts[e[:, 1]], axis=1).mean())
 
 
-def tetrahedralize(mesh: Mesh, *, edge_length: float = 1.0, mesher: str = "tetgen", cache: bool | str | Path = True
+def tetrahedralize(mesh: Mesh, *, edge_length: float = 2.0, mesher: str = "lattice", cache: bool | str | Path = True
                    ) -> TetMesh:
-    """The solid that the closed surface ``mesh`` bounds, as linear tetrahedra.
+    """The solid that the surface ``mesh`` bounds, as linear tetrahedra.
 
     Parameters
     ----------
     mesh : Mesh
-        A closed (watertight), manifold triangle surface.
-    edge_length : float, default 1.0
-        Target edge length of the tetrahedra, relative to the surface's mean edge length (2: about an
-        eighth as many tetrahedra).
-    mesher : {"tetgen", "ftetwild"}, default "tetgen"
-        See the module's notes: TetGen keeps the surface and needs it clean; fTetWild repairs.
+        A triangle surface: closed (watertight) and manifold for ``tetgen``; ``lattice`` and ``ftetwild``
+        also take surfaces with holes or self-intersections.
+    edge_length : float, default 2.0
+        The element size, relative to the surface's mean edge length: ``lattice``'s spacing (the edge of
+        its cubes, six tetrahedra each), TetGen's and fTetWild's target edge length. Halving it gives
+        about eight times as many vertices.
+    mesher : {"lattice", "tetgen", "ftetwild"}, default "lattice"
+        See the module's notes: the lattice needs no clean input and only libigl; TetGen keeps the
+        surface as the boundary and needs it clean; fTetWild repairs, slowly.
     cache : bool or path, default True
         Keep the result (True: in :func:`default_tet_cache_dir`; a folder; False: never), keyed by the
         surface's fingerprint, the mesher and the size.
@@ -138,8 +151,9 @@ def tetrahedralize(mesh: Mesh, *, edge_length: float = 1.0, mesher: str = "tetge
     ------
     SpecdescError
         The surface is open or non-manifold (``tetgen``; the message counts the offending edges and
-        names the remedy), TetGen finds it self-intersecting (remedy: ``mesher="ftetwild"``), the mesher
-        is not installed (with the install command) or it fails.
+        names the remedy), TetGen finds it self-intersecting (remedy: ``mesher="lattice"``), the lattice
+        finds nothing inside at this size, the mesher is not installed (with the install command) or it
+        fails.
 
     References
     ----------
@@ -151,9 +165,12 @@ def tetrahedralize(mesh: Mesh, *, edge_length: float = 1.0, mesher: str = "tetge
     Examples
     --------
     >>> from specdesc.mesh.shapes import icosphere
-    >>> ball = tetrahedralize(icosphere(2), cache=False)
+    >>> ball = tetrahedralize(icosphere(2), mesher="tetgen", edge_length=1.0, cache=False)
     >>> ball.n_verts > 162, round(ball.volume, 2)  # the inscribed polyhedron's volume (the ball's: 4.19)
     (True, 4.05)
+    >>> holed = icosphere(3).select_faces(np.arange(1280) > 0)  # one triangle missing: TetGen refuses it
+    >>> round(tetrahedralize(holed, edge_length=1.0, cache=False).volume, 2)  # filled across the hole
+    4.04
     """
     if mesher not in MESHERS:
         raise SpecdescError(f"unknown mesher {mesher!r}; choose {' or '.join(MESHERS)}", mesh.name)
@@ -179,11 +196,16 @@ def _mesh(mesh: Mesh, edge_length: float, mesher: str) -> TetMesh:
     src = mesh.name or "mesh"
     if not mesh.is_triangular:
         mesh = Mesh(mesh.verts, mesh.triangles, name=mesh.name)
+    if mesher == "lattice":
+        problem = closed_surface_problem(mesh)
+        if problem:
+            log.info("%s: %s; the lattice mesher fills where the winding number exceeds 1/2", src, problem)
+        return TetMesh(*_lattice(mesh, edge_length * mean_edge_length(mesh), src), name=mesh.name)
     problem = closed_surface_problem(mesh)
     if problem and mesher == "tetgen":
-        raise SpecdescError(f"the surface does not bound a solid: {problem}; close it first (for example "
-                            "pymeshlab's meshing_close_holes and meshing_repair_non_manifold_edges), or use "
-                            "mesher='ftetwild', which repairs it", src)
+        raise SpecdescError(f"the surface does not bound a solid: {problem}; use mesher='lattice' (the default) "
+                            "or 'ftetwild', which fill such surfaces, or close it first (for example pymeshlab's "
+                            "meshing_close_holes and meshing_repair_non_manifold_edges)", src)
     V = np.array(mesh.verts, dtype=np.float64, order="C")
     F = np.array(mesh.triangles, dtype=np.int32, order="C")
     L = edge_length * mean_edge_length(mesh)
@@ -201,6 +223,21 @@ def _mesh(mesh: Mesh, edge_length: float, mesher: str) -> TetMesh:
         remap[used] = np.arange(len(used))
         v, t = np.asarray(v)[used], remap[t]
     return TetMesh(v, t, name=mesh.name)
+
+
+def _lattice(mesh: Mesh, spacing: float, src: str, refinements: int = LATTICE_REFINEMENTS):
+    """The cut lattice at ``spacing``; where no lattice point falls inside (a solid thinner than the spacing
+    everywhere: a coarse mesh of a thin shape), at half the spacing, up to ``refinements`` times."""
+    from .stuffing import lattice_tetrahedralize
+
+    for i in range(refinements + 1):
+        try:
+            return lattice_tetrahedralize(mesh.verts, mesh.triangles, spacing, source=src)
+        except SpecdescError as exc:
+            if "lies inside" not in exc.fault or i == refinements:
+                raise
+            log.info("%s: nothing inside at spacing %.4g; the lattice is refined to %.4g", src, spacing, spacing / 2)
+            spacing /= 2
 
 
 @contextlib.contextmanager
@@ -232,7 +269,7 @@ def _tetgen(V, F, L, src):
             return pool.submit(_tetgen_here, V, F, L, src).result()
         except BrokenProcessPool:
             raise SpecdescError("TetGen crashed on this surface (it does on some that intersect themselves); use "
-                                "mesher='ftetwild', which meshes such surfaces", src) from None
+                                "mesher='lattice' (the default) or 'ftetwild', which mesh such surfaces", src) from None
 
 
 def _tetgen_here(V, F, L, src):
@@ -245,8 +282,8 @@ def _tetgen_here(V, F, L, src):
     except RuntimeError as exc:
         text = str(exc)
         if "intersect" in text.lower():
-            raise SpecdescError("TetGen found the surface intersecting itself; use mesher='ftetwild', which "
-                                "meshes such surfaces", src) from None
+            raise SpecdescError("TetGen found the surface intersecting itself; use mesher='lattice' (the default) "
+                                "or 'ftetwild', which mesh such surfaces", src) from None
         raise SpecdescError(f"TetGen failed: {text}", src) from None
     v, t = out[0], out[1]
     if t is None or len(t) == 0:

@@ -107,19 +107,21 @@ def volume_tetmesh(tet, *, mass: Literal["barycentric", "full"] = "barycentric",
 
 @register_operator("volume", kind="mesh", dim=3, drop_zero_area=True)
 def volume(mesh, *, mass: Literal["barycentric", "full"] = "barycentric",
-           boundary: Literal["neumann", "dirichlet"] = "neumann", edge_length: float = 1.0,
-           mesher: Literal["tetgen", "ftetwild"] = "tetgen"):
+           boundary: Literal["neumann", "dirichlet"] = "neumann", edge_length: float = 2.0,
+           mesher: Literal["lattice", "tetgen", "ftetwild"] = "lattice"):
     """The Laplacian of the solid a closed surface bounds, on its tetrahedralization.
 
     Parameters
     ----------
     mesh : Mesh
-        A closed, manifold triangle surface (``mesher="ftetwild"`` also takes imperfect ones).
+        A triangle surface: the lattice mesher (the default) takes one with holes or self-intersections,
+        TetGen needs it closed and clean.
     mass : {"barycentric", "full"}, default "barycentric"
     boundary : {"neumann", "dirichlet"}, default "neumann"
-    edge_length : float, default 1.0
-        The tetrahedra's target edge length over the surface's mean edge length.
-    mesher : {"tetgen", "ftetwild"}, default "tetgen"
+    edge_length : float, default 2.0
+        The element size over the surface's mean edge length (the lattice's spacing).
+    mesher : {"lattice", "tetgen", "ftetwild"}, default "lattice"
+        See :func:`~specdesc.mesh.tetrahedralize.tetrahedralize`.
 
     Returns
     -------

@@ -721,6 +721,55 @@ def surfaces(panels: dict, *, title: str = "", ncols: int | None = None, cmap: s
     return fig
 
 
+def cutaway(solid, values=None, *, normal=(1.0, 0.0, 0.0), keep: float = 0.5):
+    """A solid cut open by a plane: the boundary of the tetrahedra on one side, and the values on it.
+
+    The surface returned is the kept part's boundary: the solid's own surface on that side and, where
+    the plane cut it, the inside (its values are those of the interior vertices there). Draw it with
+    :func:`surfaces` (``{"cut": cutaway(solid, phi)}``).
+
+    Parameters
+    ----------
+    solid : TetMesh
+    values : (n_verts,) array, optional
+        One value per vertex of the solid (an eigenfunction); None: no values.
+    normal : (3,) array_like, default (1, 0, 0)
+        The tetrahedra whose centroids lie furthest along it are removed.
+    keep : float, default 0.5
+        The fraction of the tetrahedra kept (by centroid along ``normal``), in (0, 1].
+
+    Returns
+    -------
+    surface : Mesh
+        The kept part's boundary, outward.
+    values : (surface.n_verts,) array or None
+        ``values`` at its vertices.
+
+    Examples
+    --------
+    >>> from specdesc.mesh.shapes import icosphere
+    >>> from specdesc.mesh.tetrahedralize import tetrahedralize
+    >>> ball = tetrahedralize(icosphere(2), mesher="lattice", edge_length=1.0, cache=False)
+    >>> half, z = cutaway(ball, ball.verts[:, 2])
+    >>> bool(half.verts[:, 0].max() < 0.5), half.is_closed(), len(z) == half.n_verts
+    (True, True, True)
+    """
+    from ..mesh.tetmesh import TetMesh
+
+    if not 0 < keep <= 1:
+        raise ValueError(f"keep must be in (0, 1], got {keep}")
+    n = np.asarray(normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    tets = np.asarray(solid.tets)
+    along = np.asarray(solid.verts)[tets].mean(axis=1) @ n
+    part = tets[along <= np.quantile(along, keep)]
+    used, inv = np.unique(part, return_inverse=True)
+    piece = TetMesh(np.asarray(solid.verts)[used], inv.reshape(part.shape), name=getattr(solid, "name", None))
+    surface = piece.boundary()
+    vals = None if values is None else np.asarray(values, dtype=float)[used][piece.boundary_vertices]
+    return surface, vals
+
+
 def scale_spectra(rows: dict, *, factor: float, title: str = ""):
     """The paper's Figure 2: per descriptor row, the spectrum of a shape and of its scaled copy,
     their logarithms, and the normalized spectra ``log l_i - log l_1``.

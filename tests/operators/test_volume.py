@@ -23,8 +23,9 @@ DIRICHLET = [(np.pi**2, 1), (20.1907, 3)]  # pi^2 (l = 0), 4.4934^2 (l = 1)
 
 @pytest.fixture(scope="module")
 def balls():
-    """The unit ball meshed from icospheres of 162 and 642 vertices: h halves from one to the next."""
-    return [tetrahedralize(icosphere(level), cache=False) for level in (2, 3)]
+    """The unit ball meshed by TetGen from icospheres of 162 and 642 vertices: h halves from one to the next (the
+    lattice mesher's convergence: tests/mesh/test_stuffing.py)."""
+    return [tetrahedralize(icosphere(level), mesher="tetgen", edge_length=1.0, cache=False) for level in (2, 3)]
 
 
 def _first_of_each_cluster(evals, clusters):
@@ -69,7 +70,7 @@ def test_the_lumped_ball_is_within_a_percent_and_the_volume_is_the_meshes(balls)
 def test_fem_matrices_equal_a_hand_assembled_linear_fem():
     """libigl's cotangent stiffness and mass on tetrahedra against the textbook P1 element matrices:
     ``K_e = V_e G G^T`` (G the barycentric gradients) and ``M_e = V_e / 20 (1 + delta_ij)``."""
-    tet = tetrahedralize(blob(1, seed=3), cache=False)
+    tet = tetrahedralize(blob(1, seed=3), mesher="tetgen", edge_length=1.0, cache=False)
     V, T = tet.verts, tet.tets
     n = tet.n_verts
     K = np.zeros((n, n))
@@ -98,12 +99,12 @@ def test_dirichlet_keeps_the_interior_and_has_no_zero_mode(balls):
 
 
 def test_a_surface_and_its_solid_give_one_spectrum_and_shapedna_is_scale_free():
-    surface = blob(2, seed=5)
-    solid = tetrahedralize(surface, cache=False)
+    surface = blob(3, seed=5)
+    solid = tetrahedralize(surface, cache=False)  # the operator's defaults: the lattice mesher
     a = specdesc.compute_spectrum(surface, "volume", k=8, cache=False).evals
     b = specdesc.compute_spectrum(solid, "volume", k=8, cache=False).evals
     np.testing.assert_allclose(a, b, rtol=1e-10)
-    # the solid scaled (TetGen's mesh of a scaled surface differs by 0.2%: the normalization is tested on one mesh)
+    # the solid scaled (a mesher's solid of a scaled surface differs slightly: the normalization is tested on one mesh)
     big = solid.with_verts(3.0 * solid.verts)
     for normalize in ("area", "volume", "reweight"):
         x = specdesc.describe(solid, "shapedna", operator="volume", normalize=normalize, n_eigs=6, cache=False)
@@ -124,15 +125,19 @@ def test_descriptors_of_surface_eigenvectors_refuse_the_volume_operator():
         specdesc.describe(icosphere(2), "hks", operator="volume", cache=False)
 
 
-def test_an_open_surface_is_refused_in_one_line_naming_the_cause_and_the_remedy():
-    mesh = icosphere(2)
-    holed = mesh.select_faces(np.arange(mesh.n_faces) > 0)
+def test_an_open_surface_is_refused_by_tetgen_in_one_line_and_filled_by_the_lattice():
+    mesh = icosphere(3)
+    holed = mesh.select_faces(np.arange(mesh.n_faces) > 0).renamed("holed.off")
     assert closed_surface_problem(holed) == "3 open boundary edges (the surface has holes)"
     with pytest.raises(SpecdescError) as exc:
-        specdesc.compute_spectrum(holed.renamed("holed.off"), "volume", k=5, cache=False)
+        specdesc.compute_spectrum(holed, "volume", mesher="tetgen", k=5, cache=False)
     text = str(exc.value)
-    assert text.startswith("holed.off:") and "open boundary edges" in text and "ftetwild" in text
-    assert "\n" not in text
+    assert text.startswith("holed.off:") and "open boundary edges" in text and "'lattice'" in text
+    assert "ftetwild" in text and "\n" not in text
+    s = specdesc.compute_spectrum(holed, "volume", k=5, cache=False)  # the default mesher fills it
+    whole = specdesc.compute_spectrum(mesh, "volume", k=5, cache=False)
+    np.testing.assert_allclose(s.evals[1:], whole.evals[1:], rtol=0.01)
+    assert s.volume == pytest.approx(whole.volume, rel=0.01)
 
 
 def test_the_tetrahedralization_is_kept_and_served(tmp_path):
@@ -166,7 +171,7 @@ def test_tetmesh_orients_its_tetrahedra_and_refuses_bad_ones():
 
 @pytest.mark.parametrize("suffix", [".msh", ".vtu", ".vtk", ".mesh"])
 def test_tetrahedral_files_round_trip_and_read_shape_knows_them(tmp_path, suffix):
-    tet = tetrahedralize(icosphere(1), cache=False)
+    tet = tetrahedralize(icosphere(1), edge_length=0.5, cache=False)
     path = write_tetmesh(tet, tmp_path / f"ball{suffix}")
     back = specdesc.read_shape(path)
     assert isinstance(back, TetMesh) and back.n_tets == tet.n_tets

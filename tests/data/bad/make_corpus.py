@@ -162,6 +162,11 @@ def corpus() -> dict[str, str | bytes]:
         "scale_1e-160.off": off([[1e-160 * c for c in v] for v in OCTA_V], OCTA_F),
         "scale_1e150.off": off([[1e150 * c for c in v] for v in OCTA_V], OCTA_F),
         "scale_1e200.off": off([[1e200 * c for c in v] for v in OCTA_V], OCTA_F),
+        # for the solid's mesher (issue 35): two octahedra that overlap (centres 1 apart) as one surface, which
+        # intersects itself, and the octahedron with every face turned inward
+        "intersecting.off": off(OCTA_V + [[x + 1, y, z] for x, y, z in OCTA_V], OCTA_F + [[i + 6 for i in f]
+                                                                                         for f in OCTA_F]),
+        "inverted.off": off(OCTA_V, [f[::-1] for f in OCTA_F]),
     }
 
 
