@@ -26,6 +26,17 @@ import sys
 import time
 
 
+def _components(solid) -> int:
+    """Connected pieces of a solid (tetrahedra sharing a vertex)."""
+    import numpy as np
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    t = np.asarray(solid.tets)
+    inc = sp.csr_matrix((np.ones(t.size), (np.repeat(np.arange(len(t)), 4), t.ravel())), shape=(len(t), solid.n_verts))
+    return int(connected_components(inc.T @ inc, directed=False)[0])
+
+
 def _one(dataset: str, index: int, mesher: str, edge_length: float, spectrum: bool, second: float, k: int) -> dict:
     """Mesh (and solve) one shape; runs in a child process of its own."""
     import resource
@@ -47,7 +58,8 @@ def _one(dataset: str, index: int, mesher: str, edge_length: float, spectrum: bo
     t = time.perf_counter()
     try:
         solid = tetrahedralize(surface, edge_length=edge_length, mesher=mesher, cache=False)
-        row.update(ok=True, n_verts=solid.n_verts, n_tets=solid.n_tets, **solid.quality())
+        row.update(ok=True, n_verts=solid.n_verts, n_tets=solid.n_tets, n_components=_components(solid),
+                   **solid.quality())
     except SpecdescError as exc:
         row.update(ok=False, reason=exc.fault)
     row["seconds"] = time.perf_counter() - t
@@ -119,6 +131,8 @@ def main(argv=None) -> int:
         print(f"  worst dihedral (deg): median {med(r['min_dihedral'] for r in ok):.2f}; worst radius ratio: "
               f"median {med(r['min_radius_ratio'] for r in ok):.4f}; median radius ratio: median "
               f"{med(r['median_radius_ratio'] for r in ok):.3f}")
+        print(f"  solids in more than one piece: {sum(r['n_components'] > 1 for r in ok)} "
+              f"(pieces: max {max(r['n_components'] for r in ok)})")
         print(f"  meshing peak memory (MB): median {med(r['mesh_peak_mb'] for r in ok):.0f}, "
               f"max {max(r['mesh_peak_mb'] for r in ok):.0f}")
         solved = [r for r in ok if "solve_seconds" in r]
