@@ -53,8 +53,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("json", nargs="*")
     ap.add_argument("--out", default=str(HERE / "size_sweep.png"))
-    ap.add_argument("--note", default="shared 2-core machine (another 2-process benchmark running): timings are "
-                                      "contended", help="figure subtitle")
+    ap.add_argument("--note", default="", help="figure subtitle: the day and the conditions of the sweep")
     args = ap.parse_args(argv)
     paths = args.json or sorted(str(p) for p in HERE.glob("size_sweep*.json"))
     series = load(paths)
