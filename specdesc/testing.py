@@ -468,9 +468,10 @@ def check_operator(name: str, *, mesh: Mesh | None = None, params: dict | None =
         A, B = op(shape, **params)
         n = shape.n_points if kind == "pointcloud" else len(shape.verts)
         if op.dim == 3 and kind == "mesh":
-            # the unknowns are the solid's vertices, made by a mesher that is not equivariant to rounding (a
-            # moved surface meshes a little differently): the tetmesh kind is held to the contract instead
-            assert issparse(A) and A.shape == B.shape and A.shape[0] >= n, f"{name}: A and B do not match ({A.shape})"
+            # the unknowns are the solid's vertices (a lattice's need not include the surface's), made by a mesher
+            # that is not equivariant to rounding (a moved surface meshes a little differently): the tetmesh kind is
+            # held to the contract instead
+            assert issparse(A) and A.shape == B.shape and A.shape[0] > 4, f"{name}: A and B do not match ({A.shape})"
             out[kind] = (A, B)
             continue
         for what, M in (("A", A), ("B", B)):

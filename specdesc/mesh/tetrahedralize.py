@@ -43,12 +43,14 @@ log = logging.getLogger(__name__)
 
 MESHERS = ("lattice", "tetgen", "ftetwild")
 #: bump when what a cached tetrahedralization holds (or how it is made) changes
-TET_CACHE_VERSION = 1
+TET_CACHE_VERSION = 2
 #: TetGen's quality bounds: radius-edge ratio (its ``-q``) and the smallest dihedral angle, degrees
 TETGEN_MINRATIO = 1.5
 TETGEN_MINDIHEDRAL = 10.0
-#: the lattice mesher halves its spacing at most this many times when no lattice point falls inside
+#: the lattice mesher halves its spacing at most this many times while its solid has fewer vertices than
+#: LATTICE_MIN_VERTS (or none): enough for the first few dozen eigenvalues of a thin shape's solid
 LATTICE_REFINEMENTS = 3
+LATTICE_MIN_VERTS = 1000
 #: fTetWild's envelope, relative to the bounding-box diagonal (its default)
 FTETWILD_EPSILON = 1e-3
 
@@ -170,7 +172,7 @@ def tetrahedralize(mesh: Mesh, *, edge_length: float = 2.0, mesher: str = "latti
     (True, 4.05)
     >>> holed = icosphere(3).select_faces(np.arange(1280) > 0)  # one triangle missing: TetGen refuses it
     >>> round(tetrahedralize(holed, edge_length=1.0, cache=False).volume, 2)  # filled across the hole
-    4.04
+    4.1
     """
     if mesher not in MESHERS:
         raise SpecdescError(f"unknown mesher {mesher!r}; choose {' or '.join(MESHERS)}", mesh.name)
@@ -226,18 +228,28 @@ def _mesh(mesh: Mesh, edge_length: float, mesher: str) -> TetMesh:
 
 
 def _lattice(mesh: Mesh, spacing: float, src: str, refinements: int = LATTICE_REFINEMENTS):
-    """The cut lattice at ``spacing``; where no lattice point falls inside (a solid thinner than the spacing
-    everywhere: a coarse mesh of a thin shape), at half the spacing, up to ``refinements`` times."""
+    """The cut lattice at ``spacing``, or at half of it (up to ``refinements`` times) while it leaves fewer than
+    :data:`LATTICE_MIN_VERTS` vertices or nothing inside: a coarse mesh of a thin shape (a SHREC'07 spring at two
+    edge lengths kept 15 vertices)."""
     from .stuffing import lattice_tetrahedralize
 
+    best = None
     for i in range(refinements + 1):
         try:
-            return lattice_tetrahedralize(mesh.verts, mesh.triangles, spacing, source=src)
+            best = lattice_tetrahedralize(mesh.verts, mesh.triangles, spacing, source=src)
         except SpecdescError as exc:
+            # nothing inside: refine; too fine a lattice for memory: keep the coarser solid, if there is one
+            if ("lies inside" not in exc.fault and best is not None) or (i == refinements and best is not None):
+                return best
             if "lies inside" not in exc.fault or i == refinements:
                 raise
-            log.info("%s: nothing inside at spacing %.4g; the lattice is refined to %.4g", src, spacing, spacing / 2)
+        if best is not None and len(best[0]) >= LATTICE_MIN_VERTS:
+            return best
+        if i < refinements:
+            log.info("%s: the lattice of spacing %.4g leaves %s; refined to %.4g", src, spacing,
+                     "nothing inside" if best is None else f"{len(best[0])} vertices", spacing / 2)
             spacing /= 2
+    return best
 
 
 @contextlib.contextmanager

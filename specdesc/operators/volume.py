@@ -137,8 +137,8 @@ def volume(mesh, *, mass: Literal["barycentric", "full"] = "barycentric",
     --------
     >>> from specdesc.mesh.shapes import icosphere
     >>> A, B = volume(icosphere(2))
-    >>> A.shape[0] > 162  # the interior's vertices with the surface's
-    True
+    >>> A.shape == B.shape, A.shape[0] >= 1000  # the solid's vertices: the lattice refines to at least 1,000
+    (True, True)
     """
     from ..mesh.tetrahedralize import tetrahedralize
 

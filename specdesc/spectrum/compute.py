@@ -176,7 +176,12 @@ def compute_spectrum(
     store = resolve_cache(cache)
     key = None
     if store is not None:
-        key = spectrum_key(mesh.fingerprint(), op.name, params, {"drop_zero_area": op.drop_zero_area})
+        extra = {"drop_zero_area": op.drop_zero_area}
+        if op.dim == 3 and mesh.kind == "mesh":  # solved on its solid: a new mesher's solid is a new spectrum
+            from ..mesh.tetrahedralize import TET_CACHE_VERSION
+
+            extra["solid"] = TET_CACHE_VERSION
+        key = spectrum_key(mesh.fingerprint(), op.name, params, extra)
         hit = store.load(key, n_nonzero=n_nonzero, k=k, vectors=vectors)
         if hit is not None:
             _count("cache")

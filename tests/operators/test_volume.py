@@ -189,3 +189,18 @@ def test_a_file_without_tetrahedra_is_refused_naming_what_it_holds(tmp_path):
     assert str(p) in str(exc.value)
     with pytest.raises(SpecdescError, match="no such file"):
         read_tetmesh(tmp_path / "missing.msh")
+
+
+def test_a_new_mesher_version_is_a_new_spectrum(tmp_path, monkeypatch):
+    """A surface's volume spectrum is kept under a key that holds the mesher's version: a cached spectrum of
+    the old mesher's solid is not served once the mesher changes."""
+    import sys
+
+    tetra = sys.modules["specdesc.mesh.tetrahedralize"]  # the module (the package exports its function by that name)
+    mesh = icosphere(2)
+    specdesc.compute_spectrum(mesh, "volume", k=4, cache=tmp_path)
+    specdesc.compute_spectrum(mesh, "volume", k=4, cache=tmp_path)
+    assert len(list(tmp_path.rglob("*.npz"))) == 1  # served the second time
+    monkeypatch.setattr(tetra, "TET_CACHE_VERSION", tetra.TET_CACHE_VERSION + 1)
+    specdesc.compute_spectrum(mesh, "volume", k=4, cache=tmp_path)
+    assert len(list(tmp_path.rglob("*.npz"))) == 2
