@@ -26,17 +26,6 @@ import sys
 import time
 
 
-def _components(solid) -> int:
-    """Connected pieces of a solid (tetrahedra sharing a vertex)."""
-    import numpy as np
-    import scipy.sparse as sp
-    from scipy.sparse.csgraph import connected_components
-
-    t = np.asarray(solid.tets)
-    inc = sp.csr_matrix((np.ones(t.size), (np.repeat(np.arange(len(t)), 4), t.ravel())), shape=(len(t), solid.n_verts))
-    return int(connected_components(inc.T @ inc, directed=False)[0])
-
-
 def _one(dataset: str, index: int, mesher: str, edge_length: float, spectrum: bool, second: float, k: int) -> dict:
     """Mesh (and solve) one shape; runs in a child process of its own."""
     import resource
@@ -47,6 +36,7 @@ def _one(dataset: str, index: int, mesher: str, edge_length: float, spectrum: bo
     from specdesc import SpecdescError
     from specdesc.datasets import build_dataset
     from specdesc.mesh.clean import clean_mesh
+    from specdesc.mesh.stuffing import solid_pieces
     from specdesc.mesh.tetrahedralize import tetrahedralize
 
     threadpool_limits(1)
@@ -58,7 +48,8 @@ def _one(dataset: str, index: int, mesher: str, edge_length: float, spectrum: bo
     t = time.perf_counter()
     try:
         solid = tetrahedralize(surface, edge_length=edge_length, mesher=mesher, cache=False)
-        row.update(ok=True, n_verts=solid.n_verts, n_tets=solid.n_tets, n_components=_components(solid),
+        row.update(ok=True, n_verts=solid.n_verts, n_tets=solid.n_tets,
+                   n_components=solid_pieces(solid.tets, solid.n_verts)[0],
                    **solid.quality())
     except SpecdescError as exc:
         row.update(ok=False, reason=exc.fault)

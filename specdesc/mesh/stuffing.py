@@ -36,6 +36,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from ..errors import SpecdescError
+from .core import unique_rows
 from .tetmesh import signed_volumes
 
 log = logging.getLogger(__name__)
@@ -65,7 +66,7 @@ def _kuhn() -> np.ndarray:
 KUHN = _kuhn()
 
 
-def inside_field(V: np.ndarray, F: np.ndarray, P: np.ndarray, s: float) -> np.ndarray:
+def _inside_field(V: np.ndarray, F: np.ndarray, P: np.ndarray, s: float) -> np.ndarray:
     """At each point of ``P``: the distance to the surface (V, F), positive where its winding number is
     above 1/2, clipped to ``[-2 s, 2 s]``."""
     import igl
@@ -133,7 +134,7 @@ def lattice_tetrahedralize(V, F, spacing: float, *, snap: float = SNAP, source: 
     # lattice point (i, j, k) is number i + nx (j + ny k)
     gx, gy, gz = (lo[a] + s * np.arange(n[a]) for a in range(3))
     P = np.stack(np.meshgrid(gx, gy, gz, indexing="ij"), axis=-1).reshape(-1, 3, order="F")
-    f = inside_field(V, F, P, s)
+    f = _inside_field(V, F, P, s)
     nothing = SpecdescError(f"no point of a lattice of spacing {s:.4g} lies inside the surface (a smaller "
                             "edge_length resolves thinner solids)", source)
     if not (f > 0).any():
@@ -174,7 +175,7 @@ _EDGE_PAIRS = np.array([[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]])
 def _snaps(P, f, tets, snap):
     """The lattice vertices that may snap, and the crossing each would move to: the nearest crossing on
     its edges that lies within ``snap`` of an edge from it."""
-    edges = np.unique(_tet_edges(tets), axis=0)
+    edges = unique_rows(_tet_edges(tets), len(P))
     a, b = edges[:, 0], edges[:, 1]
     crossing = (f[a] > 0) != (f[b] > 0)
     a, b = a[crossing], b[crossing]
@@ -301,14 +302,38 @@ def _prism(Q):
     return [first, second, third]
 
 
+def solid_pieces(tets: np.ndarray, n_verts: int) -> tuple[int, np.ndarray]:
+    """The connected pieces of a solid: tetrahedra that share a vertex are in one piece.
+
+    Parameters
+    ----------
+    tets : (m, 4) int array
+    n_verts : int
+
+    Returns
+    -------
+    count : int
+    labels : (m,) int array
+        Each tetrahedron's piece.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> solid_pieces(np.array([[0, 1, 2, 3], [3, 4, 5, 6], [7, 8, 9, 10]]), 11)[0]  # two touch at vertex 3
+    2
+    """
+    m = len(tets)
+    inc = sp.csr_matrix((np.ones(4 * m), (np.repeat(np.arange(m), 4), np.asarray(tets).ravel())), shape=(m, n_verts))
+    c, labels = connected_components(inc @ inc.T, directed=False)
+    return int(c), labels
+
+
 def _drop_fragments(verts, tets):
     """Keep the pieces of at least :data:`FRAGMENT` of the largest one's volume; drop unused vertices."""
     used, inv = np.unique(tets, return_inverse=True)
     tets = inv.reshape(tets.shape)
     verts = verts[used]
-    m = len(tets)
-    inc = sp.csr_matrix((np.ones(4 * m), (np.repeat(np.arange(m), 4), tets.ravel())), shape=(m, len(verts)))
-    c, label = connected_components(inc @ inc.T, directed=False)
+    c, label = solid_pieces(tets, len(verts))
     if c > 1:
         vol = np.bincount(label, weights=signed_volumes(verts, tets), minlength=c)
         keep = vol[label] >= FRAGMENT * vol.max()

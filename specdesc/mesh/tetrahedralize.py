@@ -238,13 +238,13 @@ def _lattice(mesh: Mesh, spacing: float, src: str, refinements: int = LATTICE_RE
         try:
             best = lattice_tetrahedralize(mesh.verts, mesh.triangles, spacing, source=src)
         except SpecdescError as exc:
-            # nothing inside: refine; too fine a lattice for memory: keep the coarser solid, if there is one
-            if ("lies inside" not in exc.fault and best is not None) or (i == refinements and best is not None):
+            if best is not None:  # the finer lattice is too large for memory: keep the coarser solid
                 return best
             if "lies inside" not in exc.fault or i == refinements:
                 raise
-        if best is not None and len(best[0]) >= LATTICE_MIN_VERTS:
-            return best
+        else:
+            if len(best[0]) >= LATTICE_MIN_VERTS:
+                return best
         if i < refinements:
             log.info("%s: the lattice of spacing %.4g leaves %s; refined to %.4g", src, spacing,
                      "nothing inside" if best is None else f"{len(best[0])} vertices", spacing / 2)
